@@ -1,0 +1,82 @@
+cmake_minimum_required(VERSION 3.25)
+project(sedonset VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+# -ffp-contract=off: no fused multiply-add contraction, so a seed gives the same
+# trajectory whatever the compiler decides to fuse (results are bit-reproducible).
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+add_compile_options(-ffp-contract=off)
+
+option(SEDONSET_WERROR "Treat warnings as errors" OFF)
+option(SEDONSET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+set(SEDONSET_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(SEDONSET_WERROR)
+  list(APPEND SEDONSET_WARNINGS -Werror)
+endif()
+if(SEDONSET_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(fmt REQUIRED)
+
+function(sedonset_library name)
+  add_library(${name} STATIC ${ARGN})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(${name} PRIVATE ${SEDONSET_WARNINGS})
+endfunction()
+
+sedonset_library(sedonset_core src/core/neighbor_list.cpp src/core/engine.cpp)
+target_link_libraries(sedonset_core PUBLIC sedonset_fluid)
+sedonset_library(sedonset_fluid src/fluid/fluid_params.cpp src/fluid/packing.cpp)
+
+sedonset_library(sedonset_protocol src/protocol/lattice.cpp src/protocol/observables.cpp src/protocol/cessation.cpp)
+target_link_libraries(sedonset_protocol PUBLIC sedonset_core)
+
+# Presets are TOML files in presets/, compiled into the binary so `sedonset preset`
+# and `sedonset run S-1-quick` work from any directory.
+file(GLOB SEDONSET_PRESET_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/presets/*.toml)
+set(SEDONSET_PRESETS_CPP ${PROJECT_BINARY_DIR}/generated/presets.cpp)
+add_custom_command(
+  OUTPUT ${SEDONSET_PRESETS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${SEDONSET_PRESETS_CPP} -DDIR=${PROJECT_SOURCE_DIR}/presets
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_presets.cmake
+  DEPENDS ${SEDONSET_PRESET_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_presets.cmake
+  COMMENT "Embedding presets")
+sedonset_library(sedonset_io src/io/config.cpp src/io/config_schema.cpp src/io/run_plan.cpp src/io/files.cpp src/io/run_output.cpp
+                 ${SEDONSET_PRESETS_CPP})
+target_link_libraries(sedonset_io PUBLIC sedonset_protocol tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
+
+sedonset_library(sedonset_cli apps/cli.cpp)
+target_link_libraries(sedonset_cli PUBLIC sedonset_io CLI11::CLI11)
+add_executable(sedonset apps/main.cpp)
+target_link_libraries(sedonset PRIVATE sedonset_cli)
+target_compile_options(sedonset PRIVATE ${SEDONSET_WARNINGS})
+
+# An interpreter that has numpy and matplotlib (Debian python3-* packages live in
+# /usr/bin/python3, which need not be the first python3 on PATH).
+execute_process(COMMAND ${PROJECT_SOURCE_DIR}/scripts/find-python.sh OUTPUT_VARIABLE SEDONSET_PYTHON
+                OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE SEDONSET_PYTHON_RC)
+if(NOT SEDONSET_PYTHON_RC EQUAL 0)
+  set(SEDONSET_PYTHON "")
+endif()
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
+
+option(SEDONSET_BENCH "Build the benchmarks" ON)
+if(SEDONSET_BENCH)
+  find_package(benchmark REQUIRED)
+  add_executable(sedonset_bench bench/bench_engine.cpp)
+  target_link_libraries(sedonset_bench PRIVATE sedonset_io benchmark::benchmark)
+endif()

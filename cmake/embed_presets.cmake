@@ -1,0 +1,12 @@
+# Writes OUT: a C++ source holding every DIR/*.toml as (name, text), names sorted.
+file(GLOB files ${DIR}/*.toml)
+list(SORT files)
+set(body "#include \"io/presets.hpp\"\nnamespace sedonset {\nconst std::vector<Preset>& presets() {\n  static const std::vector<Preset> all = {\n")
+foreach(f ${files})
+  get_filename_component(name ${f} NAME_WE)
+  file(READ ${f} text)
+  string(APPEND body "    {\"${name}\", R\"SEDONSET_PRESET(${text})SEDONSET_PRESET\"},\n")
+endforeach()
+string(APPEND body "  };\n  return all;\n}\n}  // namespace sedonset\n")
+file(WRITE ${OUT}.tmp "${body}")
+file(RENAME ${OUT}.tmp ${OUT})

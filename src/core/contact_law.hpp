@@ -1,0 +1,57 @@
+// The normal contact law of SPEC §3 and the calibration of its damping from the
+// restitution coefficient, with the inverse maps that the tests use.
+//
+// Head-on collision of two mean grains (m_ij = m/2, overlap δ = D − r):
+//   m_ij δ'' = −K δ/D − γ m_ij δ'  ⇒  δ'' + γ δ' + ω0² δ = 0,  ω0² = 2K/(m D).
+// Under-damped solution δ = A e^(−γt/2) sin(ω t), ω = sqrt(ω0² − γ²/4): the contact ends
+// at τ_c = π/ω, and the velocity ratio is e_n = exp(−γ τ_c / 2). With L = −ln e_n this
+// gives γ = 2 L ω0 / sqrt(π² + L²). The force is not clipped at zero, so this closed
+// form is exact for the law as implemented.
+#pragma once
+
+#include <cmath>
+
+namespace sedonset {
+
+inline constexpr double kPi = 3.14159265358979323846;
+
+struct NormalLaw {
+  double stiffness;  ///< K, in m g'
+  double gamma;      ///< γ, in 1/t0 (multiplies the reduced mass)
+
+  /// ω0 = sqrt(2K/(m D)) for two mean grains (m = D = 1).
+  static double omega0(double stiffness) { return std::sqrt(2.0 * stiffness); }
+
+  /// γ from e_n (SPEC §3).
+  static double gamma_from_restitution(double stiffness, double e_n) {
+    const double L = -std::log(e_n);
+    return 2.0 * L * omega0(stiffness) / std::sqrt(kPi * kPi + L * L);
+  }
+  /// Inverse of gamma_from_restitution: e_n = exp(−γ τ_c / 2).
+  static double restitution_from_gamma(double stiffness, double gamma) {
+    return std::exp(-0.5 * gamma * collision_time(stiffness, gamma));
+  }
+  /// τ_c = π / sqrt(ω0² − γ²/4).
+  static double collision_time(double stiffness, double gamma) {
+    const double w0 = omega0(stiffness);
+    return kPi / std::sqrt(w0 * w0 - 0.25 * gamma * gamma);
+  }
+
+  static NormalLaw from_restitution(double stiffness, double e_n) {
+    return {stiffness, gamma_from_restitution(stiffness, e_n)};
+  }
+  double collision_time() const { return collision_time(stiffness, gamma); }
+
+  /// Magnitude along n (positive = repulsive) for overlap fraction ξ = 1 − r/D_ij,
+  /// reduced mass m_ij and normal relative velocity v_n = (v_i − v_j)·n:
+  /// F = K ξ − γ m_ij v_n  (SPEC §3, F^r + F^d).
+  double force(double xi, double m_ij, double v_n) const {
+    return stiffness * xi - gamma * m_ij * v_n;
+  }
+
+  /// Elastic energy stored in a contact of overlap fraction ξ and diameter D_ij:
+  /// U = ∫ K (1 − r/D_ij) dr = K D_ij ξ² / 2.
+  double energy(double xi, double d_ij) const { return 0.5 * stiffness * d_ij * xi * xi; }
+};
+
+}  // namespace sedonset

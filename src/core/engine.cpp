@@ -1,0 +1,183 @@
+#include "core/engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sedonset {
+
+namespace {
+double probe_cut_for(const EngineParams& p) {
+  if (!p.fluid.enabled || p.fluid.phi_mode != PhiMode::kLocal) return 0.0;
+  return probe_reach(p.d_large, p.fluid.lambda != 0.0);
+}
+}  // namespace
+
+template <int D>
+Engine<D>::Engine(Grains<D> grains, const Box<D>& box, const EngineParams& params)
+    : g_(std::move(grains)), box_(box), p_(params), lists_(params.d_large, probe_cut_for(params), params.skin) {
+  const std::size_t n = g_.size();
+  b1_.resize(n);
+  b2_.resize(n);
+  lift_force_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = g_.diameter[i];
+    b1_[i] = p_.fluid.B1 * d;
+    b2_[i] = p_.fluid.B2 * d * d;
+    lift_force_[i] = p_.fluid.lambda * (b1_[i] * p_.fluid.v0 + b2_[i] * p_.fluid.v0 * p_.fluid.v0);
+  }
+  lists_.build(g_, box_);
+  if (p_.floor)
+    for (std::size_t i = 0; i < n; ++i)
+      if (on_floor(i))
+        for (int k = 0; k < kZ<D>; ++k) g_.v[i][k] = 0.0;
+  g_.vp = g_.v;
+  refresh_fluid();
+  compute_forces();
+}
+
+template <int D>
+void Engine<D>::refresh_fluid() {
+  if (!p_.fluid.enabled) return;
+  const bool lift = p_.fluid.lambda != 0.0;
+  if (p_.fluid.phi_mode == PhiMode::kLocal)
+    local_packing(g_, lists_, p_.d_large, lift, lift_scratch_);
+  else
+    layer_packing(g_, box_, p_.fluid.layer_dz, lift, layer_scratch_);
+  for (std::size_t i = 0; i < g_.size(); ++i) g_.u_fluid[i] = p_.fluid.v0 * p_.fluid.profile.template f<D>(g_.phi[i]);
+}
+
+template <int D>
+void Engine<D>::step() {
+  const std::size_t n = g_.size();
+  const double dt = p_.dt;
+  const double h = 0.5 * dt;
+  // Half kick and drift: v(t + dt/2) = v + a dt/2, x(t + dt) = x + v(t + dt/2) dt.
+  for (std::size_t i = 0; i < n; ++i) {
+    g_.v[i] += g_.f[i] * (h * g_.inv_mass[i]);
+    g_.x[i] += g_.v[i] * dt;
+  }
+  if (lists_.needs_rebuild(g_)) lists_.build(g_, box_);
+  // Predicted velocity v(t) + a(t) dt for the dissipative and fluid forces.
+  for (std::size_t i = 0; i < n; ++i) g_.vp[i] = g_.v[i] + g_.f[i] * (h * g_.inv_mass[i]);
+  ++steps_;
+  time_ += dt;
+  if (p_.fluid.enabled && steps_ % p_.fluid.phi_interval == 0) refresh_fluid();
+  compute_forces();
+  // Second half kick: v(t + dt) = v(t + dt/2) + a(t + dt) dt/2.
+  for (std::size_t i = 0; i < n; ++i) g_.v[i] += g_.f[i] * (h * g_.inv_mass[i]);
+  // The floor has infinite friction: a touching grain's horizontal velocity and spin
+  // are held at zero (its horizontal force was zeroed in compute_forces).
+  if (p_.floor) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!on_floor(i)) continue;
+      for (int k = 0; k < kZ<D>; ++k) g_.v[i][k] = 0.0;
+      g_.omega[i] = Spin<D>{};
+    }
+  }
+}
+
+template <int D>
+void Engine<D>::compute_forces() {
+  constexpr int Z = kZ<D>;
+  const std::size_t n = g_.size();
+  const double K = p_.normal.stiffness;
+  const double gamma = p_.normal.gamma;
+  double max_xi = 0.0;
+
+  for (std::size_t i = 0; i < n; ++i) {
+    g_.f[i] = Vec<D>{};
+    g_.f[i][Z] = -g_.mass[i] * p_.gravity;
+  }
+
+  // Normal contacts, F = [K ξ − γ m_ij (v_i − v_j)·n] n  (SPEC §3).
+  const PairList& list = lists_.contact();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec<D> xi_pos = g_.x[i];
+    const double ri = 0.5 * g_.diameter[i];
+    Vec<D> fi{};
+    for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
+      const std::uint32_t j = list.j[q];
+      const Vec<D> d = xi_pos - (g_.x[j] + lists_.shift(list.image[q]));
+      const double dij = ri + 0.5 * g_.diameter[j];
+      const double r2 = norm2(d);
+      if (r2 >= dij * dij) continue;
+      const double r = std::sqrt(r2);
+      const Vec<D> nrm = d * (1.0 / r);
+      const double xi = 1.0 - r / dij;
+      max_xi = std::max(max_xi, xi);
+      const double m_ij = g_.mass[i] * g_.mass[j] / (g_.mass[i] + g_.mass[j]);
+      const double vn = dot(g_.vp[i] - g_.vp[j], nrm);
+      const Vec<D> F = nrm * p_.normal.force(xi, m_ij, vn);
+      fi += F;
+      g_.f[j] -= F;
+    }
+    g_.f[i] += fi;
+  }
+
+  if (p_.fluid.enabled) {
+    // F_f = B1_i w + B2_i |w| w + λ (B1_i v0 + B2_i v0²) l_i ẑ, w = u_i x̂ − v_i  (SPEC §4).
+    for (std::size_t i = 0; i < n; ++i) {
+      Vec<D> w = -g_.vp[i];
+      w[0] += g_.u_fluid[i];
+      const double coef = b1_[i] + b2_[i] * norm(w);
+      g_.f[i] += w * coef;
+      g_.f[i][Z] += lift_force_[i] * g_.lift[i];
+    }
+  }
+
+  if (p_.floor) {
+    // Floor as a mirror image: F = K (1 − 2z/D_i) − γ m_i v_z, reduced mass m_i (SPEC §2);
+    // the horizontal force on a touching grain is taken up by the floor's infinite friction.
+    for (std::size_t i = 0; i < n; ++i) {
+      const double z = g_.x[i][Z];
+      const double ri = 0.5 * g_.diameter[i];
+      if (z >= ri) continue;
+      const double xi = 1.0 - z / ri;
+      max_xi = std::max(max_xi, xi);
+      g_.f[i][Z] += K * xi - gamma * g_.mass[i] * g_.vp[i][Z];
+      for (int k = 0; k < Z; ++k) g_.f[i][k] = 0.0;
+    }
+  }
+  max_overlap_ = max_xi;
+}
+
+template <int D>
+double Engine<D>::kinetic_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < g_.size(); ++i) {
+    e += 0.5 * g_.mass[i] * norm2(g_.v[i]);
+    if constexpr (D == 2) e += 0.5 * g_.inertia[i] * g_.omega[i] * g_.omega[i];
+    else e += 0.5 * g_.inertia[i] * norm2(g_.omega[i]);
+  }
+  return e;
+}
+
+template <int D>
+double Engine<D>::elastic_energy() const {
+  double e = 0.0;
+  const PairList& list = lists_.contact();
+  for (std::size_t i = 0; i < g_.size(); ++i) {
+    for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
+      const std::uint32_t j = list.j[q];
+      const double dij = 0.5 * (g_.diameter[i] + g_.diameter[j]);
+      const double r = norm(g_.x[i] - (g_.x[j] + lists_.shift(list.image[q])));
+      if (r < dij) e += p_.normal.energy(1.0 - r / dij, dij);
+    }
+    if (p_.floor && g_.x[i][kZ<D>] < 0.5 * g_.diameter[i])
+      // Mirror contact: U = ∫ K (1 − z/R) dz = K R ξ²/2, i.e. energy(ξ, D_i/2).
+      e += p_.normal.energy(1.0 - 2.0 * g_.x[i][kZ<D>] / g_.diameter[i], 0.5 * g_.diameter[i]);
+  }
+  return e;
+}
+
+template <int D>
+Vec<D> Engine<D>::momentum() const {
+  Vec<D> p{};
+  for (std::size_t i = 0; i < g_.size(); ++i) p += g_.v[i] * g_.mass[i];
+  return p;
+}
+
+template class Engine<2>;
+template class Engine<3>;
+
+}  // namespace sedonset

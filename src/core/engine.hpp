@@ -1,0 +1,92 @@
+// One bed of grains advanced in time: contacts, floor, gravity and the model fluid,
+// integrated by velocity Verlet with a predicted velocity for the velocity-dependent
+// forces (SPEC §5). See docs/ARCHITECTURE.md for the data flow of one step.
+// Reduced units throughout (SPEC §1).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/box.hpp"
+#include "core/contact_law.hpp"
+#include "core/grains.hpp"
+#include "core/neighbor_list.hpp"
+#include "fluid/fluid_params.hpp"
+#include "fluid/packing.hpp"
+
+namespace sedonset {
+
+/// The fluid as the engine sees it: coefficients of the mean grain and the profile.
+struct FluidModel {
+  bool enabled = true;
+  double B1 = 0.0;      ///< m/t0
+  double B2 = 0.0;      ///< m/D
+  double v0 = 0.0;      ///< sqrt(g'D)
+  double lambda = 0.0;  ///< lift/drag ratio λ
+  FluidProfile profile{0.5, 0.7, 5.0};
+  PhiMode phi_mode = PhiMode::kLocal;
+  int phi_interval = 1;    ///< steps between refreshes of φ (SPEC §4 allows a few)
+  double layer_dz = 0.25;  ///< bin height of the `layer` φ(z), D
+};
+
+struct EngineParams {
+  NormalLaw normal{5000.0, 0.0};
+  double dt = 1e-3;         ///< t0
+  double gravity = 1.0;     ///< g' (0 only for verification)
+  bool floor = true;
+  double skin = 0.3;        ///< neighbor-list skin, D
+  double d_large = 1.0;     ///< largest grain diameter: sets the probe radius and cut-offs
+  FluidModel fluid;
+};
+
+template <int D>
+class Engine {
+ public:
+  /// Takes the grains at their initial state; builds the lists and the first forces.
+  /// Throws std::invalid_argument if the box is too small for the cut-offs.
+  Engine(Grains<D> grains, const Box<D>& box, const EngineParams& params);
+
+  /// Advances one time step dt.
+  void step();
+
+  /// Recomputes φ_i, l_i and u_i now (also done on the φ schedule inside step()).
+  void refresh_fluid();
+
+  double time() const { return time_; }
+  long steps() const { return steps_; }
+  const Grains<D>& grains() const { return g_; }
+  const Box<D>& box() const { return box_; }
+  const EngineParams& params() const { return p_; }
+  const NeighborLists<D>& lists() const { return lists_; }
+
+  /// Largest overlap fraction ξ = 1 − r/D_ij (grain or floor) of the last force evaluation.
+  double max_overlap() const { return max_overlap_; }
+
+  // Diagnostics, O(N) or O(pairs), not used in the step.
+  double kinetic_energy() const;  ///< translational + rotational
+  double elastic_energy() const;  ///< Σ K D_ij ξ²/2 over contacts and the floor
+  Vec<D> momentum() const;
+  /// Whether grain i touches the floor (z_i < R_i).
+  bool on_floor(std::size_t i) const { return p_.floor && g_.x[i][kZ<D>] < 0.5 * g_.diameter[i]; }
+
+ private:
+  void compute_forces();
+
+  Grains<D> g_;
+  Box<D> box_;
+  EngineParams p_;
+  NeighborLists<D> lists_;
+  // Per-grain fluid constants: B1 D_i, B2 D_i², λ (B1_i v0 + B2_i v0²).
+  std::vector<double> b1_, b2_, lift_force_;
+  LiftScratch lift_scratch_;
+  std::vector<double> layer_scratch_;
+  double time_ = 0.0;
+  long steps_ = 0;
+  double max_overlap_ = 0.0;
+};
+
+extern template class Engine<2>;
+extern template class Engine<3>;
+
+}  // namespace sedonset

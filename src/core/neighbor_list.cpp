@@ -1,0 +1,205 @@
+#include "core/neighbor_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace sedonset {
+
+template <int D>
+NeighborLists<D>::NeighborLists(double contact_cut, double probe_cut, double skin)
+    : contact_cut_(contact_cut), probe_cut_(probe_cut), skin_(skin) {
+  const int n_codes = D == 3 ? (2 * kMaxImage + 1) * (2 * kMaxImage + 1) : 2 * kMaxImage + 1;
+  shift_.resize(static_cast<std::size_t>(n_codes));
+}
+
+template <int D>
+void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
+  constexpr int P = Box<D>::kPeriodic;
+  const std::size_t n = g.size();
+
+  // Wrap, counting crossings in the image flags.
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int k = 0; k < P; ++k) {
+      const double L = box.length[k];
+      const double w = std::floor(g.x[i][k] / L);
+      if (w != 0.0) {
+        g.x[i][k] -= w * L;
+        g.image[i][k] += static_cast<std::int32_t>(w);
+      }
+      if (g.x[i][k] >= L) g.x[i][k] = 0.0;
+    }
+  }
+  for (std::size_t c = 0; c < shift_.size(); ++c) {
+    const auto code = static_cast<std::uint8_t>(c);
+    Vec<D> s{};
+    s[0] = image_x(code) * box.length[0];
+    if constexpr (D == 3) s[1] = image_y(code) * box.length[1];
+    shift_[c] = s;
+  }
+
+  // Cell grid: cells at least the list cut-off wide; the stencil reaches as many cells
+  // as needed, so a box narrower than the cut-off still finds every image.
+  const double list_cut = std::max(contact_cut_, probe_cut_) + skin_;
+  int nc[D], reach[D];
+  double cs[D], lo[D];
+  for (int k = 0; k < P; ++k) {
+    nc[k] = std::max(1, static_cast<int>(std::floor(box.length[k] / list_cut)));
+    cs[k] = box.length[k] / nc[k];
+    reach[k] = static_cast<int>(std::ceil(list_cut / cs[k]));
+    if (reach[k] > kMaxImage)
+      throw std::invalid_argument("box length " + std::to_string(box.length[k]) +
+                                  " is too short for the neighbor cut-off " + std::to_string(list_cut));
+    lo[k] = 0.0;
+  }
+  {
+    constexpr int Z = kZ<D>;
+    double zlo = 0.0, zhi = 0.0;
+    if (n > 0) {
+      zlo = zhi = g.x[0][Z];
+      for (std::size_t i = 1; i < n; ++i) {
+        zlo = std::min(zlo, g.x[i][Z]);
+        zhi = std::max(zhi, g.x[i][Z]);
+      }
+    }
+    long lateral = 1;
+    for (int k = 0; k < P; ++k) lateral *= nc[k];
+    // A grain thrown far up must not create millions of empty cells: cap the layers.
+    const long max_layers = std::max<long>(1, 4 * static_cast<long>(n) / lateral + 1);
+    nc[Z] = static_cast<int>(std::clamp<long>(static_cast<long>(std::floor((zhi - zlo) / list_cut)), 1, max_layers));
+    cs[Z] = std::max(list_cut, (zhi - zlo) / nc[Z]);
+    lo[Z] = zlo;
+    reach[Z] = 1;
+  }
+  std::size_t n_cells = 1;
+  for (int k = 0; k < D; ++k) n_cells *= static_cast<std::size_t>(nc[k]);
+
+  auto cell_coord = [&](const Vec<D>& p, int k) {
+    return std::clamp(static_cast<int>((p[k] - lo[k]) / cs[k]), 0, nc[k] - 1);
+  };
+  auto cell_index = [&](const int* c) {
+    std::size_t idx = 0;
+    for (int k = D - 1; k >= 0; --k) idx = idx * static_cast<std::size_t>(nc[k]) + static_cast<std::size_t>(c[k]);
+    return idx;
+  };
+
+  // Counting sort of grains into cells.
+  cell_of_.resize(n);
+  cell_start_.assign(n_cells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    int c[D];
+    for (int k = 0; k < D; ++k) c[k] = cell_coord(g.x[i], k);
+    cell_of_[i] = static_cast<std::uint32_t>(cell_index(c));
+    ++cell_start_[cell_of_[i] + 1];
+  }
+  for (std::size_t c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_items_.resize(n);
+  {
+    std::vector<std::uint32_t>& fill = cell_of_;  // reuse: becomes the running insert point
+    std::vector<std::uint32_t> pos(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) cell_items_[pos[fill[i]]++] = static_cast<std::uint32_t>(i);
+  }
+
+  const double cc2 = (contact_cut_ + skin_) * (contact_cut_ + skin_);
+  const double pc2 = probe_cut_ > 0.0 ? (probe_cut_ + skin_) * (probe_cut_ + skin_) : -1.0;
+  contact_.start.assign(n + 1, 0);
+  contact_.j.clear();
+  contact_.image.clear();
+  probe_.start.assign(n + 1, 0);
+  probe_.j.clear();
+  probe_.image.clear();
+
+  const int ry = D == 3 ? reach[1] : 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    int ci[D];
+    for (int k = 0; k < D; ++k) ci[k] = cell_coord(g.x[i], k);
+    for (int dz = -1; dz <= 1; ++dz) {
+      const int cz = ci[kZ<D>] + dz;
+      if (cz < 0 || cz >= nc[kZ<D>]) continue;
+      for (int dy = -ry; dy <= ry; ++dy) {
+        int ky = 0, cy = 0;
+        if constexpr (D == 3) {
+          const int u = ci[1] + dy;
+          ky = static_cast<int>(std::floor(static_cast<double>(u) / nc[1]));
+          cy = u - ky * nc[1];
+        }
+        for (int dx = -reach[0]; dx <= reach[0]; ++dx) {
+          const int u = ci[0] + dx;
+          const int kx = static_cast<int>(std::floor(static_cast<double>(u) / nc[0]));
+          const int cx = u - kx * nc[0];
+          int c[D];
+          c[0] = cx;
+          if constexpr (D == 3) c[1] = cy;
+          c[kZ<D>] = cz;
+          const std::size_t cell = cell_index(c);
+          const std::uint8_t code = encode(kx, ky);
+          const bool positive_shift = kx > 0 || (kx == 0 && ky > 0);
+          const Vec<D>& s = shift_[code];
+          for (std::uint32_t q = cell_start_[cell]; q < cell_start_[cell + 1]; ++q) {
+            const std::uint32_t j = cell_items_[q];
+            // Half list: each (pair, image) once; a grain's own images once, positive shift.
+            if (j < i || (j == i && !positive_shift)) continue;
+            const double r2 = norm2(g.x[i] - (g.x[j] + s));
+            if (r2 < pc2) {
+              probe_.j.push_back(j);
+              probe_.image.push_back(code);
+            }
+            if (r2 < cc2) {
+              contact_.j.push_back(j);
+              contact_.image.push_back(code);
+            }
+          }
+        }
+      }
+    }
+    contact_.start[i + 1] = static_cast<std::uint32_t>(contact_.j.size());
+    probe_.start[i + 1] = static_cast<std::uint32_t>(probe_.j.size());
+  }
+  x_build_.assign(g.x.begin(), g.x.end());
+  ++builds_;
+}
+
+template <int D>
+bool NeighborLists<D>::needs_rebuild(const Grains<D>& g) const {
+  if (x_build_.size() != g.size()) return true;
+  const double limit = 0.25 * skin_ * skin_;  // (skin/2)²
+  for (std::size_t i = 0; i < g.size(); ++i)
+    if (norm2(g.x[i] - x_build_[i]) > limit) return true;
+  return false;
+}
+
+template <int D>
+std::vector<PairKey> NeighborLists<D>::keys(const PairList& list) const {
+  std::vector<PairKey> out;
+  out.reserve(list.pairs());
+  for (std::size_t i = 0; i + 1 < list.start.size(); ++i)
+    for (std::uint32_t p = list.start[i]; p < list.start[i + 1]; ++p)
+      out.push_back({static_cast<std::uint32_t>(i), list.j[p], image_x(list.image[p]), image_y(list.image[p])});
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+template <int D>
+std::vector<PairKey> NeighborLists<D>::brute_force(const Grains<D>& g, const Box<D>& box, double cut) {
+  std::vector<PairKey> out;
+  const int kx_max = static_cast<int>(std::ceil(cut / box.length[0])) + 1;
+  const int ky_max = D == 3 ? static_cast<int>(std::ceil(cut / box.length[1])) + 1 : 0;
+  for (std::uint32_t i = 0; i < g.size(); ++i)
+    for (std::uint32_t j = i; j < g.size(); ++j)
+      for (int kx = -kx_max; kx <= kx_max; ++kx)
+        for (int ky = -ky_max; ky <= ky_max; ++ky) {
+          if (i == j && !(kx > 0 || (kx == 0 && ky > 0))) continue;
+          Vec<D> s{};
+          s[0] = kx * box.length[0];
+          if constexpr (D == 3) s[1] = ky * box.length[1];
+          if (norm2(g.x[i] - (g.x[j] + s)) < cut * cut) out.push_back({i, j, kx, ky});
+        }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+template class NeighborLists<2>;
+template class NeighborLists<3>;
+
+}  // namespace sedonset

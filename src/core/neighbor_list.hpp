@@ -1,0 +1,95 @@
+// Cell list + Verlet neighbor lists in CSR form (half lists, each pair once), with a
+// skin: rebuilt when a grain has moved more than half the skin since the last build.
+// Two lists come out of one cell pass: the contact list (cut-off D_l + skin) and the
+// wider probe list the packing fraction needs (SPEC §4: probe radius R_i + D_l, so a
+// grain j matters up to R_i + D_l + R_j ≤ 2 D_l, more with lift probes).
+//
+// Periodic images are explicit: a pair is (i, j, image) with r_ij = x_i − (x_j + shift),
+// so boxes shorter than two cut-offs (S-7 has L_x = 2.5 D) are handled exactly, including
+// a grain's interaction with its own images (stored once, as j == i with a positive shift).
+// Positions are wrapped into the box only at a rebuild, so shifts stay valid in between.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/box.hpp"
+#include "core/grains.hpp"
+#include "core/vec.hpp"
+
+namespace sedonset {
+
+/// One half list in CSR form: the partners of i are j[start[i] .. start[i+1]).
+struct PairList {
+  std::vector<std::uint32_t> start;
+  std::vector<std::uint32_t> j;
+  std::vector<std::uint8_t> image;  ///< index into NeighborLists::shift()
+  std::size_t pairs() const { return j.size(); }
+};
+
+/// A pair as the reference finder and the tests see it: i ≤ j, integer image (kx, ky).
+struct PairKey {
+  std::uint32_t i, j;
+  int kx, ky;
+  friend bool operator<(const PairKey& a, const PairKey& b) {
+    if (a.i != b.i) return a.i < b.i;
+    if (a.j != b.j) return a.j < b.j;
+    if (a.kx != b.kx) return a.kx < b.kx;
+    return a.ky < b.ky;
+  }
+  friend bool operator==(const PairKey& a, const PairKey& b) {
+    return a.i == b.i && a.j == b.j && a.kx == b.kx && a.ky == b.ky;
+  }
+};
+
+template <int D>
+class NeighborLists {
+ public:
+  static constexpr int kMaxImage = 7;  ///< |k| ≤ 7 per periodic axis: fits a uint8 code
+
+  /// contact_cut, probe_cut: largest centre distance that can matter for each list
+  /// (probe_cut = 0: no probe list). skin: extra distance so the lists stay valid until
+  /// some grain has moved skin/2.
+  NeighborLists(double contact_cut, double probe_cut, double skin);
+
+  /// Wraps positions into the box (updating image flags), rebuilds both lists and
+  /// remembers the positions for the displacement check. Allocates only when growing.
+  void build(Grains<D>& g, const Box<D>& box);
+
+  /// True when some grain moved more than skin/2 since the last build.
+  bool needs_rebuild(const Grains<D>& g) const;
+
+  const PairList& contact() const { return contact_; }
+  const PairList& probe() const { return probe_; }
+  const Vec<D>& shift(std::uint8_t code) const { return shift_[code]; }
+  static int image_x(std::uint8_t code) { return code % (2 * kMaxImage + 1) - kMaxImage; }
+  static int image_y(std::uint8_t code) { return D == 3 ? code / (2 * kMaxImage + 1) - kMaxImage : 0; }
+  double contact_cut() const { return contact_cut_; }
+  double probe_cut() const { return probe_cut_; }
+  double skin() const { return skin_; }
+  long builds() const { return builds_; }
+
+  /// Every pair from a list, as sorted keys (for tests).
+  std::vector<PairKey> keys(const PairList& list) const;
+
+  /// O(N²·images) reference: every (i ≤ j, image) with |r_ij| < cut, sorted.
+  static std::vector<PairKey> brute_force(const Grains<D>& g, const Box<D>& box, double cut);
+
+ private:
+  static std::uint8_t encode(int kx, int ky) {
+    return static_cast<std::uint8_t>((kx + kMaxImage) + (D == 3 ? (2 * kMaxImage + 1) * (ky + kMaxImage) : 0));
+  }
+
+  double contact_cut_, probe_cut_, skin_;
+  long builds_ = 0;
+  PairList contact_, probe_;
+  std::vector<Vec<D>> shift_;
+  std::vector<Vec<D>> x_build_;
+  // Cell scratch, kept to avoid allocation on rebuild.
+  std::vector<std::uint32_t> cell_of_, cell_start_, cell_items_;
+};
+
+extern template class NeighborLists<2>;
+extern template class NeighborLists<3>;
+
+}  // namespace sedonset

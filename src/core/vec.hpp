@@ -1,0 +1,78 @@
+// Small fixed-size vectors for the engine. Dimension is a template parameter chosen
+// once at the top (2 = disks in the x-z plane, 3 = spheres); the last component is
+// always the vertical z. All quantities in the reduced units of SPEC.md §1.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+
+namespace sedonset {
+
+template <int D>
+struct Vec {
+  static_assert(D == 2 || D == 3, "sedonset simulates 2D disks and 3D spheres");
+  double c[D]{};
+
+  constexpr double& operator[](int k) { return c[k]; }
+  constexpr double operator[](int k) const { return c[k]; }
+
+  constexpr Vec& operator+=(const Vec& o) {
+    for (int k = 0; k < D; ++k) c[k] += o.c[k];
+    return *this;
+  }
+  constexpr Vec& operator-=(const Vec& o) {
+    for (int k = 0; k < D; ++k) c[k] -= o.c[k];
+    return *this;
+  }
+  constexpr Vec& operator*=(double s) {
+    for (int k = 0; k < D; ++k) c[k] *= s;
+    return *this;
+  }
+  friend constexpr Vec operator+(Vec a, const Vec& b) { return a += b; }
+  friend constexpr Vec operator-(Vec a, const Vec& b) { return a -= b; }
+  friend constexpr Vec operator*(Vec a, double s) { return a *= s; }
+  friend constexpr Vec operator*(double s, Vec a) { return a *= s; }
+  friend constexpr Vec operator-(Vec a) { return a *= -1.0; }
+  friend constexpr bool operator==(const Vec& a, const Vec& b) {
+    for (int k = 0; k < D; ++k)
+      if (a.c[k] != b.c[k]) return false;
+    return true;
+  }
+};
+
+template <int D>
+constexpr double dot(const Vec<D>& a, const Vec<D>& b) {
+  double s = 0.0;
+  for (int k = 0; k < D; ++k) s += a[k] * b[k];
+  return s;
+}
+
+template <int D>
+constexpr double norm2(const Vec<D>& a) {
+  return dot(a, a);
+}
+
+template <int D>
+inline double norm(const Vec<D>& a) {
+  return std::sqrt(norm2(a));
+}
+
+/// Index of the vertical axis (z); gravity acts along −z, the floor is z = 0.
+template <int D>
+inline constexpr int kZ = D - 1;
+
+/// Angular velocity/torque: a scalar (about y) for disks, a vector for spheres.
+template <int D>
+struct SpinType;
+template <>
+struct SpinType<2> {
+  using type = double;
+};
+template <>
+struct SpinType<3> {
+  using type = Vec<3>;
+};
+template <int D>
+using Spin = typename SpinType<D>::type;
+
+}  // namespace sedonset

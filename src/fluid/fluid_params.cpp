@@ -1,0 +1,44 @@
+#include "fluid/fluid_params.hpp"
+
+namespace sedonset {
+
+namespace {
+// B1 per unit sqrt(Θ)/Re*: √3 m sqrt(g'/D) (study), 18 m sqrt(g'/D)/√s (Stokes drag
+// B1 = 3π ρ_f ν D with Re* = u* D/ν, u* = sqrt(Θ g' D s)).
+double b1_prefactor(ReStarConvention c, double s) {
+  return c == ReStarConvention::kStudy ? std::sqrt(3.0) : 18.0 / std::sqrt(s);
+}
+}  // namespace
+
+FluidCoefficients derive_coefficients(const FluidInputs& in) {
+  FluidCoefficients c{};
+  const double sq_theta = std::sqrt(in.theta);
+  c.B1 = b1_prefactor(in.convention, in.density_ratio) * sq_theta / in.re_star;
+  c.B2 = in.drag == Drag::kQuadratic ? 0.3 / in.density_ratio : 0.0;
+  // Positive root of B2 v0² + B1 v0 − 1.5 Θ = 0 in the cancellation-free form
+  // v0 = 3Θ / (B1 + sqrt(B1² + 6 B2 Θ)); reduces to 1.5 Θ/B1 for B2 = 0.
+  c.v0 = 3.0 * in.theta / (c.B1 + std::sqrt(c.B1 * c.B1 + 6.0 * c.B2 * in.theta));
+  c.re_p0 = 60.0 * c.B2 * c.v0 / c.B1;
+  c.tau_nu = 1.0 / c.B1;
+  c.tau_theta = 1.0 / sq_theta;
+  c.re_star_study = std::sqrt(3.0) * c.tau_nu / c.tau_theta;
+  c.re_star_stokes = 18.0 / std::sqrt(in.density_ratio) * c.tau_nu / c.tau_theta;
+  return c;
+}
+
+ThetaReStar recover_inputs(double B1, double B2, double v0, double density_ratio, ReStarConvention convention) {
+  const double theta = (2.0 / 3.0) * (B1 * v0 + B2 * v0 * v0);
+  return {theta, b1_prefactor(convention, density_ratio) * std::sqrt(theta) / B1};
+}
+
+FromPhysical from_physical(const PhysicalInputs& p) {
+  const double theta = p.u_star * p.u_star * p.fluid_density /
+                       ((p.grain_density - p.fluid_density) * p.g * p.diameter);
+  return {theta, p.u_star * p.diameter / p.viscosity, p.grain_density / p.fluid_density};
+}
+
+std::string to_string(Drag d) { return d == Drag::kLinear ? "linear" : "quadratic"; }
+std::string to_string(ReStarConvention c) { return c == ReStarConvention::kStudy ? "study" : "stokes"; }
+std::string to_string(PhiMode m) { return m == PhiMode::kLocal ? "local" : "layer"; }
+
+}  // namespace sedonset

@@ -1,0 +1,78 @@
+// Exact overlap measures of disks and balls, the geometry behind the local packing
+// fraction (SPEC §4) and the slab profiles (SPEC §7). Pure functions; lengths in D.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+namespace sedonset::geometry {
+
+inline constexpr double kPi = 3.14159265358979323846;
+
+/// Area of a disk (d = 2) or volume of a ball (d = 3) of radius r.
+template <int Dim>
+constexpr double measure(double r) {
+  if constexpr (Dim == 2) return kPi * r * r;
+  else return 4.0 / 3.0 * kPi * r * r * r;
+}
+
+/// Area of the intersection of two disks of radii r1, r2 whose centres are d apart.
+/// Lens = two circular segments: r² acos(c) − c r sqrt(1 − c²) for each circle, with
+/// c the cosine of the half-angle the chord subtends.
+inline double disk_overlap(double r1, double r2, double d) {
+  if (d >= r1 + r2) return 0.0;
+  const double rmin = std::min(r1, r2);
+  if (d <= std::abs(r1 - r2)) return kPi * rmin * rmin;
+  const double c1 = std::clamp((d * d + r1 * r1 - r2 * r2) / (2.0 * d * r1), -1.0, 1.0);
+  const double c2 = std::clamp((d * d + r2 * r2 - r1 * r1) / (2.0 * d * r2), -1.0, 1.0);
+  const double k = (-d + r1 + r2) * (d + r1 - r2) * (d - r1 + r2) * (d + r1 + r2);
+  return r1 * r1 * std::acos(c1) + r2 * r2 * std::acos(c2) - 0.5 * std::sqrt(std::max(0.0, k));
+}
+
+/// Volume of the intersection of two balls: the sum of two spherical caps,
+/// V = π (r1 + r2 − d)² (d² + 2d(r1 + r2) − 3(r1 − r2)²) / (12 d).
+inline double ball_overlap(double r1, double r2, double d) {
+  if (d >= r1 + r2) return 0.0;
+  const double rmin = std::min(r1, r2);
+  if (d <= std::abs(r1 - r2)) return 4.0 / 3.0 * kPi * rmin * rmin * rmin;
+  const double s = r1 + r2 - d;
+  const double dr = r1 - r2;
+  return kPi * s * s * (d * d + 2.0 * d * (r1 + r2) - 3.0 * dr * dr) / (12.0 * d);
+}
+
+template <int Dim>
+inline double overlap(double r1, double r2, double d) {
+  if constexpr (Dim == 2) return disk_overlap(r1, r2, d);
+  else return ball_overlap(r1, r2, d);
+}
+
+/// Part of a disk/ball of radius r, centre at height zc, lying below the plane z = 0.
+/// 2D: circular segment r² acos(zc/r) − zc sqrt(r² − zc²); 3D: cap π h² (3r − h)/3, h = r − zc.
+template <int Dim>
+inline double below_plane(double r, double zc) {
+  if (zc >= r) return 0.0;
+  if (zc <= -r) return measure<Dim>(r);
+  if constexpr (Dim == 2) {
+    return r * r * std::acos(zc / r) - zc * std::sqrt(r * r - zc * zc);
+  } else {
+    const double h = r - zc;
+    return kPi * h * h * (3.0 * r - h) / 3.0;
+  }
+}
+
+/// Part of a disk/ball (radius r, centre height zc) between the planes z = z0 and z = z1.
+/// With t = z − zc: 2D ∫ 2 sqrt(r² − t²) dt = [t sqrt(r² − t²) + r² asin(t/r)],
+/// 3D ∫ π (r² − t²) dt = π [r² t − t³/3].
+template <int Dim>
+inline double in_slab(double r, double zc, double z0, double z1) {
+  const double a = std::max(z0 - zc, -r);
+  const double b = std::min(z1 - zc, r);
+  if (b <= a) return 0.0;
+  auto F = [r](double t) {
+    if constexpr (Dim == 2) return t * std::sqrt(std::max(0.0, r * r - t * t)) + r * r * std::asin(std::clamp(t / r, -1.0, 1.0));
+    else return kPi * (r * r * t - t * t * t / 3.0);
+  };
+  return F(b) - F(a);
+}
+
+}  // namespace sedonset::geometry

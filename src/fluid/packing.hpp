@@ -1,0 +1,46 @@
+// The local packing fraction of SPEC §4 and the lift asymmetry Δφ.
+//
+// φ_i = Σ_j |grain_j ∩ P_i| / |P_i|, P_i the probe disk/ball of radius R_i + D_l around
+// grain i; the sum runs over every periodic image and includes grain i itself; the part
+// of P_i below the floor counts as covered; the result is clamped to ≤ 1.
+// Lift: Δφ_i = φ(probe centred R_i below the centre) − φ(probe centred R_i above), same
+// radius; l_i = Δφ_i/0.3. Grain i itself lies wholly inside both shifted probes
+// (2R_i ≤ R_i + D_l), so its own volume cancels in Δφ and is left out of both.
+#pragma once
+
+#include <vector>
+
+#include "core/box.hpp"
+#include "core/grains.hpp"
+#include "core/neighbor_list.hpp"
+
+namespace sedonset {
+
+/// Largest centre distance at which a grain can touch another grain's probe
+/// (R_i + D_l + R_j ≤ 2 D_l), or one of its lift probes (≤ 2.5 D_l).
+inline double probe_reach(double d_large, bool lift) { return (lift ? 2.5 : 2.0) * d_large; }
+
+/// Covered measure of the two lift probes per grain; kept between calls (no allocation).
+struct LiftScratch {
+  std::vector<double> below, above;
+};
+
+/// Fills g.phi (and g.lift when `lift`) from the probe list, exactly.
+template <int D>
+void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, LiftScratch& scratch);
+
+/// The horizontally averaged profile φ(z) in bins [k dz, (k+1) dz), from exact slab
+/// intersections; `profile` is resized to cover every grain.
+template <int D>
+void layer_profile(const Grains<D>& g, const Box<D>& box, double dz, std::vector<double>& profile);
+
+/// Fills g.phi (and g.lift) from the layer profile: φ_i = φ(z_i) interpolated linearly
+/// between bin centres; Δφ_i = φ(z_i − R_i) − φ(z_i + R_i).
+template <int D>
+void layer_packing(Grains<D>& g, const Box<D>& box, double dz, bool lift, std::vector<double>& scratch);
+
+/// Linear interpolation in a binned profile at height z (bin centres at (k + ½) dz;
+/// below the first centre the first value, above the last bin zero).
+double interpolate_profile(const std::vector<double>& profile, double dz, double z);
+
+}  // namespace sedonset

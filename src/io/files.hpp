@@ -1,0 +1,31 @@
+// Files that are never half-written: content goes to NAME.part and is renamed to NAME
+// when complete, so a reader (or a resumed study) sees a whole file or none.
+#pragma once
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace sedonset {
+
+/// Writes `content` to path atomically (temporary file in the same folder, then rename).
+/// Throws std::runtime_error naming the path on failure.
+void write_file_atomic(const std::filesystem::path& path, const std::string& content);
+
+/// A file written in pieces (e.g. a time series during a run) under NAME.part and renamed
+/// by commit(). If never committed, NAME.part is left for inspection and NAME untouched.
+class StreamingFile {
+ public:
+  explicit StreamingFile(std::filesystem::path path);
+  std::ofstream& stream() { return out_; }
+  void commit();
+
+ private:
+  std::filesystem::path path_, part_;
+  std::ofstream out_;
+  bool committed_ = false;
+};
+
+std::string read_file(const std::filesystem::path& path);
+
+}  // namespace sedonset

@@ -1,0 +1,140 @@
+#include "io/run_output.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "io/files.hpp"
+
+namespace sedonset {
+
+template <int D>
+std::string xyz_frame(const Engine<D>& e) {
+  const Grains<D>& g = e.grains();
+  const Box<D>& box = e.box();
+  double top = 1.0;
+  for (std::size_t i = 0; i < g.size(); ++i) top = std::max(top, g.x[i][kZ<D>] + g.diameter[i]);
+  const double ly = D == 3 ? box.length[D == 3 ? 1 : 0] : 1.0;
+  std::string out = fmt::format(
+      "{}\nLattice=\"{:.10g} 0 0 0 {:.10g} 0 0 0 {:.10g}\" "
+      "Properties=species:S:1:pos:R:3:velo:R:3:diameter:R:1:radius:R:1:size_class:S:1:id:I:1 "
+      "pbc=\"T {} F\" Time={:.10g} dim={}\n",
+      g.size(), box.length[0], ly, top, D == 3 ? "T" : "F", e.time(), D);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    Vec<D> x = g.x[i];
+    box.wrap(x);
+    const double y = D == 3 ? x[1] : 0.0;
+    const double vy = D == 3 ? g.v[i][1] : 0.0;
+    const bool small = g.species[i] == Species::kSmall;
+    out += fmt::format("{} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {} {}\n", small ? "H" : "He",
+                       x[0], y, x[kZ<D>], g.v[i][0], vy, g.v[i][kZ<D>], g.diameter[i], 0.5 * g.diameter[i],
+                       small ? "small" : "large", g.id[i]);
+  }
+  return out;
+}
+
+namespace {
+
+std::string profiles_csv(const Profiles& p) {
+  std::string out = "z,phi,vx_grain,vx_fluid,ax_over_theta_g\n";
+  for (std::size_t k = 0; k < p.z.size(); ++k)
+    out += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", p.z[k], p.phi[k], p.vx_grain[k], p.vx_fluid[k],
+                       p.ax_over_theta_g[k]);
+  return out;
+}
+
+std::string format_eta(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "--:--";
+  const long s = std::lround(seconds);
+  return s >= 3600 ? fmt::format("{}:{:02}:{:02}", s / 3600, (s / 60) % 60, s % 60) : fmt::format("{}:{:02}", s / 60, s % 60);
+}
+
+template <int D>
+RunOutcome run_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& log) {
+  namespace fs = std::filesystem;
+  const fs::path dir = opt.out_dir;
+  fs::create_directories(dir);
+  write_file_atomic(dir / "config.toml", resolved_toml(plan));
+
+  Engine<D> engine = build_engine<D>(plan);
+  StreamingFile ts(dir / "timeseries.csv");
+  ts.stream() << "t,q_star,mobile,kinetic_energy,a_max,v_max,z_top,z_max_mobile\n";
+
+  CessationHooks hooks;
+  hooks.interrupt = opt.interrupt;
+  hooks.on_sample = [&](const Sample& s) {
+    ts.stream() << fmt::format("{:.10g},{:.10g},{},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", s.t, s.q_star, s.mobile,
+                               s.kinetic_energy, s.a_max, s.v_max, s.z_top, s.z_max_mobile);
+  };
+  if (opt.progress) {
+    hooks.on_check = [&](const Sample& s, double wall) {
+      const double frac = s.t / plan.cessation.t_max;
+      const double eta = frac > 0 ? wall * (1.0 - frac) / frac : NAN;
+      log << fmt::format("\r  t = {:.1f}/{:.0f} ({:3.0f}%)  q* = {:.4g}  mobile = {}/{}  ETA {}   ", s.t,
+                         plan.cessation.t_max, 100.0 * frac, s.q_star, s.mobile, plan.n, format_eta(eta))
+          << std::flush;
+    };
+  }
+
+  CessationResult r = run_cessation(engine, plan.cessation, hooks);
+  if (opt.progress) log << "\n";
+  ts.commit();
+  write_file_atomic(dir / "profiles.csv", profiles_csv(r.profiles));
+  write_file_atomic(dir / "final.xyz", xyz_frame(engine));
+
+  const auto& c = plan.coeffs;
+  nlohmann::ordered_json j;
+  j["status"] = to_string(r.status);
+  j["stopped"] = r.status == RunStatus::kStopped;
+  j["t_stop"] = r.t_stop >= 0 ? nlohmann::ordered_json(r.t_stop) : nlohmann::ordered_json(nullptr);
+  j["t_end"] = r.t_end;
+  j["q_star"] = r.q_star;
+  j["mobile"] = r.mobile;
+  j["z_max"] = r.z_max;
+  j["phi_bulk"] = r.bed.phi_bulk;
+  j["bed_surface"] = r.bed.surface;
+  j["theta"] = plan.fluid_inputs.theta;
+  j["re_star"] = plan.fluid_inputs.re_star;
+  j["re_star_convention"] = to_string(plan.fluid_inputs.convention);
+  j["re_star_study"] = c.re_star_study;
+  j["re_star_stokes"] = c.re_star_stokes;
+  j["re_p0"] = c.re_p0;
+  j["B1"] = c.B1;
+  j["B2"] = c.B2;
+  j["v0"] = c.v0;
+  j["tau_nu"] = c.tau_nu;
+  j["tau_theta"] = c.tau_theta;
+  j["tau_c"] = plan.tau_c;
+  j["dt"] = plan.engine.dt;
+  j["steps"] = r.steps;
+  j["n"] = plan.n;
+  j["dim"] = plan.dim;
+  j["lx"] = plan.lx;
+  if (D == 3) j["ly"] = plan.ly;
+  j["seed"] = plan.seed;
+  j["neighbor_builds"] = engine.lists().builds();
+  j["message"] = r.message;
+  j["wall_seconds"] = r.wall_seconds;
+  j["particle_steps_per_second"] =
+      r.wall_seconds > 0 ? static_cast<double>(plan.n) * static_cast<double>(r.steps) / r.wall_seconds : 0.0;
+  write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
+
+  RunOutcome out{std::move(r), 0};
+  if (out.result.status == RunStatus::kFailed) out.exit_code = 3;
+  if (out.result.status == RunStatus::kInterrupted) out.exit_code = 130;
+  return out;
+}
+
+}  // namespace
+
+RunOutcome execute_run(const RunPlan& plan, const RunOptions& opt, std::ostream& log) {
+  return plan.dim == 2 ? run_dim<2>(plan, opt, log) : run_dim<3>(plan, opt, log);
+}
+
+template std::string xyz_frame<2>(const Engine<2>&);
+template std::string xyz_frame<3>(const Engine<3>&);
+
+}  // namespace sedonset

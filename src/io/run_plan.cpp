@@ -1,0 +1,177 @@
+#include "io/run_plan.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "core/rng.hpp"
+#include "protocol/lattice.hpp"
+
+namespace sedonset {
+
+PlanResult make_plan(Config cfg) {
+  PlanResult out;
+  auto& err = out.errors;
+  RunPlan p;
+  p.dim = cfg.dim;
+
+  if (cfg.has("physical.diameter")) {
+    PhysicalInputs phys{cfg.real("physical.diameter"), cfg.real("physical.grain_density"),
+                        cfg.real("physical.fluid_density"), cfg.real("physical.viscosity"), cfg.real("physical.u_star")};
+    if (cfg.has("physical.g")) phys.g = cfg.real("physical.g");
+    const FromPhysical fp = from_physical(phys);
+    cfg.values["fluid.theta"] = fp.theta;
+    cfg.values["fluid.re_star"] = fp.re_star;
+    cfg.values["fluid.density_ratio"] = fp.density_ratio;
+    for (const char* k : {"fluid.theta", "fluid.re_star"}) {
+      const KeySpec& spec = *find_key(k);
+      const double v = cfg.real(k);
+      if (!(v > spec.lo && v <= spec.hi))
+        err.push_back(fmt::format("{} = {:g} (from [physical]): must be in ({:g}, {:g}]", k, v, spec.lo, spec.hi));
+    }
+  }
+
+  p.n = static_cast<std::size_t>(cfg.integer("system.n"));
+  p.sizes = Bidisperse::from_ratio(cfg.real("system.size_ratio"));
+  const double fill = cfg.real("system.fill_height");
+  const double phi_bed = cfg.real("system.phi_bed");
+  const double lx_given = cfg.has("system.lx") ? cfg.real("system.lx") : 0.0;
+  const double ly_given = cfg.has("system.ly") ? cfg.real("system.ly") : 0.0;
+  if (p.dim == 2) {
+    p.lx = box_for_bed<2>(p.n, p.sizes, fill, phi_bed, lx_given, 0.0).length[0];
+  } else {
+    const Box<3> b = box_for_bed<3>(p.n, p.sizes, fill, phi_bed, lx_given, ly_given);
+    p.lx = b.length[0];
+    p.ly = b.length[1];
+    cfg.values["system.ly"] = p.ly;
+  }
+  cfg.values["system.lx"] = p.lx;
+  for (const char* k : {"system.lx", "system.ly"}) {
+    if (!cfg.has(k)) continue;
+    const double L = cfg.real(k);
+    if (L < p.sizes.large)
+      err.push_back(fmt::format("{} = {:g}: must be at least the large diameter D_l = {:g} (lower system.phi_bed or "
+                                "system.fill_height, or raise system.n)", k, L, p.sizes.large));
+  }
+  if (!cfg.has("output.profile_height")) cfg.values["output.profile_height"] = 2.0 * fill + 2.0;
+
+  // Contacts and time step.
+  const double K = cfg.real("contact.stiffness");
+  p.engine.normal = NormalLaw::from_restitution(K, cfg.real("contact.restitution"));
+  p.tau_c = p.engine.normal.collision_time();
+  p.engine.dt = p.tau_c / cfg.real("run.steps_per_collision");
+  p.engine.gravity = cfg.real("system.gravity");
+  p.engine.floor = cfg.flag("system.floor");
+  p.engine.skin = cfg.real("run.skin");
+  p.engine.d_large = p.sizes.large;
+
+  // Fluid.
+  FluidInputs& fi = p.fluid_inputs;
+  fi.theta = cfg.real("fluid.theta");
+  fi.re_star = cfg.real("fluid.re_star");
+  fi.drag = cfg.text("fluid.drag") == "linear" ? Drag::kLinear : Drag::kQuadratic;
+  fi.density_ratio = cfg.real("fluid.density_ratio");
+  fi.lift = cfg.real("fluid.lift");
+  fi.convention = cfg.text("fluid.re_star_convention") == "stokes" ? ReStarConvention::kStokes : ReStarConvention::kStudy;
+  p.coeffs = derive_coefficients(fi);
+  FluidModel& fm = p.engine.fluid;
+  fm.enabled = cfg.flag("fluid.enabled");
+  fm.B1 = p.coeffs.B1;
+  fm.B2 = p.coeffs.B2;
+  fm.v0 = p.coeffs.v0;
+  fm.lambda = fi.lift;
+  fm.profile = {cfg.real("fluid.phi_t"), p.dim == 3 ? cfg.real("fluid.phi_m") : 1.0, cfg.real("fluid.b")};
+  fm.phi_mode = cfg.text("fluid.phi") == "layer" ? PhiMode::kLayer : PhiMode::kLocal;
+  fm.phi_interval = static_cast<int>(cfg.integer("fluid.phi_interval"));
+  fm.layer_dz = cfg.real("fluid.layer_dz");
+
+  // Explicit drag is accurate only if dt resolves the viscous time of the smallest grain,
+  // τ_ν,i = m_i/B1_i = D_s^(d−1) τ_ν.
+  if (fm.enabled) {
+    const double tau_nu_small = std::pow(p.sizes.small, p.dim - 1) * p.coeffs.tau_nu;
+    if (p.engine.dt > 0.1 * tau_nu_small) {
+      const double need = std::ceil(10.0 * p.tau_c / tau_nu_small);
+      err.push_back(fmt::format("run.steps_per_collision = {:g}: dt = {:.3g} exceeds a tenth of the small grains' viscous "
+                                "time τ_ν = {:.3g} at Re* = {:g}, Θ = {:g} (raise run.steps_per_collision to at least {:g})",
+                                cfg.real("run.steps_per_collision"), p.engine.dt, tau_nu_small, fi.re_star, fi.theta, need));
+    }
+  }
+
+  CessationSettings& cs = p.cessation;
+  cs.t_max = cfg.real("run.t_max");
+  cs.check_interval = cfg.real("run.check_interval");
+  cs.output_interval = cfg.real("output.interval");
+  cs.average_window = cfg.real("output.average_window");
+  cs.a_thresh = cfg.real("run.a_thresh");
+  cs.v_thresh = cfg.real("run.v_thresh") * (fm.enabled ? p.coeffs.v0 : 1.0);
+  cs.theta = fi.theta;
+  cs.profile_dz = cfg.real("output.profile_dz");
+  cs.profile_height = cfg.real("output.profile_height");
+  for (const char* k : {"run.check_interval", "output.interval"})
+    if (cfg.real(k) < p.engine.dt)
+      err.push_back(fmt::format("{} = {:g}: must be at least one time step dt = {:.3g}", k, cfg.real(k), p.engine.dt));
+  p.v_init = cfg.real("run.v_init");
+  p.seed = static_cast<std::uint64_t>(cfg.integer("run.seed"));
+
+  p.config = std::move(cfg);
+  if (err.empty()) out.plan = std::move(p);
+  return out;
+}
+
+PlanResult plan_from_text(std::string_view toml_text, std::string_view source, const std::vector<std::string>& overrides) {
+  ConfigResult c = load_config(toml_text, source, overrides);
+  if (!c.config) return {std::nullopt, std::move(c.errors)};
+  return make_plan(std::move(*c.config));
+}
+
+std::string resolved_toml(const RunPlan& p) {
+  std::string out = fmt::format("# Resolved configuration of a sedonset run: every key, defaults and derived values\n"
+                                "# included. `sedonset run` on this file reproduces the run.\n");
+  std::string section;
+  for (const KeySpec& k : schema()) {
+    auto it = p.config.values.find(k.key);
+    if (it == p.config.values.end()) continue;
+    const auto dot = k.key.find('.');
+    const std::string sec = k.key.substr(0, dot);
+    if (sec != section) {
+      out += "\n[" + sec + "]\n";
+      section = sec;
+    }
+    out += fmt::format("{} = {}{}\n", k.key.substr(dot + 1), format_value(it->second), k.unit.empty() ? "" : "  # " + k.unit);
+  }
+  const auto& c = p.coeffs;
+  out += "\n# Computed from the keys above; ignored when this file is read back.\n[derived]\n";
+  auto row = [&](const char* name, double v, const char* what) {
+    out += fmt::format("{} = {}  # {}\n", name, format_value(Value{v}), what);
+  };
+  row("d_small", p.sizes.small, "D_s, D");
+  row("d_large", p.sizes.large, "D_l, D");
+  row("gamma", p.engine.normal.gamma, "normal damping γ, 1/t0");
+  row("tau_c", p.tau_c, "collision time, t0");
+  row("dt", p.engine.dt, "time step, t0");
+  row("B1", c.B1, "linear drag of the mean grain, m/t0");
+  row("B2", c.B2, "quadratic drag of the mean grain, m/D");
+  row("v0", c.v0, "fluid velocity scale, sqrt(g'D)");
+  row("re_p0", c.re_p0, "particle Reynolds number 60 B2 v0/B1");
+  row("tau_nu", c.tau_nu, "viscous time m/B1, t0");
+  row("tau_theta", c.tau_theta, "sqrt(D/(Θ g')), t0");
+  row("re_star_study", c.re_star_study, "√3 τ_ν/τ_Θ");
+  row("re_star_stokes", c.re_star_stokes, "(18/√s) τ_ν/τ_Θ");
+  row("v_thresh_abs", p.cessation.v_thresh, "stop threshold on |v|, sqrt(g'D)");
+  return out;
+}
+
+template <int D>
+Engine<D> build_engine(const RunPlan& plan) {
+  Box<D> box;
+  box.length[0] = plan.lx;
+  if constexpr (D == 3) box.length[1] = plan.ly;
+  Rng rng(plan.seed);
+  Grains<D> g = lattice_start<D>(plan.n, plan.sizes, box, rng, plan.v_init);
+  return Engine<D>(std::move(g), box, plan.engine);
+}
+
+template Engine<2> build_engine<2>(const RunPlan&);
+template Engine<3> build_engine<3>(const RunPlan&);
+
+}  // namespace sedonset

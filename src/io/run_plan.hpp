@@ -1,0 +1,51 @@
+// The build step: a validated Config becomes a RunPlan, the typed description of one
+// cessation run (engine parameters, protocol settings, derived coefficients). Cross-field
+// rules that need derived quantities (dt against τ_c and τ_ν, box against grain size)
+// are checked here and reported like the others.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/engine.hpp"
+#include "fluid/fluid_params.hpp"
+#include "io/config.hpp"
+#include "protocol/cessation.hpp"
+
+namespace sedonset {
+
+struct RunPlan {
+  Config config;  ///< resolved, derived keys (lx, ly, profile_height, [physical] → Θ, Re*, s) filled in
+  int dim = 3;
+  std::size_t n = 0;
+  Bidisperse sizes{1.0, 1.0};
+  double lx = 0.0, ly = 0.0;  ///< D; ly unused in 2D
+  EngineParams engine;
+  CessationSettings cessation;
+  FluidInputs fluid_inputs;
+  FluidCoefficients coeffs{};
+  double tau_c = 0.0;   ///< collision time, t0
+  double v_init = 0.0;  ///< sqrt(g'D)
+  std::uint64_t seed = 1;
+};
+
+struct PlanResult {
+  std::optional<RunPlan> plan;
+  std::vector<std::string> errors;
+};
+
+PlanResult make_plan(Config cfg);
+
+/// The resolved config.toml: every key with its value, then a [derived] table.
+std::string resolved_toml(const RunPlan& plan);
+
+/// Box, lattice start and engine for the plan's seed.
+template <int D>
+Engine<D> build_engine(const RunPlan& plan);
+
+/// Convenience: load_config + make_plan, errors of both stages together.
+PlanResult plan_from_text(std::string_view toml_text, std::string_view source, const std::vector<std::string>& overrides);
+
+}  // namespace sedonset

@@ -1,0 +1,55 @@
+// The cessation (mobile → static) protocol of SPEC §6 at constant Θ: run from the
+// lattice start until the bed stops (max |a_i| < a_thresh and max |v_i| < v_thresh,
+// checked every check_interval) or t_max. Reduced units.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/engine.hpp"
+#include "protocol/observables.hpp"
+
+namespace sedonset {
+
+struct CessationSettings {
+  double t_max = 1000.0;          ///< t0
+  double check_interval = 1.0;    ///< t0 between stop checks
+  double output_interval = 1.0;   ///< t0 between samples (time series and profiles)
+  double average_window = 0.1;    ///< final fraction of the run averaged for q*, profiles, z_max
+  double a_thresh = 0.1;          ///< g'
+  double v_thresh = 1e-3;         ///< sqrt(g'D) (absolute; the config gives it in units of v0)
+  double max_overlap = 0.2;       ///< an overlap fraction above this is a numerical blow-up
+  double theta = 0.1;             ///< Θ, to normalise the acceleration profile
+  double profile_dz = 0.25;       ///< D
+  double profile_height = 12.0;   ///< D
+};
+
+enum class RunStatus { kStopped, kMoving, kFailed, kInterrupted };
+std::string to_string(RunStatus s);
+
+struct CessationResult {
+  RunStatus status = RunStatus::kMoving;
+  double t_stop = -1.0;  ///< time of the check that found the bed stopped; < 0 if it did not
+  double t_end = 0.0;
+  long steps = 0;
+  double q_star = 0.0;  ///< mean flux over the final window
+  double z_max = 0.0;   ///< highest mobile-grain centre over the final window
+  long mobile = 0;      ///< mobile grains at the end
+  BedShape bed{0.0, 0.0};
+  Profiles profiles;
+  std::string message;  ///< why a failed run failed
+  double wall_seconds = 0.0;
+};
+
+struct CessationHooks {
+  std::function<void(const Sample&)> on_sample;                      ///< every output_interval
+  std::function<void(const Sample&, double wall_seconds)> on_check;  ///< every check (progress)
+  const std::atomic<bool>* interrupt = nullptr;                      ///< set by a signal handler
+};
+
+template <int D>
+CessationResult run_cessation(Engine<D>& engine, const CessationSettings& s, const CessationHooks& hooks);
+
+}  // namespace sedonset

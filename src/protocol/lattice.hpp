@@ -1,0 +1,25 @@
+// Initial state of a cessation run (SPEC §6): grains in random order on a square
+// (simple-cubic) lattice of spacing ≥ D_l filling the box from the floor up, with
+// small random velocities. Reduced units.
+#pragma once
+
+#include <cstddef>
+
+#include "core/box.hpp"
+#include "core/grains.hpp"
+#include "core/rng.hpp"
+
+namespace sedonset {
+
+/// Lateral box from N, the fill height H and the nominal bed packing φ_bed (SPEC §2):
+/// 2D L_x = N Ā/(φ_bed H); 3D L_x L_y = N V̄/(φ_bed H), L_x = L_y unless one is given
+/// (lx or ly > 0 means "given").
+template <int D>
+Box<D> box_for_bed(std::size_t n, Bidisperse sizes, double fill_height, double phi_bed, double lx, double ly);
+
+/// N/2 small and N/2 large grains (the odd one large) in shuffled order on the lattice;
+/// each velocity component v_init × a standard normal draw.
+template <int D>
+Grains<D> lattice_start(std::size_t n, Bidisperse sizes, const Box<D>& box, Rng& rng, double v_init);
+
+}  // namespace sedonset

@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Three tiers (STYLE.md): unit (milliseconds), physics (seconds, every build), and
+# validation (minutes, opt-in: ctest -L validation).
+function(sedonset_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE sedonset_cli GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/apps ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_options(${name} PRIVATE ${SEDONSET_WARNINGS})
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                       DISCOVERY_TIMEOUT 60)
+endfunction()
+
+sedonset_test(test_unit unit
+  core/test_contact_law.cpp core/test_neighbor_list.cpp core/test_rng.cpp
+  fluid/test_geometry.cpp fluid/test_packing.cpp fluid/test_fluid_params.cpp
+  protocol/test_lattice.cpp protocol/test_observables.cpp
+  io/test_config.cpp io/test_files.cpp)
+sedonset_test(test_physics physics
+  physics/test_collisions.cpp physics/test_drag.cpp physics/test_invariants.cpp physics/test_beds.cpp
+  io/test_cli.cpp)
+target_compile_definitions(test_physics PRIVATE SEDONSET_PYTHON="${SEDONSET_PYTHON}")

@@ -1,0 +1,107 @@
+// The cell/Verlet lists against the O(N²) reference, across periodic boundaries,
+// in boxes narrower than the cut-off, and after rebuilds.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "core/neighbor_list.hpp"
+#include "core/rng.hpp"
+#include "helpers.hpp"
+
+using namespace sedonset;
+
+namespace {
+
+template <int D>
+Grains<D> random_grains(std::size_t n, const Box<D>& box, double height, std::uint64_t seed) {
+  Rng rng(seed);
+  Grains<D> g;
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec<D> x{};
+    for (int k = 0; k < D - 1; ++k) x[k] = rng.uniform() * box.length[k];
+    x[kZ<D>] = rng.uniform() * height;
+    g.add(x, i % 2 ? 1.1 : 0.9, i % 2 ? Species::kLarge : Species::kSmall);
+  }
+  return g;
+}
+
+template <int D>
+void expect_lists_match(double L, std::size_t n, std::uint64_t seed) {
+  const Box<D> box = testkit::cube<D>(L);
+  Grains<D> g = random_grains<D>(n, box, 6.0, seed);
+  const double contact = 1.1, probe = 2.2, skin = 0.3;
+  NeighborLists<D> nl(contact, probe, skin);
+  nl.build(g, box);
+  EXPECT_EQ(nl.keys(nl.contact()), (NeighborLists<D>::brute_force(g, box, contact + skin)));
+  EXPECT_EQ(nl.keys(nl.probe()), (NeighborLists<D>::brute_force(g, box, probe + skin)));
+
+  // Move every grain by less than skin/2 (many across the periodic edge): no rebuild is
+  // due, and every pair now within the true cut-off must already be listed.
+  Rng rng(seed + 1);
+  for (auto& x : g.x)
+    for (int k = 0; k < D; ++k) x[k] += (rng.uniform() - 0.5) * skin / std::sqrt(static_cast<double>(D)) * 0.99;
+  EXPECT_FALSE(nl.needs_rebuild(g));
+  // Positions are unwrapped between builds; the reference needs them wrapped.
+  Grains<D> wrapped = g;
+  for (auto& x : wrapped.x) box.wrap(x);
+  const auto listed = nl.keys(nl.contact());
+  for (const PairKey& k : NeighborLists<D>::brute_force(wrapped, box, contact)) {
+    // The same pair may carry a different image once a grain crossed the edge: compare
+    // by distance instead of by key.
+    bool found = false;
+    for (const PairKey& l : listed) {
+      if (l.i != k.i || l.j != k.j) continue;
+      Vec<D> s{};
+      s[0] = l.kx * box.length[0];
+      if constexpr (D == 3) s[1] = l.ky * box.length[1];
+      if (norm(g.x[l.i] - (g.x[l.j] + s)) < contact) found = true;
+    }
+    EXPECT_TRUE(found) << "pair " << k.i << "-" << k.j << " missing before rebuild";
+  }
+
+  // A larger move forces a rebuild, after which the lists match the reference again.
+  for (auto& x : g.x) x[0] += 0.7 * skin;
+  EXPECT_TRUE(nl.needs_rebuild(g));
+  nl.build(g, box);
+  EXPECT_EQ(nl.keys(nl.contact()), (NeighborLists<D>::brute_force(g, box, contact + skin)));
+  EXPECT_EQ(nl.keys(nl.probe()), (NeighborLists<D>::brute_force(g, box, probe + skin)));
+  for (const auto& x : g.x)
+    for (int k = 0; k < D - 1; ++k) {
+      EXPECT_GE(x[k], 0.0);
+      EXPECT_LT(x[k], box.length[k]);
+    }
+}
+
+}  // namespace
+
+TEST(NeighborLists, Match2D) { expect_lists_match<2>(20.0, 120, 1); }
+TEST(NeighborLists, Match3D) { expect_lists_match<3>(8.0, 400, 2); }
+// Boxes narrower than the probe cut-off + skin (2.5): grains see several images of each
+// other and of themselves.
+TEST(NeighborLists, NarrowBox2D) { expect_lists_match<2>(2.2, 12, 3); }
+TEST(NeighborLists, NarrowBox3D) { expect_lists_match<3>(2.3, 30, 4); }
+
+TEST(NeighborLists, SelfImageOfALoneGrainInATinyBox) {
+  // One grain in a 2D box of length 1.5: within cut 2.5 it meets its images at ±1.5
+  // (stored once, positive shift) and not ±3.0.
+  Box<2> box = testkit::cube<2>(1.5);
+  Grains<2> g;
+  g.add({0.7, 3.0}, 1.0, Species::kSmall);
+  NeighborLists<2> nl(1.0, 2.2, 0.3);
+  nl.build(g, box);
+  const auto keys = nl.keys(nl.probe());
+  ASSERT_EQ(keys.size(), 1u);
+  EXPECT_EQ(keys[0].kx, 1);
+}
+
+TEST(NeighborLists, ImageFlagsCountCrossings) {
+  Box<2> box = testkit::cube<2>(10.0);
+  Grains<2> g;
+  g.add({9.9, 1.0}, 1.0, Species::kSmall);
+  NeighborLists<2> nl(1.0, 0.0, 0.3);
+  nl.build(g, box);
+  g.x[0][0] += 0.3;  // crosses x = L
+  nl.build(g, box);
+  EXPECT_NEAR(g.x[0][0], 0.2, 1e-12);
+  EXPECT_EQ(g.image[0][0], 1);
+}

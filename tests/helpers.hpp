@@ -1,0 +1,39 @@
+// Small builders shared by the tests: an engine with chosen physics switched on or off.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "core/engine.hpp"
+#include "core/rng.hpp"
+
+namespace sedonset::testkit {
+
+/// Contacts only: no gravity, no floor, no fluid.
+inline EngineParams bare_params(double e_n, double stiffness = 5000.0, int steps_per_collision = 30) {
+  EngineParams p;
+  p.normal = NormalLaw::from_restitution(stiffness, e_n);
+  p.dt = p.normal.collision_time() / steps_per_collision;
+  p.gravity = 0.0;
+  p.floor = false;
+  p.fluid.enabled = false;
+  p.d_large = 1.0;
+  return p;
+}
+
+template <int D>
+Box<D> cube(double L) {
+  Box<D> b;
+  for (int k = 0; k < D; ++k) b.length[k] = L;
+  return b;
+}
+
+/// A fresh, empty temporary folder for one test.
+inline std::filesystem::path temp_dir(const std::string& name) {
+  auto p = std::filesystem::temp_directory_path() / ("sedonset_test_" + name);
+  std::filesystem::remove_all(p);
+  std::filesystem::create_directories(p);
+  return p;
+}
+
+}  // namespace sedonset::testkit

@@ -1,0 +1,176 @@
+// Bad input: every kind of config error names key, value and the allowed range, all
+// errors at once; presets and resolved configs load back.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "io/config.hpp"
+#include "io/presets.hpp"
+#include "io/run_plan.hpp"
+
+using namespace sedonset;
+
+namespace {
+const char* kMinimal = R"(
+[fluid]
+theta = 0.1
+re_star = 10.0
+)";
+
+std::vector<std::string> errors_of(const std::string& text, const std::vector<std::string>& over = {}) {
+  return plan_from_text(text, "test.toml", over).errors;
+}
+
+bool any_contains(const std::vector<std::string>& v, const std::string& s) {
+  return std::any_of(v.begin(), v.end(), [&](const std::string& e) { return e.find(s) != std::string::npos; });
+}
+}  // namespace
+
+TEST(Config, MinimalConfigGetsEveryDefault) {
+  const PlanResult r = plan_from_text(kMinimal, "test.toml", {});
+  ASSERT_TRUE(r.plan) << r.errors.front();
+  const Config& c = r.plan->config;
+  EXPECT_EQ(c.dim, 3);
+  EXPECT_EQ(c.integer("system.n"), 400);
+  EXPECT_DOUBLE_EQ(c.real("system.size_ratio"), 1.2);
+  EXPECT_DOUBLE_EQ(c.real("fluid.phi_t"), 0.42);
+  EXPECT_TRUE(c.has("system.lx"));  // derived
+  EXPECT_DOUBLE_EQ(r.plan->engine.dt, r.plan->tau_c / 30.0);
+}
+
+TEST(Config, DimensionDependentDefaults) {
+  const PlanResult r = plan_from_text(std::string(kMinimal) + "[system]\ndim = 2\n", "t", {});
+  ASSERT_TRUE(r.plan);
+  EXPECT_DOUBLE_EQ(r.plan->config.real("system.size_ratio"), 1.4);
+  EXPECT_DOUBLE_EQ(r.plan->config.real("system.phi_bed"), 0.82);
+  EXPECT_DOUBLE_EQ(r.plan->config.real("fluid.phi_t"), 0.5);
+  EXPECT_FALSE(r.plan->config.has("fluid.phi_m"));
+}
+
+TEST(Config, RangeErrorNamesKeyValueAndRange) {
+  const auto e = errors_of(std::string(kMinimal) + "[contact]\nrestitution = 1.5\n");
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0], "contact.restitution = 1.5: must be in (0, 1]");
+}
+
+TEST(Config, UnknownKeySuggestsTheNearest) {
+  const auto e = errors_of("[fluid]\nthetta = 0.1\nre_star = 1.0\n");
+  EXPECT_TRUE(any_contains(e, "fluid.thetta: unknown key (did you mean fluid.theta?)")) << e[0];
+  const auto f = errors_of(std::string(kMinimal) + "[system]\ntheta = 3\n");
+  EXPECT_TRUE(any_contains(f, "system.theta: unknown key (did you mean fluid.theta?)"));
+  const auto g = errors_of(std::string(kMinimal) + "[fluids]\nb = 3\n");
+  EXPECT_TRUE(any_contains(g, "fluids.b: unknown key (did you mean fluid.b?)"));
+}
+
+TEST(Config, AllErrorsAtOnce) {
+  const auto e = errors_of(R"(
+[system]
+n = 1
+size_ratio = 0.5
+[fluid]
+theta = -1
+drag = "cubic"
+re_star = "ten"
+[run]
+seed = 1.5
+)");
+  EXPECT_EQ(e.size(), 6u);
+  EXPECT_TRUE(any_contains(e, "system.n = 1: must be an integer in [2, 1e+07]"));
+  EXPECT_TRUE(any_contains(e, "system.size_ratio = 0.5: must be in [1, 3]"));
+  EXPECT_TRUE(any_contains(e, "fluid.theta = -1: must be in (0, 100]"));
+  EXPECT_TRUE(any_contains(e, "fluid.drag = \"cubic\": must be one of \"linear\" \"quadratic\""));
+  EXPECT_TRUE(any_contains(e, "fluid.re_star = \"ten\": must be in (0, 1e+07]"));
+  EXPECT_TRUE(any_contains(e, "run.seed = 1.5: must be an integer"));
+}
+
+TEST(Config, MissingRequiredAndDimensionOnlyKeys) {
+  const auto e = errors_of("[system]\ndim = 2\nly = 4.0\n");
+  EXPECT_TRUE(any_contains(e, "fluid.theta: missing"));
+  EXPECT_TRUE(any_contains(e, "fluid.re_star: missing"));
+  EXPECT_TRUE(any_contains(e, "system.ly = 4.0: only applies to system.dim = 3"));
+  const auto f = errors_of("[system]\ndim = 4\n");
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_EQ(f[0], "system.dim = 4: must be an integer in [2, 3]");
+}
+
+TEST(Config, SyntaxErrorHasLineAndColumn) {
+  const auto e = errors_of("[fluid\ntheta = 1\n");
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_TRUE(any_contains(e, "test.toml:1:")) << e[0];
+  EXPECT_TRUE(any_contains(e, "TOML syntax error"));
+}
+
+TEST(Config, TopLevelKeyAndTables) {
+  const auto e = errors_of(std::string("theta = 0.1\n") + kMinimal + "[run.extra]\nx = 1\n");
+  EXPECT_TRUE(any_contains(e, "theta: top-level keys must sit in a section"));
+  EXPECT_TRUE(any_contains(e, "run.extra: unknown key"));
+}
+
+TEST(Config, PhysicalFormConvertsAndChecks) {
+  const PlanResult r = plan_from_text(R"(
+[physical]
+diameter = 1e-3
+grain_density = 2650.0
+fluid_density = 1000.0
+viscosity = 1e-6
+u_star = 0.02
+)", "t", {});
+  ASSERT_TRUE(r.plan) << r.errors.front();
+  EXPECT_NEAR(r.plan->fluid_inputs.theta, 0.0247120, 1e-7);
+  EXPECT_NEAR(r.plan->fluid_inputs.re_star, 20.0, 1e-12);
+  EXPECT_NEAR(r.plan->fluid_inputs.density_ratio, 2.65, 1e-15);
+
+  const auto e = errors_of("[physical]\ndiameter = 1e-3\n[fluid]\ntheta = 0.1\nre_star = 1.0\n");
+  EXPECT_TRUE(any_contains(e, "physical.u_star: missing"));
+  EXPECT_TRUE(any_contains(e, "fluid.theta = 0.1: not allowed with the [physical] form"));
+  const auto f = errors_of("[physical]\ndiameter = 1e-3\ngrain_density = 900.0\nfluid_density = 1000.0\nviscosity = 1e-6\nu_star = 0.02\n");
+  EXPECT_TRUE(any_contains(f, "physical.grain_density = 900.0: must exceed physical.fluid_density"));
+}
+
+TEST(Config, CrossFieldRules) {
+  const auto e = errors_of(kMinimal, {"fluid.phi_m=0.3"});
+  EXPECT_TRUE(any_contains(e, "fluid.phi_m = 0.3: must exceed fluid.phi_t = 0.42"));
+  // Re* = 0.001 at Θ = 0.5: τ_ν far below dt.
+  const auto f = errors_of("[fluid]\ntheta = 0.5\nre_star = 0.001\n");
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_TRUE(any_contains(f, "run.steps_per_collision = 30: dt = ")) << f[0];
+  EXPECT_TRUE(any_contains(f, "raise run.steps_per_collision to at least"));
+  const auto g = errors_of(kMinimal, {"system.lx=1.0"});
+  EXPECT_TRUE(any_contains(g, "system.lx = 1: must be at least the large diameter"));
+}
+
+TEST(Config, OverridesParseAsTomlValuesOrBareWords) {
+  const PlanResult r = plan_from_text(kMinimal, "t", {"fluid.drag=linear", "system.n=50", "fluid.theta=0.2", "system.floor=true"});
+  ASSERT_TRUE(r.plan) << r.errors.front();
+  EXPECT_EQ(r.plan->fluid_inputs.drag, Drag::kLinear);
+  EXPECT_EQ(r.plan->n, 50u);
+  EXPECT_DOUBLE_EQ(r.plan->fluid_inputs.theta, 0.2);
+  const auto e = errors_of(kMinimal, {"fluid.thta=1", "novalue"});
+  EXPECT_TRUE(any_contains(e, "fluid.thta: unknown key (did you mean fluid.theta?) (--set)"));
+  EXPECT_TRUE(any_contains(e, "--set novalue: expected section.key=value"));
+}
+
+TEST(Config, ResolvedConfigReadsBackToTheSamePlan) {
+  const PlanResult r = plan_from_text(kMinimal, "t", {"system.n=123", "contact.restitution=0.3"});
+  ASSERT_TRUE(r.plan);
+  const std::string text = resolved_toml(*r.plan);
+  const PlanResult back = plan_from_text(text, "config.toml", {});
+  ASSERT_TRUE(back.plan) << back.errors.front();
+  EXPECT_EQ(resolved_toml(*back.plan), text);
+  EXPECT_EQ(back.plan->engine.dt, r.plan->engine.dt);
+  EXPECT_EQ(back.plan->lx, r.plan->lx);
+}
+
+TEST(Config, EveryPresetPlansCleanly) {
+  ASSERT_GE(presets().size(), 8u);
+  for (const Preset& p : presets()) {
+    const PlanResult r = plan_from_text(p.toml, p.name, {});
+    EXPECT_TRUE(r.plan) << p.name << ": " << (r.errors.empty() ? "" : r.errors.front());
+  }
+  EXPECT_NE(find_preset("S-1-quick"), nullptr);
+}
+
+TEST(Config, ReferenceTableListsEveryKey) {
+  const std::string md = schema_markdown();
+  for (const KeySpec& k : schema()) EXPECT_NE(md.find("`" + k.key + "`"), std::string::npos) << k.key;
+}

@@ -1,0 +1,72 @@
+// A single grain in the model fluid against the exact solutions of its equation of
+// motion m dV/dt = B1 w + B2 |w| w, w = u − V (SPEC §4).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "helpers.hpp"
+
+using namespace sedonset;
+
+namespace {
+
+template <int D>
+EngineParams fluid_params(double B1, double B2, double v0, double gravity) {
+  EngineParams p = testkit::bare_params(0.9);
+  p.gravity = gravity;
+  p.fluid.enabled = true;
+  p.fluid.B1 = B1;
+  p.fluid.B2 = B2;
+  p.fluid.v0 = v0;
+  p.fluid.profile = {D == 2 ? 0.5 : 0.42, 0.70, 5.0};
+  return p;
+}
+
+template <int D>
+void relaxes_in_uniform_flow() {
+  const double B1 = 0.5, B2 = 0.1;
+  Grains<D> g;
+  Vec<D> x{};
+  x[kZ<D>] = 50.0;  // isolated: φ is constant, so the fluid velocity u is uniform
+  g.add(x, 1.0, Species::kSmall);
+  Engine<D> e(std::move(g), testkit::cube<D>(10.0), fluid_params<D>(B1, B2, 1.0, 0.0));
+  const double u = e.grains().u_fluid[0];
+  ASSERT_GT(u, 0.0);
+  // Separating variables: w(t) = B1 w0 e^(−B1 t/m) / (B1 + B2 w0 (1 − e^(−B1 t/m))), w0 = u.
+  double worst = 0.0;
+  const double tau_nu = 1.0 / B1;
+  while (e.time() < 10.0 * tau_nu) {
+    e.step();
+    const double t = e.time();
+    if (t < 0.1 * tau_nu) continue;
+    const double ex = std::exp(-B1 * t);
+    const double V = u - B1 * u * ex / (B1 + B2 * u * (1.0 - ex));
+    worst = std::max(worst, std::abs(e.grains().v[0][0] - V) / V);
+  }
+  EXPECT_LT(worst, 1e-4);  // issue #2: relative error below 1e-4 (velocity Verlet: O(dt²) ≈ 1e-7 here)
+}
+
+template <int D>
+void settles_at_terminal_velocity(double B1, double B2) {
+  Grains<D> g;
+  Vec<D> x{};
+  x[kZ<D>] = 1000.0;
+  g.add(x, 1.0, Species::kSmall);
+  Engine<D> e(std::move(g), testkit::cube<D>(10.0), fluid_params<D>(B1, B2, 0.0, 1.0));
+  while (e.time() < 40.0) e.step();
+  // m g' = B1 v + B2 v², positive root.
+  const double vt = B2 > 0 ? (-B1 + std::sqrt(B1 * B1 + 4 * B2)) / (2 * B2) : 1.0 / B1;
+  // After 40 t0 ≫ the relaxation time (≤ 2 t0 here) only round-off remains.
+  EXPECT_NEAR(-e.grains().v[0][kZ<D>] / vt, 1.0, 1e-9);
+  EXPECT_EQ(e.grains().v[0][0], 0.0);
+}
+
+}  // namespace
+
+TEST(Drag, RelaxationInUniformFlow3D) { relaxes_in_uniform_flow<3>(); }
+TEST(Drag, RelaxationInUniformFlow2D) { relaxes_in_uniform_flow<2>(); }
+TEST(Drag, TerminalVelocityQuadratic) {
+  settles_at_terminal_velocity<3>(0.5, 0.1);
+  settles_at_terminal_velocity<2>(0.5, 0.1);
+}
+TEST(Drag, TerminalVelocityLinear) { settles_at_terminal_velocity<3>(0.8, 0.0); }

@@ -10,7 +10,8 @@ endif()
 # -ffp-contract=off: no fused multiply-add contraction, so a seed gives the same
 # trajectory whatever the compiler decides to fuse (results are bit-reproducible).
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
-add_compile_options(-ffp-contract=off)
+# -fno-math-errno: sqrt becomes one instruction (no errno branch); results unchanged.
+add_compile_options(-ffp-contract=off -fno-math-errno)
 
 option(SEDONSET_WERROR "Treat warnings as errors" OFF)
 option(SEDONSET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)

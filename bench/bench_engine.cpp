@@ -1,2 +1,60 @@
+// Throughput of the engine on named scenes: particle-steps per second of full steps,
+// and the cost of the parts (neighbor-list build, local packing fraction).
+//   build/sedonset_bench --benchmark_filter=Step
+// Scenes are beds settled from the presets' conditions, so the numbers describe the
+// state a study spends its time in.
 #include <benchmark/benchmark.h>
+
+#include "io/presets.hpp"
+#include "io/run_plan.hpp"
+
+using namespace sedonset;
+
+namespace {
+
+/// A 3D S-1 bed (quadratic drag, e_n = 0.9) of n grains at Θ, run for `warm` t0 first.
+Engine<3> s1_bed(long n, double theta, bool fluid, double warm) {
+  PlanResult p = plan_from_text(find_preset("S-1")->toml, "S-1",
+                                {"system.n=" + std::to_string(n), "fluid.theta=" + std::to_string(theta),
+                                 std::string("fluid.enabled=") + (fluid ? "true" : "false")});
+  Engine<3> e = build_engine<3>(*p.plan);
+  while (e.time() < warm) e.step();
+  return e;
+}
+
+void BM_Step(benchmark::State& state) {
+  const long n = state.range(0);
+  const bool fluid = state.range(1) != 0;
+  Engine<3> e = s1_bed(n, 0.1, fluid, 20.0);
+  for (auto _ : state) e.step();
+  state.counters["particle_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(n) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Step)->Args({400, 1})->Args({4000, 1})->Args({400, 0})->Args({4000, 0})->Unit(benchmark::kMicrosecond)->MinTime(3.0);
+
+void BM_NeighborBuild(benchmark::State& state) {
+  Engine<3> e = s1_bed(state.range(0), 0.1, true, 20.0);
+  Grains<3> g = e.grains();
+  NeighborLists<3> nl(e.params().d_large, probe_reach(e.params().d_large, false), e.params().skin);
+  for (auto _ : state) nl.build(g, e.box());
+  state.counters["grains_per_s"] = benchmark::Counter(static_cast<double>(g.size()) * static_cast<double>(state.iterations()),
+                                                      benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_NeighborBuild)->Arg(400)->Arg(4000)->Unit(benchmark::kMicrosecond);
+
+void BM_LocalPacking(benchmark::State& state) {
+  Engine<3> e = s1_bed(state.range(0), 0.1, true, 20.0);
+  Grains<3> g = e.grains();
+  NeighborLists<3> nl(e.params().d_large, probe_reach(e.params().d_large, false), e.params().skin);
+  nl.build(g, e.box());
+  LiftScratch scratch;
+  for (auto _ : state) local_packing(g, nl, e.params().d_large, false, scratch);
+  state.counters["grains_per_s"] = benchmark::Counter(static_cast<double>(g.size()) * static_cast<double>(state.iterations()),
+                                                      benchmark::Counter::kIsRate);
+  state.counters["probe_pairs_per_grain"] = static_cast<double>(nl.probe().pairs()) / static_cast<double>(g.size());
+}
+BENCHMARK(BM_LocalPacking)->Arg(400)->Arg(4000)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
 BENCHMARK_MAIN();

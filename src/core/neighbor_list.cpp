@@ -95,25 +95,30 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
   }
   for (std::size_t c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
   cell_items_.resize(n);
-  {
-    std::vector<std::uint32_t>& fill = cell_of_;  // reuse: becomes the running insert point
-    std::vector<std::uint32_t> pos(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) cell_items_[pos[fill[i]]++] = static_cast<std::uint32_t>(i);
-  }
+  cell_fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) cell_items_[cell_fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
 
   const double cc2 = (contact_cut_ + skin_) * (contact_cut_ + skin_);
   const double pc2 = probe_cut_ > 0.0 ? (probe_cut_ + skin_) * (probe_cut_ + skin_) : -1.0;
-  contact_.start.assign(n + 1, 0);
-  contact_.j.clear();
-  contact_.image.clear();
-  probe_.start.assign(n + 1, 0);
-  probe_.j.clear();
-  probe_.image.clear();
 
+  // When every periodic axis has at least 2·reach + 1 cells, each neighbouring cell is
+  // reached by exactly one stencil offset, so half the stencil suffices: the forward
+  // cells in full, and in a grain's own cell only the partners with a larger index.
+  // Narrower boxes take the full stencil, where one cell recurs under several images.
+  bool half_stencil = true;
+  for (int k = 0; k < P; ++k) half_stencil = half_stencil && nc[k] >= 2 * reach[k] + 1;
+
+  // The stencil of every cell, computed once per build: (cell, image code, own-cell flag).
   const int ry = D == 3 ? reach[1] : 0;
-  for (std::size_t i = 0; i < n; ++i) {
+  stencil_start_.assign(n_cells + 1, 0);
+  stencil_.clear();
+  for (std::size_t cell = 0; cell < n_cells; ++cell) {
     int ci[D];
-    for (int k = 0; k < D; ++k) ci[k] = cell_coord(g.x[i], k);
+    std::size_t rest = cell;
+    for (int k = 0; k < D; ++k) {
+      ci[k] = static_cast<int>(rest % static_cast<std::size_t>(nc[k]));
+      rest /= static_cast<std::size_t>(nc[k]);
+    }
     for (int dz = -1; dz <= 1; ++dz) {
       const int cz = ci[kZ<D>] + dz;
       if (cz < 0 || cz >= nc[kZ<D>]) continue;
@@ -121,35 +126,56 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
         int ky = 0, cy = 0;
         if constexpr (D == 3) {
           const int u = ci[1] + dy;
-          ky = static_cast<int>(std::floor(static_cast<double>(u) / nc[1]));
+          ky = (u >= 0 ? u : u - nc[1] + 1) / nc[1];  // floor division
           cy = u - ky * nc[1];
         }
         for (int dx = -reach[0]; dx <= reach[0]; ++dx) {
+          const bool own = dx == 0 && dy == 0 && dz == 0;
+          const bool forward = dz > 0 || (dz == 0 && (dy > 0 || (dy == 0 && dx > 0)));
+          if (half_stencil && !own && !forward) continue;
           const int u = ci[0] + dx;
-          const int kx = static_cast<int>(std::floor(static_cast<double>(u) / nc[0]));
-          const int cx = u - kx * nc[0];
+          const int kx = (u >= 0 ? u : u - nc[0] + 1) / nc[0];
           int c[D];
-          c[0] = cx;
+          c[0] = u - kx * nc[0];
           if constexpr (D == 3) c[1] = cy;
           c[kZ<D>] = cz;
-          const std::size_t cell = cell_index(c);
-          const std::uint8_t code = encode(kx, ky);
-          const bool positive_shift = kx > 0 || (kx == 0 && ky > 0);
-          const Vec<D>& s = shift_[code];
-          for (std::uint32_t q = cell_start_[cell]; q < cell_start_[cell + 1]; ++q) {
-            const std::uint32_t j = cell_items_[q];
-            // Half list: each (pair, image) once; a grain's own images once, positive shift.
-            if (j < i || (j == i && !positive_shift)) continue;
-            const double r2 = norm2(g.x[i] - (g.x[j] + s));
-            if (r2 < pc2) {
-              probe_.j.push_back(j);
-              probe_.image.push_back(code);
-            }
-            if (r2 < cc2) {
-              contact_.j.push_back(j);
-              contact_.image.push_back(code);
-            }
+          // In the full stencil every visit filters by index; in the half one only the own cell.
+          const bool filter = !half_stencil || own;
+          stencil_.push_back({static_cast<std::uint32_t>(cell_index(c)), encode(kx, ky), filter,
+                              kx > 0 || (kx == 0 && ky > 0)});
+        }
+      }
+    }
+    stencil_start_[cell + 1] = static_cast<std::uint32_t>(stencil_.size());
+  }
+
+  contact_.start.assign(n + 1, 0);
+  contact_.j.clear();
+  contact_.image.clear();
+  probe_.start.assign(n + 1, 0);
+  probe_.j.clear();
+  probe_.image.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t cell = cell_of_[i];
+    const Vec<D> xi = g.x[i];
+    for (std::uint32_t t = stencil_start_[cell]; t < stencil_start_[cell + 1]; ++t) {
+      const StencilEntry& st = stencil_[t];
+      const Vec<D> xs = xi - shift_[st.code];
+      for (std::uint32_t q = cell_start_[st.cell]; q < cell_start_[st.cell + 1]; ++q) {
+        const std::uint32_t j = cell_items_[q];
+        // Half list: each (pair, image) once; a grain's own images once, positive shift.
+        if (st.filter && (j < i || (j == i && !st.positive_shift))) continue;
+        const double r2 = norm2(xs - g.x[j]);
+        if (r2 < pc2) {
+          probe_.j.push_back(j);
+          probe_.image.push_back(st.code);
+          if (r2 < cc2) {
+            contact_.j.push_back(j);
+            contact_.image.push_back(st.code);
           }
+        } else if (r2 < cc2) {  // only when there is no probe list
+          contact_.j.push_back(j);
+          contact_.image.push_back(st.code);
         }
       }
     }
@@ -174,8 +200,13 @@ std::vector<PairKey> NeighborLists<D>::keys(const PairList& list) const {
   std::vector<PairKey> out;
   out.reserve(list.pairs());
   for (std::size_t i = 0; i + 1 < list.start.size(); ++i)
-    for (std::uint32_t p = list.start[i]; p < list.start[i + 1]; ++p)
-      out.push_back({static_cast<std::uint32_t>(i), list.j[p], image_x(list.image[p]), image_y(list.image[p])});
+    for (std::uint32_t p = list.start[i]; p < list.start[i + 1]; ++p) {
+      const auto ii = static_cast<std::uint32_t>(i), jj = list.j[p];
+      const int kx = image_x(list.image[p]), ky = image_y(list.image[p]);
+      // (i, j, k) and (j, i, −k) are the same pair: r_ji = −r_ij.
+      if (jj < ii) out.push_back({jj, ii, -kx, -ky});
+      else out.push_back({ii, jj, kx, ky});
+    }
   std::sort(out.begin(), out.end());
   return out;
 }

@@ -19,7 +19,8 @@
 
 namespace sedonset {
 
-/// One half list in CSR form: the partners of i are j[start[i] .. start[i+1]).
+/// One half list in CSR form: the partners of i are j[start[i] .. start[i+1]); each
+/// interacting (pair, image) appears once, under either of its two grains.
 struct PairList {
   std::vector<std::uint32_t> start;
   std::vector<std::uint32_t> j;
@@ -69,7 +70,7 @@ class NeighborLists {
   double skin() const { return skin_; }
   long builds() const { return builds_; }
 
-  /// Every pair from a list, as sorted keys (for tests).
+  /// Every pair from a list, as sorted keys with i ≤ j (for tests).
   std::vector<PairKey> keys(const PairList& list) const;
 
   /// O(N²·images) reference: every (i ≤ j, image) with |r_ij| < cut, sorted.
@@ -86,7 +87,15 @@ class NeighborLists {
   std::vector<Vec<D>> shift_;
   std::vector<Vec<D>> x_build_;
   // Cell scratch, kept to avoid allocation on rebuild.
-  std::vector<std::uint32_t> cell_of_, cell_start_, cell_items_;
+  std::vector<std::uint32_t> cell_of_, cell_start_, cell_items_, cell_fill_;
+  struct StencilEntry {
+    std::uint32_t cell;
+    std::uint8_t code;
+    bool filter;          ///< apply the j > i rule (own cell, or any cell of the full stencil)
+    bool positive_shift;  ///< the image keeps a grain's pair with itself (j == i)
+  };
+  std::vector<std::uint32_t> stencil_start_;
+  std::vector<StencilEntry> stencil_;
 };
 
 extern template class NeighborLists<2>;

@@ -40,6 +40,17 @@ inline double ball_overlap(double r1, double r2, double d) {
   return kPi * s * s * (d * d + 2.0 * d * (r1 + r2) - 3.0 * dr * dr) / (12.0 * d);
 }
 
+/// ball_overlap with 1/(12 d) supplied by the caller, so that the two lenses of one pair
+/// (probe_i ∩ grain_j and probe_j ∩ grain_i) share a single division.
+inline double ball_overlap_inv(double r1, double r2, double d, double inv12d) {
+  if (d >= r1 + r2) return 0.0;
+  const double rmin = std::min(r1, r2);
+  if (d <= std::abs(r1 - r2)) return 4.0 / 3.0 * kPi * rmin * rmin * rmin;
+  const double s = r1 + r2 - d;
+  const double dr = r1 - r2;
+  return kPi * s * s * (d * d + 2.0 * d * (r1 + r2) - 3.0 * dr * dr) * inv12d;
+}
+
 template <int Dim>
 inline double overlap(double r1, double r2, double d) {
   if constexpr (Dim == 2) return disk_overlap(r1, r2, d);

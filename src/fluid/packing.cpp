@@ -38,10 +38,20 @@ void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, boo
       const double rj = 0.5 * g.diameter[j];
       const double pj = rj + d_large;
       const Vec<D> d = g.x[i] - (g.x[j] + nl.shift(list.image[q]));
-      const double dist = norm(d);
+      const double d2 = norm2(d);
+      // The list reaches 2 D_l + skin; most pairs in the skin shell touch neither probe.
+      const double reach = d_large + ri + rj + (lift ? std::max(ri, rj) : 0.0);
+      if (d2 >= reach * reach) continue;
+      const double dist = std::sqrt(d2);
       // A self-image pair (j == i) adds both images ±shift: same volume twice.
-      g.phi[i] += overlap<D>(pi, rj, dist);
-      g.phi[j] += overlap<D>(pj, ri, dist);
+      if constexpr (D == 3) {
+        const double inv12d = 1.0 / (12.0 * dist);
+        g.phi[i] += geometry::ball_overlap_inv(pi, rj, dist, inv12d);
+        g.phi[j] += geometry::ball_overlap_inv(pj, ri, dist, inv12d);
+      } else {
+        g.phi[i] += overlap<D>(pi, rj, dist);
+        g.phi[j] += overlap<D>(pj, ri, dist);
+      }
       if (lift) {
         Vec<D> dlo = d, dhi = d;  // probe centre minus the other grain's centre
         dlo[Z] -= ri;

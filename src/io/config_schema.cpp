@@ -71,7 +71,7 @@ const std::vector<KeySpec>& schema() {
       only(real1("fluid.phi_m", 0.70, 0.0, 1.0, true, false, "", "packing fraction φ_m where the 3D fluid velocity vanishes"), 3),
       real1("fluid.b", 5.0, 0.0, 100.0, true, false, "", "decay rate b of the fluid profile"),
       choice("fluid.phi", "local", {"local", "layer"}, "packing fraction seen by a grain: local probe, or horizontally averaged φ(z)"),
-      integer("fluid.phi_interval", 10, 1, 1000, "steps", "steps between refreshes of φ (φ changes on the rearrangement time scale)"),
+      integer("fluid.phi_interval", 2, 1, 1000, "steps", "steps between refreshes of φ (φ changes on the rearrangement time scale; README: interval study)"),
       real1("fluid.layer_dz", 0.25, 0.01, 10.0, false, false, "D", "bin height of φ(z) for fluid.phi = \"layer\""),
       choice("fluid.re_star_convention", "study", {"study", "stokes"},
              "Re* = √3 τ_ν/τ_Θ (study), or u*D/ν for the grain's Stokes drag (stokes)"),

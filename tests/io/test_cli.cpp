@@ -1,1 +1,133 @@
+// The command line end to end: exit codes, messages, files kept after a blow-up, and
+// final.xyz read back by ASE.
 #include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "cli.hpp"
+#include "helpers.hpp"
+#include "io/files.hpp"
+
+using namespace sedonset;
+
+namespace {
+struct Result {
+  int code;
+  std::string out, err;
+};
+Result cli(std::vector<std::string> args) {
+  args.insert(args.begin(), "sedonset");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::ostringstream out, err;
+  const int code = cli_main(static_cast<int>(argv.size()), argv.data(), out, err);
+  return {code, out.str(), err.str()};
+}
+std::filesystem::path write(const std::filesystem::path& dir, const std::string& name, const std::string& text) {
+  std::ofstream(dir / name) << text;
+  return dir / name;
+}
+const char* kSmall = "[system]\nn = 60\n[fluid]\ntheta = 0.05\nre_star = 10.0\n[run]\nt_max = 5.0\n";
+}  // namespace
+
+TEST(Cli, BadConfigListsEveryErrorAndExits2) {
+  const auto dir = testkit::temp_dir("cli_bad");
+  const auto cfg = write(dir, "bad.toml", "[fluid]\ntheta = 0\nre_star = 1.0\ndrag = \"stokes\"\n[contact]\nrestitution = 2.0\n");
+  const Result r = cli({"run", cfg.string(), "--out", (dir / "out").string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("3 errors in"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("fluid.theta = 0: must be in (0, 100]"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("contact.restitution = 2.0: must be in (0, 1]"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));  // nothing started
+}
+
+TEST(Cli, MissingConfigAndBadOptions) {
+  EXPECT_EQ(cli({"run", "/no/such.toml"}).code, 2);
+  EXPECT_NE(cli({"run", "/no/such.toml"}).err.find("not a preset"), std::string::npos);
+  EXPECT_EQ(cli({"run"}).code, 2);
+  EXPECT_EQ(cli({"frobnicate"}).code, 2);
+  const Result p = cli({"params", "--theta", "-1", "--re-star", "1"});
+  EXPECT_EQ(p.code, 2);
+  EXPECT_NE(p.err.find("--theta"), std::string::npos) << p.err;
+}
+
+TEST(Cli, BlowUpStopsClearlyAndKeepsWhatWasWritten) {
+  const auto dir = testkit::temp_dir("cli_blowup");
+  // K = 20 m g': the weight of a few layers squeezes the bottom grains far past 20 %.
+  const auto cfg = write(dir, "soft.toml", std::string(kSmall) + "[contact]\nstiffness = 20.0\n");
+  const Result r = cli({"run", cfg.string(), "--out", (dir / "out").string(), "--set", "run.t_max=200", "--set",
+                        "output.interval=0.05"});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("numerical blow-up"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("raise contact.stiffness"), std::string::npos);
+  const std::string ts = read_file(dir / "out" / "timeseries.csv");
+  EXPECT_GT(std::count(ts.begin(), ts.end(), '\n'), 2);
+  const std::string summary = read_file(dir / "out" / "summary.json");
+  EXPECT_NE(summary.find("\"status\": \"failed\""), std::string::npos);
+  for (const auto& f : std::filesystem::directory_iterator(dir / "out"))
+    EXPECT_NE(f.path().extension(), ".part") << f.path();
+}
+
+TEST(Cli, RunWritesEveryFileAndRefusesToOverwrite) {
+  const auto dir = testkit::temp_dir("cli_run");
+  const auto cfg = write(dir, "small.toml", kSmall);
+  const auto out = dir / "out";
+  const Result r = cli({"run", cfg.string(), "--out", out.string(), "--seed", "7", "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"config.toml", "summary.json", "timeseries.csv", "profiles.csv", "final.xyz"})
+    EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+  EXPECT_NE(read_file(out / "config.toml").find("seed = 7"), std::string::npos);
+  EXPECT_EQ(read_file(out / "timeseries.csv").rfind("t,q_star,mobile,kinetic_energy,a_max,v_max", 0), 0u);
+  EXPECT_EQ(read_file(out / "profiles.csv").rfind("z,phi,vx_grain,vx_fluid,ax_over_theta_g", 0), 0u);
+  const std::string before = read_file(out / "summary.json");
+  const Result again = cli({"run", cfg.string(), "--out", out.string(), "--quiet"});
+  EXPECT_EQ(again.code, 2);
+  EXPECT_NE(again.err.find("--force"), std::string::npos);
+  EXPECT_EQ(read_file(out / "summary.json"), before);
+  // The resolved config reproduces the run.
+  const auto out2 = dir / "out2";
+  ASSERT_EQ(cli({"run", (out / "config.toml").string(), "--out", out2.string(), "--quiet"}).code, 0);
+  EXPECT_EQ(read_file(out / "timeseries.csv"), read_file(out2 / "timeseries.csv"));
+}
+
+TEST(Cli, ParamsJson) {
+  const Result r = cli({"params", "--dim", "3", "--theta", "0.1", "--re-star", "1", "--drag", "linear", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* k : {"\"B1\"", "\"B2\"", "\"v0\"", "\"re_p0\"", "\"tau_nu\"", "\"tau_theta\""})
+    EXPECT_NE(r.out.find(k), std::string::npos) << k;
+  EXPECT_NE(r.out.find("0.2738612"), std::string::npos) << r.out;  // v0 = 1.5 Θ/B1
+}
+
+TEST(Cli, Presets) {
+  const Result l = cli({"preset", "--list"});
+  ASSERT_EQ(l.code, 0);
+  for (const char* p : {"S-1", "S-2", "S-3", "S-4", "S-1-quick", "S-2-quick", "S-3-quick", "S-4-quick"})
+    EXPECT_NE(l.out.find(std::string(p) + "\n"), std::string::npos) << p;
+  EXPECT_NE(cli({"preset", "S-4"}).out.find("lift = 1.0"), std::string::npos);
+  EXPECT_EQ(cli({"preset", "S-99"}).code, 2);
+}
+
+TEST(Cli, FinalXyzReadsInAse) {
+  const std::string python = SEDONSET_PYTHON;
+  ASSERT_FALSE(python.empty()) << "no python3 with ase: run scripts/install-deps.sh";
+  const auto dir = testkit::temp_dir("cli_xyz");
+  const auto cfg = write(dir, "small.toml", kSmall);
+  ASSERT_EQ(cli({"run", cfg.string(), "--out", (dir / "out").string(), "--quiet"}).code, 0);
+  const auto script = write(dir, "check.py", R"(
+import sys, ase.io
+a = ase.io.read(sys.argv[1])
+assert len(a) == 60, len(a)
+assert list(a.pbc) == [True, True, False], a.pbc
+v = a.get_velocities() if a.has("momenta") else a.arrays["velo"]
+assert v.shape == (60, 3)
+assert set(a.arrays["size_class"]) == {"small", "large"}
+d = a.arrays["diameter"]
+assert abs(d.mean() - 1.0) < 1e-9, d.mean()
+print("ok")
+)");
+  const std::string cmd = python + " " + script.string() + " " + (dir / "out" / "final.xyz").string() + " > " +
+                          (dir / "py.out").string() + " 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << read_file(dir / "py.out");
+}

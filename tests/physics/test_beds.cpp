@@ -1,1 +1,126 @@
+// Whole cessation runs of small beds: a weak flow lets the bed stop at a random-close
+// packing, a strong one keeps it moving; the same seed gives identical files.
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "helpers.hpp"
+#include "io/files.hpp"
+#include "io/run_output.hpp"
+#include "io/run_plan.hpp"
+
+using namespace sedonset;
+
+namespace {
+
+const char* kBed3 = R"(
+[system]
+dim = 3
+n = 100
+[contact]
+restitution = 0.9
+[fluid]
+theta = 0.05
+re_star = 10.0
+drag = "quadratic"
+[run]
+t_max = 200.0
+)";
+
+const char* kBed2 = R"(
+[system]
+dim = 2
+n = 100
+fill_height = 10.0
+[contact]
+restitution = 0.5
+[fluid]
+theta = 0.1
+re_star = 10.0
+drag = "linear"
+[run]
+t_max = 200.0
+)";
+
+RunOutcome run(const std::string& text, const std::vector<std::string>& over, const std::filesystem::path& dir) {
+  PlanResult p = plan_from_text(text, "bed.toml", over);
+  if (!p.plan) throw std::runtime_error(p.errors.front());
+  std::ostringstream log;
+  RunOptions opt;
+  opt.out_dir = dir;
+  return execute_run(*p.plan, opt, log);
+}
+
+std::string summary_without_timing(const std::filesystem::path& dir) {
+  std::istringstream in(read_file(dir / "summary.json"));
+  std::string line, out;
+  while (std::getline(in, line))
+    if (line.find("wall_seconds") == std::string::npos && line.find("particle_steps_per_second") == std::string::npos)
+      out += line + "\n";
+  return out;
+}
+
+}  // namespace
+
+TEST(Beds, WeakFlowStopsAtRandomClosePacking3D) {
+  const RunOutcome o = run(kBed3, {}, testkit::temp_dir("bed3_stop"));
+  ASSERT_EQ(o.result.status, RunStatus::kStopped);
+  EXPECT_GT(o.result.t_stop, 5.0);  // it had to settle first
+  // Issue #2: bulk packing of a stopped frictionless bidisperse sphere bed in [0.55, 0.66].
+  EXPECT_GE(o.result.bed.phi_bulk, 0.55);
+  EXPECT_LE(o.result.bed.phi_bulk, 0.66);
+  EXPECT_LT(std::abs(o.result.q_star), 1e-3);
+}
+
+TEST(Beds, WeakFlowStopsAtRandomClosePacking2D) {
+  const RunOutcome o = run(kBed2, {}, testkit::temp_dir("bed2_stop"));
+  ASSERT_EQ(o.result.status, RunStatus::kStopped);
+  // Disks: [0.78, 0.86].
+  EXPECT_GE(o.result.bed.phi_bulk, 0.78);
+  EXPECT_LE(o.result.bed.phi_bulk, 0.86);
+}
+
+TEST(Beds, StrongFlowKeepsMoving) {
+  const RunOutcome o3 = run(kBed3, {"fluid.theta=0.5", "run.t_max=60"}, testkit::temp_dir("bed3_move"));
+  EXPECT_EQ(o3.result.status, RunStatus::kMoving);
+  EXPECT_GT(o3.result.q_star, 0.1);
+  EXPECT_GT(o3.result.mobile, 50);
+  const RunOutcome o2 = run(kBed2, {"fluid.theta=0.5", "run.t_max=60"}, testkit::temp_dir("bed2_move"));
+  EXPECT_EQ(o2.result.status, RunStatus::kMoving);
+  EXPECT_GT(o2.result.q_star, 0.1);
+}
+
+TEST(Beds, SameSeedIdenticalFilesOtherSeedDifferent) {
+  const auto a = testkit::temp_dir("det_a"), b = testkit::temp_dir("det_b"), c = testkit::temp_dir("det_c");
+  const std::vector<std::string> over = {"fluid.theta=0.2", "run.t_max=20"};
+  run(kBed3, over, a);
+  run(kBed3, over, b);
+  auto other = over;
+  other.push_back("run.seed=2");
+  run(kBed3, other, c);
+  for (const char* f : {"config.toml", "timeseries.csv", "profiles.csv", "final.xyz"})
+    EXPECT_EQ(read_file(a / f), read_file(b / f)) << f;
+  EXPECT_EQ(summary_without_timing(a), summary_without_timing(b));
+  EXPECT_NE(read_file(a / "timeseries.csv"), read_file(c / "timeseries.csv"));
+  EXPECT_NE(read_file(a / "final.xyz"), read_file(c / "final.xyz"));
+}
+
+TEST(Beds, FluidIsRefreshedExactlyOnSchedule) {
+  // With fluid.phi_interval = k the fluid velocity a grain sees is recomputed at every
+  // k-th step and held in between; a fresh computation then agrees with it exactly.
+  PlanResult p = plan_from_text(kBed3, "bed.toml", {"fluid.theta=0.5", "fluid.phi_interval=3"});
+  ASSERT_TRUE(p.plan);
+  Engine<3> e = build_engine<3>(*p.plan);
+  while (e.time() < 5.0) e.step();
+  while (e.steps() % 3 != 0) e.step();
+  const std::vector<double> fresh = e.grains().u_fluid;
+  e.refresh_fluid();
+  EXPECT_EQ(e.grains().u_fluid, fresh);  // refreshed at this step: identical
+  e.step();
+  e.step();
+  const std::vector<double> held = e.grains().u_fluid;
+  EXPECT_EQ(held, fresh);  // held for the next two steps
+  e.refresh_fluid();
+  EXPECT_NE(e.grains().u_fluid, held);  // the bed moved: φ did change meanwhile
+}

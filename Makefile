@@ -1,0 +1,47 @@
+# sedonset: the two entry points of the README, and a few helpers.
+#   make demo   runs the S-1-quick cessation run and prints its summary
+#   make test   builds and runs every test (release build, then an ASan/UBSan build)
+# Both install the Debian packages they need first (scripts/install-deps.sh).
+
+BUILD ?= build
+ASAN_BUILD ?= build-asan
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+CMAKE_FLAGS ?=
+
+.PHONY: deps build demo test test-release test-asan validation bench format clean
+
+deps:
+	@bash scripts/install-deps.sh
+
+build: deps
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DSEDONSET_WERROR=ON $(CMAKE_FLAGS) >/dev/null
+	@cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	$(BUILD)/sedonset run S-1-quick --out runs/S-1-quick --force
+	@cat runs/S-1-quick/summary.json
+
+test: test-release test-asan
+
+# Unit and physics tiers; the validation tier (minutes) is opt-in: make validation.
+test-release: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE validation
+
+# The same tests under AddressSanitizer and UndefinedBehaviorSanitizer.
+test-asan: deps
+	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DSEDONSET_SANITIZE=ON \
+	  -DSEDONSET_BENCH=OFF -DSEDONSET_WERROR=ON >/dev/null
+	@cmake --build $(ASAN_BUILD) -j $(JOBS)
+	cd $(ASAN_BUILD) && ctest --output-on-failure -j $(JOBS) -LE validation
+
+validation: build
+	cd $(BUILD) && ctest --output-on-failure -L validation
+
+bench: build
+	$(BUILD)/sedonset_bench --benchmark_filter=Step --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+
+format:
+	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
+
+clean:
+	rm -rf $(BUILD) $(ASAN_BUILD)

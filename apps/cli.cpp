@@ -1,8 +1,8 @@
 #include "cli.hpp"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <atomic>
 #include <csignal>
@@ -65,8 +65,9 @@ int cmd_run(const RunArgs& a, std::ostream& out, std::ostream& err) {
   }
   const std::filesystem::path dir = a.out.empty() ? std::filesystem::path("runs") / stem : std::filesystem::path(a.out);
   if (std::filesystem::exists(dir / "summary.json") && !a.force) {
-    err << fmt::format("sedonset: {} already holds a finished run; choose another --out or pass --force to overwrite it\n",
-                       dir.string());
+    err << fmt::format(
+        "sedonset: {} already holds a finished run; choose another --out or pass --force to overwrite it\n",
+        dir.string());
     return 2;
   }
   RunOptions opt;
@@ -88,10 +89,14 @@ int cmd_run(const RunArgs& a, std::ostream& out, std::ostream& err) {
   if (!r.message.empty()) err << "sedonset: " << r.message << "\n";
   if (!a.quiet) {
     out << fmt::format("{}: {} ", dir.string(), to_string(r.status));
-    if (r.status == RunStatus::kStopped) out << fmt::format("at t = {:.6g}", r.t_stop);
-    else out << fmt::format("at t = {:.6g}", r.t_end);
+    if (r.status == RunStatus::kStopped)
+      out << fmt::format("at t = {:.6g}", r.t_stop);
+    else
+      out << fmt::format("at t = {:.6g}", r.t_end);
     out << fmt::format(", q* = {:.4g}, phi_bulk = {:.3f}, {:.3g} particle-steps/s\n", r.q_star, r.bed.phi_bulk,
-                       r.wall_seconds > 0 ? static_cast<double>(pr.plan->n * static_cast<std::size_t>(r.steps)) / r.wall_seconds : 0.0);
+                       r.wall_seconds > 0
+                           ? static_cast<double>(pr.plan->n * static_cast<std::size_t>(r.steps)) / r.wall_seconds
+                           : 0.0);
   }
   return o.exit_code;
 }
@@ -115,17 +120,30 @@ int cmd_params(const ParamsArgs& a, std::ostream& out) {
   const FluidProfile prof{a.dim == 2 ? 0.5 : 0.42, 0.70, 5.0};
   const double u_top = c.v0 * (a.dim == 2 ? prof.f2(0.0) : prof.f3(0.0));
   if (a.json) {
-    nlohmann::ordered_json j{{"dim", a.dim}, {"theta", a.theta}, {"re_star", a.re_star}, {"drag", a.drag},
-                             {"density_ratio", a.density_ratio}, {"lift", a.lift}, {"re_star_convention", a.convention},
-                             {"B1", c.B1}, {"B2", c.B2}, {"v0", c.v0}, {"re_p0", c.re_p0}, {"tau_nu", c.tau_nu},
-                             {"tau_theta", c.tau_theta}, {"re_star_study", c.re_star_study},
-                             {"re_star_stokes", c.re_star_stokes}, {"u_clear", u_top}};
+    nlohmann::ordered_json j{{"dim", a.dim},
+                             {"theta", a.theta},
+                             {"re_star", a.re_star},
+                             {"drag", a.drag},
+                             {"density_ratio", a.density_ratio},
+                             {"lift", a.lift},
+                             {"re_star_convention", a.convention},
+                             {"B1", c.B1},
+                             {"B2", c.B2},
+                             {"v0", c.v0},
+                             {"re_p0", c.re_p0},
+                             {"tau_nu", c.tau_nu},
+                             {"tau_theta", c.tau_theta},
+                             {"re_star_study", c.re_star_study},
+                             {"re_star_stokes", c.re_star_stokes},
+                             {"u_clear", u_top}};
     out << j.dump(2) << "\n";
     return 0;
   }
   out << fmt::format("Θ = {:g}, Re* = {:g} ({} convention), {} drag, s = {:g}, λ = {:g}\n", a.theta, a.re_star,
                      a.convention, a.drag, a.density_ratio, a.lift);
-  auto row = [&](const char* k, double v, const char* what) { out << fmt::format("  {:<15} {:<14.6g} {}\n", k, v, what); };
+  auto row = [&](const char* k, double v, const char* what) {
+    out << fmt::format("  {:<15} {:<14.6g} {}\n", k, v, what);
+  };
   row("B1", c.B1, "linear drag coefficient of the mean grain [m/t0]");
   row("B2", c.B2, "quadratic drag coefficient [m/D]");
   row("v0", c.v0, "fluid velocity scale [sqrt(g'D)]");
@@ -147,7 +165,8 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
   RunArgs ra;
   auto* run = app.add_subcommand("run", "run one cessation (mobile → static) simulation");
   run->add_option("config", ra.config, "TOML file or preset name (e.g. S-1-quick)")->required();
-  run->add_option("--set", ra.set, "override a key: section.key=value (repeatable)");
+  run->add_option("--set", ra.set, "override a key: section.key=value (repeatable)")
+      ->allow_extra_args(false);  // one key=value per --set, so the config may follow
   run->add_option("--out", ra.out, "output folder (default runs/NAME)");
   run->add_option("--seed", ra.seed, "random seed (overrides run.seed)")->check(CLI::NonNegativeNumber);
   run->add_flag("--quiet", ra.quiet, "no progress line and no summary line");
@@ -161,7 +180,8 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
   params->add_option("--drag", pa.drag, "linear or quadratic")->check(CLI::IsMember({"linear", "quadratic"}));
   params->add_option("--density-ratio", pa.density_ratio, "s = ρ_g/ρ_f > 1")->check(CLI::Range(1.0 + 1e-12, 1e6));
   params->add_option("--lift", pa.lift, "λ = F_l/F_d ≥ 0")->check(CLI::Range(0.0, 100.0));
-  params->add_option("--convention", pa.convention, "Re* convention: study or stokes")->check(CLI::IsMember({"study", "stokes"}));
+  params->add_option("--convention", pa.convention, "Re* convention: study or stokes")
+      ->check(CLI::IsMember({"study", "stokes"}));
   params->add_flag("--json", pa.json, "print JSON");
 
   std::string preset_name;

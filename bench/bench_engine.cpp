@@ -30,15 +30,21 @@ void BM_Step(benchmark::State& state) {
   state.counters["particle_steps_per_s"] =
       benchmark::Counter(static_cast<double>(n) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_Step)->Args({400, 1})->Args({4000, 1})->Args({400, 0})->Args({4000, 0})->Unit(benchmark::kMicrosecond)->MinTime(3.0);
+BENCHMARK(BM_Step)
+    ->Args({400, 1})
+    ->Args({4000, 1})
+    ->Args({400, 0})
+    ->Args({4000, 0})
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(3.0);
 
 void BM_NeighborBuild(benchmark::State& state) {
   Engine<3> e = s1_bed(state.range(0), 0.1, true, 20.0);
   Grains<3> g = e.grains();
   NeighborLists<3> nl(e.params().d_large, probe_reach(e.params().d_large, false), e.params().skin);
   for (auto _ : state) nl.build(g, e.box());
-  state.counters["grains_per_s"] = benchmark::Counter(static_cast<double>(g.size()) * static_cast<double>(state.iterations()),
-                                                      benchmark::Counter::kIsRate);
+  state.counters["grains_per_s"] = benchmark::Counter(
+      static_cast<double>(g.size()) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_NeighborBuild)->Arg(400)->Arg(4000)->Unit(benchmark::kMicrosecond);
 
@@ -49,8 +55,8 @@ void BM_LocalPacking(benchmark::State& state) {
   nl.build(g, e.box());
   LiftScratch scratch;
   for (auto _ : state) local_packing(g, nl, e.params().d_large, false, scratch);
-  state.counters["grains_per_s"] = benchmark::Counter(static_cast<double>(g.size()) * static_cast<double>(state.iterations()),
-                                                      benchmark::Counter::kIsRate);
+  state.counters["grains_per_s"] = benchmark::Counter(
+      static_cast<double>(g.size()) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["probe_pairs_per_grain"] = static_cast<double>(nl.probe().pairs()) / static_cast<double>(g.size());
 }
 BENCHMARK(BM_LocalPacking)->Arg(400)->Arg(4000)->Unit(benchmark::kMicrosecond);

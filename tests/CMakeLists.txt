@@ -20,6 +20,6 @@ sedonset_test(test_unit unit
 sedonset_test(test_physics physics
   physics/test_collisions.cpp physics/test_drag.cpp physics/test_invariants.cpp physics/test_beds.cpp
   io/test_cli.cpp)
-target_compile_definitions(test_physics PRIVATE SEDONSET_PYTHON="${SEDONSET_PYTHON}"
-                           SEDONSET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(test_physics PRIVATE SEDONSET_PYTHON="${SEDONSET_PYTHON}")
+target_compile_definitions(test_unit PRIVATE SEDONSET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sedonset_test(test_validation validation physics/test_validation.cpp)

@@ -45,9 +45,7 @@ struct NormalLaw {
   /// Magnitude along n (positive = repulsive) for overlap fraction ξ = 1 − r/D_ij,
   /// reduced mass m_ij and normal relative velocity v_n = (v_i − v_j)·n:
   /// F = K ξ − γ m_ij v_n  (SPEC §3, F^r + F^d).
-  double force(double xi, double m_ij, double v_n) const {
-    return stiffness * xi - gamma * m_ij * v_n;
-  }
+  double force(double xi, double m_ij, double v_n) const { return stiffness * xi - gamma * m_ij * v_n; }
 
   /// Elastic energy stored in a contact of overlap fraction ξ and diameter D_ij:
   /// U = ∫ K (1 − r/D_ij) dr = K D_ij ξ² / 2.

@@ -146,8 +146,10 @@ double Engine<D>::kinetic_energy() const {
   double e = 0.0;
   for (std::size_t i = 0; i < g_.size(); ++i) {
     e += 0.5 * g_.mass[i] * norm2(g_.v[i]);
-    if constexpr (D == 2) e += 0.5 * g_.inertia[i] * g_.omega[i] * g_.omega[i];
-    else e += 0.5 * g_.inertia[i] * norm2(g_.omega[i]);
+    if constexpr (D == 2)
+      e += 0.5 * g_.inertia[i] * g_.omega[i] * g_.omega[i];
+    else
+      e += 0.5 * g_.inertia[i] * norm2(g_.omega[i]);
   }
   return e;
 }

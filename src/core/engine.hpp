@@ -32,11 +32,11 @@ struct FluidModel {
 
 struct EngineParams {
   NormalLaw normal{5000.0, 0.0};
-  double dt = 1e-3;         ///< t0
-  double gravity = 1.0;     ///< g' (0 only for verification)
+  double dt = 1e-3;      ///< t0
+  double gravity = 1.0;  ///< g' (0 only for verification)
   bool floor = true;
-  double skin = 0.3;        ///< neighbor-list skin, D
-  double d_large = 1.0;     ///< largest grain diameter: sets the probe radius and cut-offs
+  double skin = 0.3;     ///< neighbor-list skin, D
+  double d_large = 1.0;  ///< largest grain diameter: sets the probe radius and cut-offs
   FluidModel fluid;
 };
 

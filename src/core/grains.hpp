@@ -33,8 +33,8 @@ struct Grains {
   std::vector<double> diameter;  ///< D_i
   std::vector<double> mass;      ///< m_i = (D_i/D)^d
   std::vector<double> inv_mass;
-  std::vector<double> inertia;   ///< m D_i²/8 (disk), m D_i²/10 (sphere)
-  std::vector<double> volume;    ///< grain area (2D) or volume (3D)
+  std::vector<double> inertia;  ///< m D_i²/8 (disk), m D_i²/10 (sphere)
+  std::vector<double> volume;   ///< grain area (2D) or volume (3D)
   std::vector<Species> species;
   std::vector<std::uint32_t> id;  ///< stable identity: survives re-sorting; keys contact history
   /// Times each grain was wrapped across the periodic x (and y) edges, LAMMPS-style image

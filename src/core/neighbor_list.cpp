@@ -141,8 +141,8 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
           c[kZ<D>] = cz;
           // In the full stencil every visit filters by index; in the half one only the own cell.
           const bool filter = !half_stencil || own;
-          stencil_.push_back({static_cast<std::uint32_t>(cell_index(c)), encode(kx, ky), filter,
-                              kx > 0 || (kx == 0 && ky > 0)});
+          stencil_.push_back(
+              {static_cast<std::uint32_t>(cell_index(c)), encode(kx, ky), filter, kx > 0 || (kx == 0 && ky > 0)});
         }
       }
     }
@@ -204,8 +204,10 @@ std::vector<PairKey> NeighborLists<D>::keys(const PairList& list) const {
       const auto ii = static_cast<std::uint32_t>(i), jj = list.j[p];
       const int kx = image_x(list.image[p]), ky = image_y(list.image[p]);
       // (i, j, k) and (j, i, −k) are the same pair: r_ji = −r_ij.
-      if (jj < ii) out.push_back({jj, ii, -kx, -ky});
-      else out.push_back({ii, jj, kx, ky});
+      if (jj < ii)
+        out.push_back({jj, ii, -kx, -ky});
+      else
+        out.push_back({ii, jj, kx, ky});
     }
   std::sort(out.begin(), out.end());
   return out;

@@ -32,8 +32,7 @@ ThetaReStar recover_inputs(double B1, double B2, double v0, double density_ratio
 }
 
 FromPhysical from_physical(const PhysicalInputs& p) {
-  const double theta = p.u_star * p.u_star * p.fluid_density /
-                       ((p.grain_density - p.fluid_density) * p.g * p.diameter);
+  const double theta = p.u_star * p.u_star * p.fluid_density / ((p.grain_density - p.fluid_density) * p.g * p.diameter);
   return {theta, p.u_star * p.diameter / p.viscosity, p.grain_density / p.fluid_density};
 }
 

@@ -13,8 +13,8 @@ enum class ReStarConvention { kStudy, kStokes };
 enum class PhiMode { kLocal, kLayer };
 
 struct FluidInputs {
-  double theta = 0.1;          ///< Shields number Θ
-  double re_star = 1.0;        ///< shear Reynolds number Re*, in `convention`
+  double theta = 0.1;    ///< Shields number Θ
+  double re_star = 1.0;  ///< shear Reynolds number Re*, in `convention`
   Drag drag = Drag::kQuadratic;
   double density_ratio = 3.0;  ///< s = ρ_g/ρ_f
   double lift = 0.0;           ///< λ = F_l/F_d
@@ -22,12 +22,12 @@ struct FluidInputs {
 };
 
 struct FluidCoefficients {
-  double B1;         ///< linear drag coefficient of the mean grain, m/t0
-  double B2;         ///< quadratic drag coefficient of the mean grain, m/D
-  double v0;         ///< fluid velocity scale, sqrt(g'D)
-  double re_p0;      ///< particle Reynolds number v0 D/ν = 60 B2 v0 / B1
-  double tau_nu;     ///< viscous time m/B1, t0
-  double tau_theta;  ///< sqrt(D/(Θ g')), t0
+  double B1;              ///< linear drag coefficient of the mean grain, m/t0
+  double B2;              ///< quadratic drag coefficient of the mean grain, m/D
+  double v0;              ///< fluid velocity scale, sqrt(g'D)
+  double re_p0;           ///< particle Reynolds number v0 D/ν = 60 B2 v0 / B1
+  double tau_nu;          ///< viscous time m/B1, t0
+  double tau_theta;       ///< sqrt(D/(Θ g')), t0
   double re_star_study;   ///< √3 τ_ν/τ_Θ
   double re_star_stokes;  ///< (18/√s) τ_ν/τ_Θ = u* D/ν for the grain's own Stokes drag
 };
@@ -73,8 +73,10 @@ struct FluidProfile {
   }
   template <int D>
   double f(double phi) const {
-    if constexpr (D == 2) return f2(phi);
-    else return f3(phi);
+    if constexpr (D == 2)
+      return f2(phi);
+    else
+      return f3(phi);
   }
 };
 

@@ -12,8 +12,10 @@ inline constexpr double kPi = 3.14159265358979323846;
 /// Area of a disk (d = 2) or volume of a ball (d = 3) of radius r.
 template <int Dim>
 constexpr double measure(double r) {
-  if constexpr (Dim == 2) return kPi * r * r;
-  else return 4.0 / 3.0 * kPi * r * r * r;
+  if constexpr (Dim == 2)
+    return kPi * r * r;
+  else
+    return 4.0 / 3.0 * kPi * r * r * r;
 }
 
 /// Area of the intersection of two disks of radii r1, r2 whose centres are d apart.
@@ -53,8 +55,10 @@ inline double ball_overlap_inv(double r1, double r2, double d, double inv12d) {
 
 template <int Dim>
 inline double overlap(double r1, double r2, double d) {
-  if constexpr (Dim == 2) return disk_overlap(r1, r2, d);
-  else return ball_overlap(r1, r2, d);
+  if constexpr (Dim == 2)
+    return disk_overlap(r1, r2, d);
+  else
+    return ball_overlap(r1, r2, d);
 }
 
 /// Part of a disk/ball of radius r, centre at height zc, lying below the plane z = 0.
@@ -80,8 +84,10 @@ inline double in_slab(double r, double zc, double z0, double z1) {
   const double b = std::min(z1 - zc, r);
   if (b <= a) return 0.0;
   auto F = [r](double t) {
-    if constexpr (Dim == 2) return t * std::sqrt(std::max(0.0, r * r - t * t)) + r * r * std::asin(std::clamp(t / r, -1.0, 1.0));
-    else return kPi * (r * r * t - t * t * t / 3.0);
+    if constexpr (Dim == 2)
+      return t * std::sqrt(std::max(0.0, r * r - t * t)) + r * r * std::asin(std::clamp(t / r, -1.0, 1.0));
+    else
+      return kPi * (r * r * t - t * t * t / 3.0);
   };
   return F(b) - F(a);
 }

@@ -2,9 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <toml++/toml.h>
 #include <algorithm>
 #include <cmath>
-#include <toml++/toml.h>
 
 namespace sedonset {
 
@@ -62,7 +62,8 @@ std::optional<Value> from_node(const toml::node& n) {
 
 std::string describe(const KeySpec& k) {
   switch (k.kind) {
-    case Kind::kBool: return "must be true or false";
+    case Kind::kBool:
+      return "must be true or false";
     case Kind::kChoice: {
       std::string s = "must be one of";
       for (const auto& c : k.choices) s += " \"" + c + "\"";
@@ -125,7 +126,8 @@ std::string suggest_key(std::string_view key) {
   return best_d <= std::max<std::size_t>(3, key.size() / 3) ? best : std::string();
 }
 
-ConfigResult load_config(std::string_view toml_text, std::string_view source, const std::vector<std::string>& overrides) {
+ConfigResult load_config(std::string_view toml_text, std::string_view source,
+                         const std::vector<std::string>& overrides) {
   ConfigResult out;
   std::vector<std::string>& err = out.errors;
   std::map<std::string, Value> given;
@@ -133,7 +135,8 @@ ConfigResult load_config(std::string_view toml_text, std::string_view source, co
   auto take = [&](const std::string& key, std::optional<Value> v, const std::string& where) {
     if (!find_key(key)) {
       const std::string hint = suggest_key(key);
-      err.push_back(fmt::format("{}: unknown key{}{}", key, hint.empty() ? "" : " (did you mean " + hint + "?)", where));
+      err.push_back(
+          fmt::format("{}: unknown key{}{}", key, hint.empty() ? "" : " (did you mean " + hint + "?)", where));
       return;
     }
     if (!v) {
@@ -198,12 +201,15 @@ ConfigResult load_config(std::string_view toml_text, std::string_view source, co
     auto it = given.find(k.key);
     if (k.only_dim && k.only_dim != cfg.dim) {
       if (it != given.end())
-        err.push_back(fmt::format("{} = {}: only applies to system.dim = {}", k.key, format_value(it->second), k.only_dim));
+        err.push_back(
+            fmt::format("{} = {}: only applies to system.dim = {}", k.key, format_value(it->second), k.only_dim));
       continue;
     }
     if (it != given.end()) {
-      if (auto e = check(k, it->second)) err.push_back(*e);
-      else cfg.values[k.key] = it->second;
+      if (auto e = check(k, it->second))
+        err.push_back(*e);
+      else
+        cfg.values[k.key] = it->second;
       continue;
     }
     if (k.missing == Missing::kDefault) cfg.values[k.key] = cfg.dim == 2 ? *k.default_2d : *k.default_3d;
@@ -217,19 +223,27 @@ ConfigResult load_config(std::string_view toml_text, std::string_view source, co
   const bool physical = n_phys > 0 || given.count("physical.g");
   if (physical) {
     for (const char* k : kPhysical)
-      if (!given.count(k)) err.push_back(fmt::format("{}: missing (the [physical] form needs all five of diameter, grain_density, fluid_density, viscosity, u_star)", k));
+      if (!given.count(k))
+        err.push_back(
+            fmt::format("{}: missing (the [physical] form needs all five of diameter, grain_density, fluid_density, "
+                        "viscosity, u_star)",
+                        k));
     for (const char* k : {"fluid.theta", "fluid.re_star", "fluid.density_ratio"})
-      if (given.count(k)) err.push_back(fmt::format("{} = {}: not allowed with the [physical] form, which sets it", k, format_value(given.at(k))));
+      if (given.count(k))
+        err.push_back(
+            fmt::format("{} = {}: not allowed with the [physical] form, which sets it", k, format_value(given.at(k))));
     if (cfg.has("physical.grain_density") && cfg.has("physical.fluid_density") &&
         cfg.real("physical.grain_density") <= cfg.real("physical.fluid_density"))
-      err.push_back(fmt::format("physical.grain_density = {}: must exceed physical.fluid_density = {} (grains must sink)",
-                                format_value(cfg.values["physical.grain_density"]), format_value(cfg.values["physical.fluid_density"])));
+      err.push_back(fmt::format(
+          "physical.grain_density = {}: must exceed physical.fluid_density = {} (grains must sink)",
+          format_value(cfg.values["physical.grain_density"]), format_value(cfg.values["physical.fluid_density"])));
   } else {
     for (const char* k : {"fluid.theta", "fluid.re_star"})
       if (!given.count(k)) err.push_back(fmt::format("{}: missing (required, or give the [physical] form)", k));
   }
 
-  if (cfg.dim == 3 && cfg.has("fluid.phi_m") && cfg.has("fluid.phi_t") && cfg.real("fluid.phi_m") <= cfg.real("fluid.phi_t"))
+  if (cfg.dim == 3 && cfg.has("fluid.phi_m") && cfg.has("fluid.phi_t") &&
+      cfg.real("fluid.phi_m") <= cfg.real("fluid.phi_t"))
     err.push_back(fmt::format("fluid.phi_m = {}: must exceed fluid.phi_t = {}", format_value(cfg.values["fluid.phi_m"]),
                               format_value(cfg.values["fluid.phi_t"])));
 

@@ -30,7 +30,7 @@ struct KeySpec {
   Kind kind;
   Missing missing;
   std::optional<Value> default_2d, default_3d;
-  double lo = 0.0, hi = 0.0;   ///< numeric range (kInt, kReal)
+  double lo = 0.0, hi = 0.0;  ///< numeric range (kInt, kReal)
   bool lo_open = false, hi_open = false;
   std::vector<std::string> choices;  ///< kChoice
   int only_dim = 0;                  ///< 0: both, 2 or 3: that dimension only

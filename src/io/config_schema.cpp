@@ -13,7 +13,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 KeySpec real(std::string key, double d2, double d3, double lo, double hi, bool lo_open, bool hi_open, std::string unit,
              std::string doc) {
-  return {std::move(key), Kind::kReal, Missing::kDefault, d2, d3, lo, hi, lo_open, hi_open, {}, 0,
+  return {std::move(key),  Kind::kReal,   Missing::kDefault, d2, d3, lo, hi, lo_open, hi_open, {}, 0,
           std::move(unit), std::move(doc)};
 }
 KeySpec real1(std::string key, double d, double lo, double hi, bool lo_open, bool hi_open, std::string unit,
@@ -22,16 +22,27 @@ KeySpec real1(std::string key, double d, double lo, double hi, bool lo_open, boo
 }
 KeySpec special(std::string key, Kind kind, Missing missing, double lo, double hi, bool lo_open, bool hi_open,
                 std::string unit, std::string doc) {
-  return {std::move(key), kind, missing, std::nullopt, std::nullopt, lo, hi, lo_open, hi_open, {}, 0,
-          std::move(unit), std::move(doc)};
+  return {std::move(key), kind, missing, std::nullopt,    std::nullopt,  lo, hi, lo_open,
+          hi_open,        {},   0,       std::move(unit), std::move(doc)};
 }
 KeySpec integer(std::string key, std::int64_t d, double lo, double hi, std::string unit, std::string doc) {
-  return {std::move(key), Kind::kInt, Missing::kDefault, Value{d}, Value{d}, lo, hi, false, false, {}, 0,
+  return {std::move(key),  Kind::kInt,    Missing::kDefault, Value{d}, Value{d}, lo, hi, false, false, {}, 0,
           std::move(unit), std::move(doc)};
 }
 KeySpec choice(std::string key, std::string d, std::vector<std::string> choices, std::string doc) {
-  return {std::move(key), Kind::kChoice, Missing::kDefault, Value{d}, Value{d}, 0, 0, false, false,
-          std::move(choices), 0, "", std::move(doc)};
+  return {std::move(key),
+          Kind::kChoice,
+          Missing::kDefault,
+          Value{d},
+          Value{d},
+          0,
+          0,
+          false,
+          false,
+          std::move(choices),
+          0,
+          "",
+          std::move(doc)};
 }
 KeySpec flag(std::string key, bool d, std::string doc) {
   return {std::move(key), Kind::kBool, Missing::kDefault, Value{d}, Value{d}, 0, 0, false, false, {}, 0, "",
@@ -49,39 +60,53 @@ const std::vector<KeySpec>& schema() {
       integer("system.n", 400, 2, 1e7, "", "number of grains (half small, half large)"),
       real("system.size_ratio", 1.4, 1.2, 1.0, 3.0, false, false, "", "diameter ratio D_l/D_s"),
       real1("system.fill_height", 5.0, 0.0, 1e4, true, false, "D", "fill height H that sets the lateral size"),
-      real("system.phi_bed", 0.82, 0.60, 0.0, 1.0, true, true, "", "nominal bed packing fraction that sets the lateral size"),
+      real("system.phi_bed", 0.82, 0.60, 0.0, 1.0, true, true, "",
+           "nominal bed packing fraction that sets the lateral size"),
       special("system.lx", Kind::kReal, Missing::kDerived, 1.0, 1e6, false, false, "D",
               "stream-wise box length (derived from n, fill_height, phi_bed when not given)"),
       only(special("system.ly", Kind::kReal, Missing::kDerived, 1.0, 1e6, false, false, "D",
                    "cross-stream box length, 3D (= lx when neither is given)"),
            3),
       flag("system.floor", true, "rigid floor at z = 0 (false only for verification runs)"),
-      real1("system.gravity", 1.0, 0.0, 100.0, false, false, "g'", "gravity (1 by definition of the units; 0 for verification)"),
+      real1("system.gravity", 1.0, 0.0, 100.0, false, false, "g'",
+            "gravity (1 by definition of the units; 0 for verification)"),
 
-      real1("contact.stiffness", 5000.0, 0.0, 1e9, true, false, "m g'", "normal stiffness K (results must not depend on it; paper: > 3000)"),
-      real1("contact.restitution", 0.9, 0.0, 1.0, true, false, "", "normal restitution e_n of a head-on collision of mean grains"),
+      real1("contact.stiffness", 5000.0, 0.0, 1e9, true, false, "m g'",
+            "normal stiffness K (results must not depend on it; paper: > 3000)"),
+      real1("contact.restitution", 0.9, 0.0, 1.0, true, false, "",
+            "normal restitution e_n of a head-on collision of mean grains"),
 
       flag("fluid.enabled", true, "apply the model fluid (false: gravity and contacts only)"),
       special("fluid.theta", Kind::kReal, Missing::kRequired, 0.0, 100.0, true, false, "", "Shields number Θ"),
-      special("fluid.re_star", Kind::kReal, Missing::kRequired, 0.0, 1e7, true, false, "", "shear Reynolds number Re*, in fluid.re_star_convention"),
+      special("fluid.re_star", Kind::kReal, Missing::kRequired, 0.0, 1e7, true, false, "",
+              "shear Reynolds number Re*, in fluid.re_star_convention"),
       choice("fluid.drag", "quadratic", {"linear", "quadratic"}, "drag law: B2 = 0, or B2 = 0.3 m/(s D)"),
       real1("fluid.density_ratio", 3.0, 1.0, 1e6, true, false, "", "s = ρ_g/ρ_f (sets B2 and the stokes convention)"),
       real1("fluid.lift", 0.0, 0.0, 100.0, false, false, "", "lift/drag ratio λ = F_l/F_d"),
       real("fluid.phi_t", 0.5, 0.42, 0.0, 1.0, true, true, "", "packing fraction φ_t of the fluid profile"),
-      only(real1("fluid.phi_m", 0.70, 0.0, 1.0, true, false, "", "packing fraction φ_m where the 3D fluid velocity vanishes"), 3),
+      only(real1("fluid.phi_m", 0.70, 0.0, 1.0, true, false, "",
+                 "packing fraction φ_m where the 3D fluid velocity vanishes"),
+           3),
       real1("fluid.b", 5.0, 0.0, 100.0, true, false, "", "decay rate b of the fluid profile"),
-      choice("fluid.phi", "local", {"local", "layer"}, "packing fraction seen by a grain: local probe, or horizontally averaged φ(z)"),
-      integer("fluid.phi_interval", 2, 1, 1000, "steps", "steps between refreshes of φ (φ changes on the rearrangement time scale; README: interval study)"),
+      choice("fluid.phi", "local", {"local", "layer"},
+             "packing fraction seen by a grain: local probe, or horizontally averaged φ(z)"),
+      integer("fluid.phi_interval", 2, 1, 1000, "steps",
+              "steps between refreshes of φ (φ changes on the rearrangement time scale; README: interval study)"),
       real1("fluid.layer_dz", 0.25, 0.01, 10.0, false, false, "D", "bin height of φ(z) for fluid.phi = \"layer\""),
       choice("fluid.re_star_convention", "study", {"study", "stokes"},
              "Re* = √3 τ_ν/τ_Θ (study), or u*D/ν for the grain's Stokes drag (stokes)"),
 
-      special("physical.diameter", Kind::kReal, Missing::kOptional, 0.0, kInf, true, true, "m", "grain diameter (physical input form)"),
-      special("physical.grain_density", Kind::kReal, Missing::kOptional, 0.0, kInf, true, true, "kg/m³", "grain density"),
-      special("physical.fluid_density", Kind::kReal, Missing::kOptional, 0.0, kInf, true, true, "kg/m³", "fluid density"),
-      special("physical.viscosity", Kind::kReal, Missing::kOptional, 0.0, kInf, true, true, "m²/s", "kinematic viscosity ν"),
+      special("physical.diameter", Kind::kReal, Missing::kOptional, 0.0, kInf, true, true, "m",
+              "grain diameter (physical input form)"),
+      special("physical.grain_density", Kind::kReal, Missing::kOptional, 0.0, kInf, true, true, "kg/m³",
+              "grain density"),
+      special("physical.fluid_density", Kind::kReal, Missing::kOptional, 0.0, kInf, true, true, "kg/m³",
+              "fluid density"),
+      special("physical.viscosity", Kind::kReal, Missing::kOptional, 0.0, kInf, true, true, "m²/s",
+              "kinematic viscosity ν"),
       special("physical.u_star", Kind::kReal, Missing::kOptional, 0.0, kInf, true, true, "m/s", "shear velocity u*"),
-      special("physical.g", Kind::kReal, Missing::kOptional, 0.0, kInf, true, true, "m/s²", "gravitational acceleration (default 9.81)"),
+      special("physical.g", Kind::kReal, Missing::kOptional, 0.0, kInf, true, true, "m/s²",
+              "gravitational acceleration (default 9.81)"),
 
       real1("run.t_max", 1000.0, 0.0, 1e9, true, false, "t0", "longest run time"),
       integer("run.seed", 1, 0, 9.2e18, "", "random seed of the lattice order and initial velocities"),
@@ -92,8 +117,10 @@ const std::vector<KeySpec>& schema() {
       real1("run.v_init", 0.05, 0.0, 10.0, false, false, "sqrt(g'D)", "spread of the initial random velocities"),
       real1("run.skin", 0.3, 0.01, 5.0, false, false, "D", "neighbor-list skin (numerics only)"),
 
-      real1("output.interval", 1.0, 0.0, 1e6, true, false, "t0", "time between rows of timeseries.csv and profile samples"),
-      real1("output.average_window", 0.1, 0.0, 1.0, true, false, "", "final fraction of the run averaged for q_star, profiles and z_max"),
+      real1("output.interval", 1.0, 0.0, 1e6, true, false, "t0",
+            "time between rows of timeseries.csv and profile samples"),
+      real1("output.average_window", 0.1, 0.0, 1.0, true, false, "",
+            "final fraction of the run averaged for q_star, profiles and z_max"),
       real1("output.profile_dz", 0.25, 0.01, 10.0, false, false, "D", "bin height of profiles.csv"),
       special("output.profile_height", Kind::kReal, Missing::kDerived, 0.0, 1e6, true, false, "D",
               "top of profiles.csv (derived: 2 fill_height + 2 when not given)"),
@@ -112,9 +139,15 @@ std::string schema_markdown() {
   for (const KeySpec& k : schema()) {
     std::string def;
     switch (k.missing) {
-      case Missing::kRequired: def = "required"; break;
-      case Missing::kDerived: def = "derived"; break;
-      case Missing::kOptional: def = "—"; break;
+      case Missing::kRequired:
+        def = "required";
+        break;
+      case Missing::kDerived:
+        def = "derived";
+        break;
+      case Missing::kOptional:
+        def = "—";
+        break;
       case Missing::kDefault:
         def = format_value(*k.default_3d);
         if (format_value(*k.default_2d) != def) def = format_value(*k.default_2d) + " (2D), " + def + " (3D)";
@@ -127,7 +160,8 @@ std::string schema_markdown() {
       allowed = "true, false";
     } else {
       auto num = [&](double v) { return v == kInf ? std::string("∞") : fmt::format("{:g}", v); };
-      allowed = fmt::format("{}{}, {}{}", k.lo_open ? "(" : "[", num(k.lo), num(k.hi), k.hi_open || k.hi == kInf ? ")" : "]");
+      allowed =
+          fmt::format("{}{}, {}{}", k.lo_open ? "(" : "[", num(k.lo), num(k.hi), k.hi_open || k.hi == kInf ? ")" : "]");
       if (k.kind == Kind::kInt) allowed += " integer";
     }
     if (k.only_dim) allowed += fmt::format("; {}D only", k.only_dim);

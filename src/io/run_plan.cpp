@@ -17,7 +17,8 @@ PlanResult make_plan(Config cfg) {
 
   if (cfg.has("physical.diameter")) {
     PhysicalInputs phys{cfg.real("physical.diameter"), cfg.real("physical.grain_density"),
-                        cfg.real("physical.fluid_density"), cfg.real("physical.viscosity"), cfg.real("physical.u_star")};
+                        cfg.real("physical.fluid_density"), cfg.real("physical.viscosity"),
+                        cfg.real("physical.u_star")};
     if (cfg.has("physical.g")) phys.g = cfg.real("physical.g");
     const FromPhysical fp = from_physical(phys);
     cfg.values["fluid.theta"] = fp.theta;
@@ -50,8 +51,10 @@ PlanResult make_plan(Config cfg) {
     if (!cfg.has(k)) continue;
     const double L = cfg.real(k);
     if (L < p.sizes.large)
-      err.push_back(fmt::format("{} = {:g}: must be at least the large diameter D_l = {:g} (lower system.phi_bed or "
-                                "system.fill_height, or raise system.n)", k, L, p.sizes.large));
+      err.push_back(
+          fmt::format("{} = {:g}: must be at least the large diameter D_l = {:g} (lower system.phi_bed or "
+                      "system.fill_height, or raise system.n)",
+                      k, L, p.sizes.large));
   }
   if (!cfg.has("output.profile_height")) cfg.values["output.profile_height"] = 2.0 * fill + 2.0;
 
@@ -72,7 +75,8 @@ PlanResult make_plan(Config cfg) {
   fi.drag = cfg.text("fluid.drag") == "linear" ? Drag::kLinear : Drag::kQuadratic;
   fi.density_ratio = cfg.real("fluid.density_ratio");
   fi.lift = cfg.real("fluid.lift");
-  fi.convention = cfg.text("fluid.re_star_convention") == "stokes" ? ReStarConvention::kStokes : ReStarConvention::kStudy;
+  fi.convention =
+      cfg.text("fluid.re_star_convention") == "stokes" ? ReStarConvention::kStokes : ReStarConvention::kStudy;
   p.coeffs = derive_coefficients(fi);
   FluidModel& fm = p.engine.fluid;
   fm.enabled = cfg.flag("fluid.enabled");
@@ -91,9 +95,10 @@ PlanResult make_plan(Config cfg) {
     const double tau_nu_small = std::pow(p.sizes.small, p.dim - 1) * p.coeffs.tau_nu;
     if (p.engine.dt > 0.1 * tau_nu_small) {
       const double need = std::ceil(10.0 * p.tau_c / tau_nu_small);
-      err.push_back(fmt::format("run.steps_per_collision = {:g}: dt = {:.3g} exceeds a tenth of the small grains' viscous "
-                                "time τ_ν = {:.3g} at Re* = {:g}, Θ = {:g} (raise run.steps_per_collision to at least {:g})",
-                                cfg.real("run.steps_per_collision"), p.engine.dt, tau_nu_small, fi.re_star, fi.theta, need));
+      err.push_back(
+          fmt::format("run.steps_per_collision = {:g}: dt = {:.3g} exceeds a tenth of the small grains' viscous "
+                      "time τ_ν = {:.3g} at Re* = {:g}, Θ = {:g} (raise run.steps_per_collision to at least {:g})",
+                      cfg.real("run.steps_per_collision"), p.engine.dt, tau_nu_small, fi.re_star, fi.theta, need));
     }
   }
 
@@ -118,15 +123,17 @@ PlanResult make_plan(Config cfg) {
   return out;
 }
 
-PlanResult plan_from_text(std::string_view toml_text, std::string_view source, const std::vector<std::string>& overrides) {
+PlanResult plan_from_text(std::string_view toml_text, std::string_view source,
+                          const std::vector<std::string>& overrides) {
   ConfigResult c = load_config(toml_text, source, overrides);
   if (!c.config) return {std::nullopt, std::move(c.errors)};
   return make_plan(std::move(*c.config));
 }
 
 std::string resolved_toml(const RunPlan& p) {
-  std::string out = fmt::format("# Resolved configuration of a sedonset run: every key, defaults and derived values\n"
-                                "# included. `sedonset run` on this file reproduces the run.\n");
+  std::string out = fmt::format(
+      "# Resolved configuration of a sedonset run: every key, defaults and derived values\n"
+      "# included. `sedonset run` on this file reproduces the run.\n");
   std::string section;
   for (const KeySpec& k : schema()) {
     auto it = p.config.values.find(k.key);
@@ -137,7 +144,8 @@ std::string resolved_toml(const RunPlan& p) {
       out += "\n[" + sec + "]\n";
       section = sec;
     }
-    out += fmt::format("{} = {}{}\n", k.key.substr(dot + 1), format_value(it->second), k.unit.empty() ? "" : "  # " + k.unit);
+    out += fmt::format("{} = {}{}\n", k.key.substr(dot + 1), format_value(it->second),
+                       k.unit.empty() ? "" : "  # " + k.unit);
   }
   const auto& c = p.coeffs;
   out += "\n# Computed from the keys above; ignored when this file is read back.\n[derived]\n";

@@ -46,6 +46,7 @@ template <int D>
 Engine<D> build_engine(const RunPlan& plan);
 
 /// Convenience: load_config + make_plan, errors of both stages together.
-PlanResult plan_from_text(std::string_view toml_text, std::string_view source, const std::vector<std::string>& overrides);
+PlanResult plan_from_text(std::string_view toml_text, std::string_view source,
+                          const std::vector<std::string>& overrides);
 
 }  // namespace sedonset

@@ -10,10 +10,14 @@ namespace sedonset {
 
 std::string to_string(RunStatus s) {
   switch (s) {
-    case RunStatus::kStopped: return "stopped";
-    case RunStatus::kMoving: return "moving";
-    case RunStatus::kFailed: return "failed";
-    case RunStatus::kInterrupted: return "interrupted";
+    case RunStatus::kStopped:
+      return "stopped";
+    case RunStatus::kMoving:
+      return "moving";
+    case RunStatus::kFailed:
+      return "failed";
+    case RunStatus::kInterrupted:
+      return "interrupted";
   }
   return "?";
 }

@@ -14,16 +14,16 @@
 namespace sedonset {
 
 struct CessationSettings {
-  double t_max = 1000.0;          ///< t0
-  double check_interval = 1.0;    ///< t0 between stop checks
-  double output_interval = 1.0;   ///< t0 between samples (time series and profiles)
-  double average_window = 0.1;    ///< final fraction of the run averaged for q*, profiles, z_max
-  double a_thresh = 0.1;          ///< g'
-  double v_thresh = 1e-3;         ///< sqrt(g'D) (absolute; the config gives it in units of v0)
-  double max_overlap = 0.2;       ///< an overlap fraction above this is a numerical blow-up
-  double theta = 0.1;             ///< Θ, to normalise the acceleration profile
-  double profile_dz = 0.25;       ///< D
-  double profile_height = 12.0;   ///< D
+  double t_max = 1000.0;         ///< t0
+  double check_interval = 1.0;   ///< t0 between stop checks
+  double output_interval = 1.0;  ///< t0 between samples (time series and profiles)
+  double average_window = 0.1;   ///< final fraction of the run averaged for q*, profiles, z_max
+  double a_thresh = 0.1;         ///< g'
+  double v_thresh = 1e-3;        ///< sqrt(g'D) (absolute; the config gives it in units of v0)
+  double max_overlap = 0.2;      ///< an overlap fraction above this is a numerical blow-up
+  double theta = 0.1;            ///< Θ, to normalise the acceleration profile
+  double profile_dz = 0.25;      ///< D
+  double profile_height = 12.0;  ///< D
 };
 
 enum class RunStatus { kStopped, kMoving, kFailed, kInterrupted };

@@ -10,8 +10,7 @@ namespace sedonset {
 
 template <int D>
 Box<D> box_for_bed(std::size_t n, Bidisperse sizes, double fill_height, double phi_bed, double lx, double ly) {
-  const double mean_measure =
-      0.5 * (geometry::measure<D>(0.5 * sizes.small) + geometry::measure<D>(0.5 * sizes.large));
+  const double mean_measure = 0.5 * (geometry::measure<D>(0.5 * sizes.small) + geometry::measure<D>(0.5 * sizes.large));
   const double area = static_cast<double>(n) * mean_measure / (phi_bed * fill_height);
   Box<D> box;
   if constexpr (D == 2) {
@@ -56,7 +55,8 @@ Grains<D> lattice_start(std::size_t n, Bidisperse sizes, const Box<D>& box, Rng&
     const std::size_t in_layer = s % per_layer;
     Vec<D> x{};
     x[0] = (static_cast<double>(in_layer % static_cast<std::size_t>(per_axis[0])) + 0.5) * spacing[0];
-    if constexpr (D == 3) x[1] = (static_cast<double>(in_layer / static_cast<std::size_t>(per_axis[0])) + 0.5) * spacing[1];
+    if constexpr (D == 3)
+      x[1] = (static_cast<double>(in_layer / static_cast<std::size_t>(per_axis[0])) + 0.5) * spacing[1];
     x[kZ<D>] = (static_cast<double>(layer) + 0.5) * az;
     g.add(x, order[s] == Species::kSmall ? sizes.small : sizes.large, order[s]);
   }

@@ -42,8 +42,12 @@ template <int D>
 void ProfileAccumulator::add(const Engine<D>& e) {
   if (offered_++ % stride_ != 0) return;
   const Grains<D>& g = e.grains();
-  Frame fr{e.time(), std::vector<double>(bins_), std::vector<double>(bins_), std::vector<double>(bins_),
-           std::vector<double>(bins_), std::vector<double>(bins_)};
+  Frame fr{e.time(),
+           std::vector<double>(bins_),
+           std::vector<double>(bins_),
+           std::vector<double>(bins_),
+           std::vector<double>(bins_),
+           std::vector<double>(bins_)};
   for (std::size_t i = 0; i < g.size(); ++i) {
     const double r = 0.5 * g.diameter[i];
     const double zc = g.x[i][kZ<D>];

@@ -26,7 +26,7 @@ TEST(NormalLaw, ElasticLimitAndHandValues) {
 
 TEST(NormalLaw, ForceAndEnergy) {
   const NormalLaw law{5000.0, 10.0};
-  EXPECT_DOUBLE_EQ(law.force(0.01, 0.5, 0.0), 50.0);          // K ξ
-  EXPECT_DOUBLE_EQ(law.force(0.0, 0.5, -2.0), 10.0);          // −γ m_ij v_n, approaching
+  EXPECT_DOUBLE_EQ(law.force(0.01, 0.5, 0.0), 50.0);           // K ξ
+  EXPECT_DOUBLE_EQ(law.force(0.0, 0.5, -2.0), 10.0);           // −γ m_ij v_n, approaching
   EXPECT_DOUBLE_EQ(law.energy(0.01, 1.0), 0.5 * 5000 * 1e-4);  // K D ξ²/2
 }

@@ -27,8 +27,8 @@ double overlap_by_integral(int dim, double r1, double r2, double d) {
 }  // namespace
 
 TEST(Geometry, DiskOverlapClosedForms) {
-  EXPECT_EQ(disk_overlap(1.0, 1.0, 2.0), 0.0);                     // touching
-  EXPECT_DOUBLE_EQ(disk_overlap(2.0, 0.5, 1.0), M_PI * 0.25);      // contained
+  EXPECT_EQ(disk_overlap(1.0, 1.0, 2.0), 0.0);                                         // touching
+  EXPECT_DOUBLE_EQ(disk_overlap(2.0, 0.5, 1.0), M_PI * 0.25);                          // contained
   EXPECT_NEAR(disk_overlap(1.0, 1.0, 1.0), 2 * M_PI / 3 - std::sqrt(3.0) / 2, 1e-14);  // unit lens at d = 1
   EXPECT_NEAR(disk_overlap(1.0, 1.0, 0.0), M_PI, 1e-14);
 }

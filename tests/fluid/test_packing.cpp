@@ -164,7 +164,8 @@ TEST(Lift, PointsUpAtTheSurfaceVanishesDeepAndAbove) {
 TEST(LayerPacking, ProfileHoldsAllTheSolid) {
   Grains<3> g;
   Rng rng(5);
-  for (int i = 0; i < 50; ++i) g.add({rng.uniform() * 6, rng.uniform() * 6, 0.6 + rng.uniform() * 4}, 1.0, Species::kSmall);
+  for (int i = 0; i < 50; ++i)
+    g.add({rng.uniform() * 6, rng.uniform() * 6, 0.6 + rng.uniform() * 4}, 1.0, Species::kSmall);
   const Box<3> box = testkit::cube<3>(6.0);
   std::vector<double> prof;
   layer_profile(g, box, 0.25, prof);

@@ -34,7 +34,8 @@ const char* kSmall = "[system]\nn = 60\n[fluid]\ntheta = 0.05\nre_star = 10.0\n[
 
 TEST(Cli, BadConfigListsEveryErrorAndExits2) {
   const auto dir = testkit::temp_dir("cli_bad");
-  const auto cfg = write(dir, "bad.toml", "[fluid]\ntheta = 0\nre_star = 1.0\ndrag = \"stokes\"\n[contact]\nrestitution = 2.0\n");
+  const auto cfg =
+      write(dir, "bad.toml", "[fluid]\ntheta = 0\nre_star = 1.0\ndrag = \"stokes\"\n[contact]\nrestitution = 2.0\n");
   const Result r = cli({"run", cfg.string(), "--out", (dir / "out").string()});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("3 errors in"), std::string::npos) << r.err;
@@ -90,6 +91,18 @@ TEST(Cli, RunWritesEveryFileAndRefusesToOverwrite) {
   const auto out2 = dir / "out2";
   ASSERT_EQ(cli({"run", (out / "config.toml").string(), "--out", out2.string(), "--quiet"}).code, 0);
   EXPECT_EQ(read_file(out / "timeseries.csv"), read_file(out2 / "timeseries.csv"));
+}
+
+TEST(Cli, SetMayComeBeforeTheConfig) {
+  const auto dir = testkit::temp_dir("cli_set");
+  const auto cfg = write(dir, "small.toml", kSmall);
+  ASSERT_EQ(cli({"run", "--set", "run.t_max=1", "--set", "fluid.theta=0.07", cfg.string(), "--out",
+                 (dir / "o").string(), "--quiet"})
+                .code,
+            0);
+  const std::string c = read_file(dir / "o" / "config.toml");
+  EXPECT_NE(c.find("theta = 0.07"), std::string::npos);
+  EXPECT_NE(c.find("t_max = 1.0"), std::string::npos);
 }
 
 TEST(Cli, ParamsJson) {

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <fstream>
+#include <sstream>
 
 #include "io/config.hpp"
 #include "io/presets.hpp"
@@ -114,7 +116,8 @@ grain_density = 2650.0
 fluid_density = 1000.0
 viscosity = 1e-6
 u_star = 0.02
-)", "t", {});
+)",
+                                      "t", {});
   ASSERT_TRUE(r.plan) << r.errors.front();
   EXPECT_NEAR(r.plan->fluid_inputs.theta, 0.0247120, 1e-7);
   EXPECT_NEAR(r.plan->fluid_inputs.re_star, 20.0, 1e-12);
@@ -123,7 +126,8 @@ u_star = 0.02
   const auto e = errors_of("[physical]\ndiameter = 1e-3\n[fluid]\ntheta = 0.1\nre_star = 1.0\n");
   EXPECT_TRUE(any_contains(e, "physical.u_star: missing"));
   EXPECT_TRUE(any_contains(e, "fluid.theta = 0.1: not allowed with the [physical] form"));
-  const auto f = errors_of("[physical]\ndiameter = 1e-3\ngrain_density = 900.0\nfluid_density = 1000.0\nviscosity = 1e-6\nu_star = 0.02\n");
+  const auto f = errors_of(
+      "[physical]\ndiameter = 1e-3\ngrain_density = 900.0\nfluid_density = 1000.0\nviscosity = 1e-6\nu_star = 0.02\n");
   EXPECT_TRUE(any_contains(f, "physical.grain_density = 900.0: must exceed physical.fluid_density"));
 }
 
@@ -140,7 +144,8 @@ TEST(Config, CrossFieldRules) {
 }
 
 TEST(Config, OverridesParseAsTomlValuesOrBareWords) {
-  const PlanResult r = plan_from_text(kMinimal, "t", {"fluid.drag=linear", "system.n=50", "fluid.theta=0.2", "system.floor=true"});
+  const PlanResult r =
+      plan_from_text(kMinimal, "t", {"fluid.drag=linear", "system.n=50", "fluid.theta=0.2", "system.floor=true"});
   ASSERT_TRUE(r.plan) << r.errors.front();
   EXPECT_EQ(r.plan->fluid_inputs.drag, Drag::kLinear);
   EXPECT_EQ(r.plan->n, 50u);
@@ -173,4 +178,12 @@ TEST(Config, EveryPresetPlansCleanly) {
 TEST(Config, ReferenceTableListsEveryKey) {
   const std::string md = schema_markdown();
   for (const KeySpec& k : schema()) EXPECT_NE(md.find("`" + k.key + "`"), std::string::npos) << k.key;
+}
+
+TEST(Config, ReadmeHoldsTheCurrentReferenceTable) {
+  std::ifstream in(std::string(SEDONSET_SOURCE_DIR) + "/README.md");
+  std::stringstream s;
+  s << in.rdbuf();
+  EXPECT_NE(s.str().find(schema_markdown()), std::string::npos)
+      << "README.md's configuration table is stale: paste the output of `sedonset keys`";
 }

@@ -75,8 +75,8 @@ TEST(Invariants, FloorHoldsTouchingGrainsHorizontally) {
   p.fluid.profile = {0.42, 0.70, 5.0};
   Grains<3> g;
   g.add({2.0, 2.0, 0.4999}, 1.0, Species::kSmall);  // at rest on the floor: 2z/D = 1 − m g'/K
-  g.add({5.0, 5.0, 3.0}, 1.0, Species::kSmall);    // free
-  g.v[0] = {0.3, -0.2, 0.0};                       // even a grain that arrives sliding is held
+  g.add({5.0, 5.0, 3.0}, 1.0, Species::kSmall);     // free
+  g.v[0] = {0.3, -0.2, 0.0};                        // even a grain that arrives sliding is held
   Engine<3> e(std::move(g), testkit::cube<3>(8.0), p);
   for (int k = 0; k < 2000; ++k) {
     e.step();

@@ -50,8 +50,10 @@ TEST(Observables, ProfileOfOneGrain) {
   for (std::size_t k = 0; k < p.z.size(); ++k) {
     solid += p.phi[k] * 4.0 * 0.25;  // φ A dz
     // Bins [0.5, 1.5) hold the grain: its velocity there, zero elsewhere.
-    if (p.z[k] > 0.5 && p.z[k] < 1.5) EXPECT_DOUBLE_EQ(p.vx_grain[k], 2.0) << k;
-    else EXPECT_EQ(p.vx_grain[k], 0.0) << k;
+    if (p.z[k] > 0.5 && p.z[k] < 1.5)
+      EXPECT_DOUBLE_EQ(p.vx_grain[k], 2.0) << k;
+    else
+      EXPECT_EQ(p.vx_grain[k], 0.0) << k;
   }
   EXPECT_NEAR(solid, geometry::measure<3>(0.5), 1e-14);
   // Bin [0.75, 1.0) is the slab 0.25 below the centre: π ∫_{−0.25}^{0} (R² − t²) dt / (A dz).

@@ -124,3 +124,18 @@ TEST(Beds, FluidIsRefreshedExactlyOnSchedule) {
   e.refresh_fluid();
   EXPECT_NE(e.grains().u_fluid, held);  // the bed moved: φ did change meanwhile
 }
+
+TEST(Beds, InterruptEndsTheRunWithEveryFile) {
+  PlanResult p = plan_from_text(kBed3, "bed.toml", {});
+  ASSERT_TRUE(p.plan);
+  std::atomic<bool> stop{true};  // as if Ctrl-C came at once
+  RunOptions opt;
+  opt.out_dir = testkit::temp_dir("bed_interrupt");
+  opt.interrupt = &stop;
+  std::ostringstream log;
+  const RunOutcome o = execute_run(*p.plan, opt, log);
+  EXPECT_EQ(o.exit_code, 130);
+  EXPECT_EQ(o.result.status, RunStatus::kInterrupted);
+  for (const char* f : {"config.toml", "summary.json", "timeseries.csv", "profiles.csv", "final.xyz"})
+    EXPECT_TRUE(std::filesystem::exists(opt.out_dir / f)) << f;
+}

@@ -70,3 +70,59 @@ TEST(Drag, TerminalVelocityQuadratic) {
   settles_at_terminal_velocity<2>(0.5, 0.1);
 }
 TEST(Drag, TerminalVelocityLinear) { settles_at_terminal_velocity<3>(0.8, 0.0); }
+
+TEST(Lift, ForceIsLambdaTimesTheDragScaleTimesL) {
+  // F_lift = λ (B1_i v0 + B2_i v0²) l_i ẑ (SPEC §4): two engines that differ only in λ
+  // differ in f_z by exactly that, grain by grain.
+  Grains<3> g;
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 4; ++i) g.add({i + 0.5, j + 0.5, 0.5 + k}, 1.0, Species::kSmall);
+  g.add({2.0, 2.0, 3.4}, 1.2, Species::kLarge);  // a larger grain resting on top
+  auto params = [](double lambda) {
+    EngineParams p = testkit::bare_params(0.5);
+    p.floor = true;
+    p.gravity = 1.0;
+    p.d_large = 1.2;
+    p.fluid.enabled = true;
+    p.fluid.B1 = 0.4;
+    p.fluid.B2 = 0.1;
+    p.fluid.v0 = 0.7;
+    p.fluid.lambda = lambda;
+    p.fluid.profile = {0.42, 0.70, 5.0};
+    return p;
+  };
+  const Engine<3> with(g, testkit::cube<3>(4.0), params(2.0));
+  const Engine<3> without(g, testkit::cube<3>(4.0), params(1e-300));  // λ ≠ 0: the same lift probes
+  const Grains<3>& a = with.grains();
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double d = a.diameter[i];
+    const double scale = 0.4 * d * 0.7 + 0.1 * d * d * 0.49;
+    EXPECT_NEAR(a.f[i][2] - without.grains().f[i][2], 2.0 * scale * a.lift[i], 1e-12) << i;
+  }
+  EXPECT_GT(a.lift.back(), 0.5);  // the top grain is lifted
+}
+
+TEST(LayerPhi, GrainsSeeTheHorizontallyAveragedProfile) {
+  Grains<3> g;
+  for (int k = 0; k < 4; ++k)
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 4; ++i) g.add({i + 0.5, j + 0.5, 0.5 + k}, 1.0, Species::kSmall);
+  EngineParams p = testkit::bare_params(0.5);
+  p.fluid.enabled = true;
+  p.fluid.v0 = 1.0;
+  p.fluid.B1 = 1.0;
+  p.fluid.phi_mode = PhiMode::kLayer;
+  p.fluid.layer_dz = 0.25;
+  p.fluid.profile = {0.42, 0.70, 5.0};
+  const Engine<3> e(g, testkit::cube<3>(4.0), p);
+  // Grain centres sit on bin edges z = 0.5 + k: the interpolated φ there is the mean of
+  // the two adjacent bins, each holding a slab 0.25 thick at the grain's equator:
+  // π ∫_0^0.25 (R² − t²) dt per grain, 16 grains over an area of 16.
+  const double slab = M_PI * (0.25 * 0.25 - std::pow(0.25, 3) / 3.0);
+  const double phi = slab / 0.25;
+  for (std::size_t i = 0; i < e.grains().size(); ++i) {
+    EXPECT_NEAR(e.grains().phi[i], phi, 1e-12) << i;
+    EXPECT_NEAR(e.grains().u_fluid[i], p.fluid.profile.f3(phi), 1e-12);
+  }
+}

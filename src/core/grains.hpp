@@ -49,6 +49,18 @@ struct Grains {
 
   std::size_t size() const { return x.size(); }
 
+  /// Puts grain order[k] at position k, in every array (spatial sorting, tests of
+  /// order independence). Grain identity travels in `id`.
+  void reorder(const std::vector<std::uint32_t>& order) {
+    auto apply = [&](auto& a) {
+      auto copy = a;
+      for (std::size_t k = 0; k < order.size(); ++k) a[k] = copy[order[k]];
+    };
+    apply(x), apply(v), apply(vp), apply(f), apply(omega), apply(torque), apply(orientation);
+    apply(diameter), apply(mass), apply(inv_mass), apply(inertia), apply(volume), apply(species);
+    apply(id), apply(image), apply(phi), apply(u_fluid), apply(lift);
+  }
+
   /// Appends a grain at rest; diameter in units of the mean diameter.
   void add(const Vec<D>& pos, double d, Species s) {
     constexpr double pi = 3.14159265358979323846;

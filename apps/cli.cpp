@@ -126,33 +126,19 @@ int cmd_params(const ParamsArgs& a, std::ostream& out) {
                              {"drag", a.drag},
                              {"density_ratio", a.density_ratio},
                              {"lift", a.lift},
-                             {"re_star_convention", a.convention},
-                             {"B1", c.B1},
-                             {"B2", c.B2},
-                             {"v0", c.v0},
-                             {"re_p0", c.re_p0},
-                             {"tau_nu", c.tau_nu},
-                             {"tau_theta", c.tau_theta},
-                             {"re_star_study", c.re_star_study},
-                             {"re_star_stokes", c.re_star_stokes},
-                             {"u_clear", u_top}};
+                             {"re_star_convention", a.convention}};
+    for (const NamedValue& nv : named_values(c)) j[nv.name] = nv.value;
+    j["u_clear"] = u_top;
     out << j.dump(2) << "\n";
     return 0;
   }
   out << fmt::format("Θ = {:g}, Re* = {:g} ({} convention), {} drag, s = {:g}, λ = {:g}\n", a.theta, a.re_star,
                      a.convention, a.drag, a.density_ratio, a.lift);
-  auto row = [&](const char* k, double v, const char* what) {
+  auto row = [&](const char* k, double v, const std::string& what) {
     out << fmt::format("  {:<15} {:<14.6g} {}\n", k, v, what);
   };
-  row("B1", c.B1, "linear drag coefficient of the mean grain [m/t0]");
-  row("B2", c.B2, "quadratic drag coefficient [m/D]");
-  row("v0", c.v0, "fluid velocity scale [sqrt(g'D)]");
-  row("re_p0", c.re_p0, "particle Reynolds number v0 D/ν = 60 B2 v0/B1");
-  row("tau_nu", c.tau_nu, "viscous time m/B1 [t0]");
-  row("tau_theta", c.tau_theta, "sqrt(D/(Θ g')) [t0]");
-  row("re_star_study", c.re_star_study, "√3 τ_ν/τ_Θ");
-  row("re_star_stokes", c.re_star_stokes, "(18/√s) τ_ν/τ_Θ = u*D/ν for Stokes drag");
-  row("u_clear", u_top, fmt::format("fluid velocity where φ = 0, v0 f(0) ({}D profile) [sqrt(g'D)]", a.dim).c_str());
+  for (const NamedValue& nv : named_values(c)) row(nv.name, nv.value, nv.meaning);
+  row("u_clear", u_top, fmt::format("fluid velocity where φ = 0, v0 f(0) ({}D profile), sqrt(g'D)", a.dim));
   return 0;
 }
 

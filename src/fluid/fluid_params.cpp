@@ -26,6 +26,17 @@ FluidCoefficients derive_coefficients(const FluidInputs& in) {
   return c;
 }
 
+std::vector<NamedValue> named_values(const FluidCoefficients& c) {
+  return {{"B1", c.B1, "linear drag coefficient of the mean grain, m/t0"},
+          {"B2", c.B2, "quadratic drag coefficient of the mean grain, m/D"},
+          {"v0", c.v0, "fluid velocity scale, sqrt(g'D)"},
+          {"re_p0", c.re_p0, "particle Reynolds number v0 D/ν = 60 B2 v0/B1"},
+          {"tau_nu", c.tau_nu, "viscous time m/B1, t0"},
+          {"tau_theta", c.tau_theta, "sqrt(D/(Θ g')), t0"},
+          {"re_star_study", c.re_star_study, "√3 τ_ν/τ_Θ"},
+          {"re_star_stokes", c.re_star_stokes, "(18/√s) τ_ν/τ_Θ = u*D/ν for the grain's Stokes drag"}};
+}
+
 ThetaReStar recover_inputs(double B1, double B2, double v0, double density_ratio, ReStarConvention convention) {
   const double theta = (2.0 / 3.0) * (B1 * v0 + B2 * v0 * v0);
   return {theta, b1_prefactor(convention, density_ratio) * std::sqrt(theta) / B1};

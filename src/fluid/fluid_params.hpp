@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 namespace sedonset {
 
@@ -35,6 +36,15 @@ struct FluidCoefficients {
 /// Θ = (2/3)(B1 v0 + B2 v0²)/(m g'); B1 from Re* in the chosen convention;
 /// B2 = (π/20) ρ_f D² = 0.3 m/(s D) for quadratic drag.
 FluidCoefficients derive_coefficients(const FluidInputs& in);
+
+/// A named derived quantity, for every place that lists them (params, config.toml,
+/// summary.json), so the names and descriptions are written once.
+struct NamedValue {
+  const char* name;
+  double value;
+  const char* meaning;
+};
+std::vector<NamedValue> named_values(const FluidCoefficients& c);
 
 /// The inverse map, for checks: Θ and Re* (in `convention`) that give B1, B2, v0.
 struct ThetaReStar {

@@ -100,14 +100,7 @@ RunOutcome run_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& log
   j["theta"] = plan.fluid_inputs.theta;
   j["re_star"] = plan.fluid_inputs.re_star;
   j["re_star_convention"] = to_string(plan.fluid_inputs.convention);
-  j["re_star_study"] = c.re_star_study;
-  j["re_star_stokes"] = c.re_star_stokes;
-  j["re_p0"] = c.re_p0;
-  j["B1"] = c.B1;
-  j["B2"] = c.B2;
-  j["v0"] = c.v0;
-  j["tau_nu"] = c.tau_nu;
-  j["tau_theta"] = c.tau_theta;
+  for (const NamedValue& nv : named_values(c)) j[nv.name] = nv.value;
   j["tau_c"] = plan.tau_c;
   j["dt"] = plan.engine.dt;
   j["steps"] = r.steps;

@@ -157,14 +157,7 @@ std::string resolved_toml(const RunPlan& p) {
   row("gamma", p.engine.normal.gamma, "normal damping γ, 1/t0");
   row("tau_c", p.tau_c, "collision time, t0");
   row("dt", p.engine.dt, "time step, t0");
-  row("B1", c.B1, "linear drag of the mean grain, m/t0");
-  row("B2", c.B2, "quadratic drag of the mean grain, m/D");
-  row("v0", c.v0, "fluid velocity scale, sqrt(g'D)");
-  row("re_p0", c.re_p0, "particle Reynolds number 60 B2 v0/B1");
-  row("tau_nu", c.tau_nu, "viscous time m/B1, t0");
-  row("tau_theta", c.tau_theta, "sqrt(D/(Θ g')), t0");
-  row("re_star_study", c.re_star_study, "√3 τ_ν/τ_Θ");
-  row("re_star_stokes", c.re_star_stokes, "(18/√s) τ_ν/τ_Θ");
+  for (const NamedValue& nv : named_values(c)) row(nv.name, nv.value, nv.meaning);
   row("v_thresh_abs", p.cessation.v_thresh, "stop threshold on |v|, sqrt(g'D)");
   return out;
 }

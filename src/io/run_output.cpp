@@ -71,7 +71,10 @@ RunOutcome run_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& log
                                s.kinetic_energy, s.a_max, s.v_max, s.z_top, s.z_max_mobile);
   };
   if (opt.progress) {
-    hooks.on_check = [&](const Sample& s, double wall) {
+    double last_print = -1.0;
+    hooks.on_check = [&, last_print](const Sample& s, double wall) mutable {
+      if (last_print >= 0.0 && wall - last_print < 0.5) return;  // at most two lines a second
+      last_print = wall;
       const double frac = s.t / plan.cessation.t_max;
       const double eta = frac > 0 ? wall * (1.0 - frac) / frac : NAN;
       log << fmt::format("\r  t = {:.1f}/{:.0f} ({:3.0f}%)  q* = {:.4g}  mobile = {}/{}  ETA {}   ", s.t,

@@ -53,13 +53,17 @@ void BM_LocalPacking(benchmark::State& state) {
   Grains<3> g = e.grains();
   NeighborLists<3> nl(e.params().d_large, probe_reach(e.params().d_large, false), e.params().skin);
   nl.build(g, e.box());
+  if (state.range(1)) {  // spatially sorted
+    g.reorder(nl.cell_order());
+    nl.build(g, e.box());
+  }
   LiftScratch scratch;
   for (auto _ : state) local_packing(g, nl, e.params().d_large, false, scratch);
   state.counters["grains_per_s"] = benchmark::Counter(
       static_cast<double>(g.size()) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["probe_pairs_per_grain"] = static_cast<double>(nl.probe().pairs()) / static_cast<double>(g.size());
 }
-BENCHMARK(BM_LocalPacking)->Arg(400)->Arg(4000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LocalPacking)->Args({400, 0})->Args({4000, 0})->Args({4000, 1})->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

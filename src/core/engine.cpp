@@ -56,7 +56,7 @@ void Engine<D>::step() {
     g_.v[i] += g_.f[i] * (h * g_.inv_mass[i]);
     g_.x[i] += g_.v[i] * dt;
   }
-  if (lists_.needs_rebuild(g_)) lists_.build(g_, box_);
+  if (lists_.needs_rebuild(g_)) rebuild();
   // Predicted velocity v(t) + a(t) dt for the dissipative and fluid forces.
   for (std::size_t i = 0; i < n; ++i) g_.vp[i] = g_.v[i] + g_.f[i] * (h * g_.inv_mass[i]);
   ++steps_;
@@ -74,6 +74,22 @@ void Engine<D>::step() {
       g_.omega[i] = Spin<D>{};
     }
   }
+}
+
+template <int D>
+void Engine<D>::rebuild() {
+  lists_.build(g_, box_);
+  if (p_.sort_interval <= 0 || lists_.builds() % p_.sort_interval != 0) return;
+  // Grains that are near in space become near in memory, so the pair loops stream through
+  // cache lines instead of jumping across them. Identity travels in g_.id; the order is
+  // a deterministic function of the state, so a seed still fixes the trajectory.
+  const std::vector<std::uint32_t> order = lists_.cell_order();
+  g_.reorder(order);
+  for (auto* a : {&b1_, &b2_, &lift_force_}) {
+    const std::vector<double> copy = *a;
+    for (std::size_t k = 0; k < order.size(); ++k) (*a)[k] = copy[order[k]];
+  }
+  lists_.build(g_, box_);
 }
 
 template <int D>

@@ -35,8 +35,9 @@ struct EngineParams {
   double dt = 1e-3;      ///< t0
   double gravity = 1.0;  ///< g' (0 only for verification)
   bool floor = true;
-  double skin = 0.3;     ///< neighbor-list skin, D
-  double d_large = 1.0;  ///< largest grain diameter: sets the probe radius and cut-offs
+  double skin = 0.3;      ///< neighbor-list skin, D
+  int sort_interval = 8;  ///< list builds between spatial re-sorts of the grains (0: never)
+  double d_large = 1.0;   ///< largest grain diameter: sets the probe radius and cut-offs
   FluidModel fluid;
 };
 
@@ -72,6 +73,8 @@ class Engine {
 
  private:
   void compute_forces();
+  /// Rebuilds the lists, first re-sorting the grains into cell order when it is due.
+  void rebuild();
 
   Grains<D> g_;
   Box<D> box_;

@@ -70,6 +70,10 @@ class NeighborLists {
   double skin() const { return skin_; }
   long builds() const { return builds_; }
 
+  /// Grain indices in cell order as of the last build: the permutation that makes grains
+  /// that are close in space close in memory (spatial sorting).
+  const std::vector<std::uint32_t>& cell_order() const { return cell_items_; }
+
   /// Every pair from a list, as sorted keys with i ≤ j (for tests).
   std::vector<PairKey> keys(const PairList& list) const;
 

@@ -116,6 +116,8 @@ const std::vector<KeySpec>& schema() {
       real1("run.check_interval", 1.0, 0.0, 1e6, true, false, "t0", "time between stop checks"),
       real1("run.v_init", 0.05, 0.0, 10.0, false, false, "sqrt(g'D)", "spread of the initial random velocities"),
       real1("run.skin", 0.3, 0.01, 5.0, false, false, "D", "neighbor-list skin (numerics only)"),
+      integer("run.sort_interval", 8, 0, 1e6, "builds",
+              "neighbor-list builds between spatial re-sorts of the grains (0: never; numerics only)"),
 
       real1("output.interval", 1.0, 0.0, 1e6, true, false, "t0",
             "time between rows of timeseries.csv and profile samples"),

@@ -23,7 +23,10 @@ std::string xyz_frame(const Engine<D>& e) {
       "Properties=species:S:1:pos:R:3:velo:R:3:diameter:R:1:radius:R:1:size_class:S:1:id:I:1 "
       "pbc=\"T {} F\" Time={:.10g} dim={}\n",
       g.size(), box.length[0], ly, top, D == 3 ? "T" : "F", e.time(), D);
-  for (std::size_t i = 0; i < g.size(); ++i) {
+  // Rows in id order, whatever the current (spatially sorted) memory order.
+  std::vector<std::size_t> by_id(g.size());
+  for (std::size_t k = 0; k < g.size(); ++k) by_id[g.id[k]] = k;
+  for (const std::size_t i : by_id) {
     Vec<D> x = g.x[i];
     box.wrap(x);
     const double y = D == 3 ? x[1] : 0.0;

@@ -139,3 +139,31 @@ TEST(Beds, InterruptEndsTheRunWithEveryFile) {
   for (const char* f : {"config.toml", "summary.json", "timeseries.csv", "profiles.csv", "final.xyz"})
     EXPECT_TRUE(std::filesystem::exists(opt.out_dir / f)) << f;
 }
+
+TEST(Beds, SpatialSortingLeavesTheTrajectoryUnchanged) {
+  // Re-sorting changes only the order of floating-point sums: over a short stretch, before
+  // chaos amplifies round-off, the trajectory (compared grain by grain through the stable
+  // ids) agrees to round-off, whether grains are re-sorted at every build or never.
+  const double T = 3.0;  // the bed lands at t ≈ 0.5: a few hundred collisions, little chaos yet
+  auto trajectory = [T](int sort_interval) {
+    PlanResult p =
+        plan_from_text(kBed3, "bed.toml", {"fluid.theta=0.3", "run.sort_interval=" + std::to_string(sort_interval)});
+    Engine<3> e = build_engine<3>(*p.plan);
+    while (e.time() < T) e.step();
+    std::vector<Vec<3>> x(e.grains().size());
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      Vec<3> pos = e.grains().x[k];
+      pos[0] += e.grains().image[k][0] * e.box().length[0];  // continuous positions
+      pos[1] += e.grains().image[k][1] * e.box().length[1];
+      x[e.grains().id[k]] = pos;
+    }
+    return std::make_pair(x, e.lists().builds());
+  };
+  const auto [sorted, builds] = trajectory(1);
+  const auto [plain, builds_plain] = trajectory(0);
+  EXPECT_GT(builds, builds_plain);  // sorting did happen (each sort adds a build)
+  double worst = 0.0;
+  for (std::size_t k = 0; k < sorted.size(); ++k) worst = std::max(worst, norm(sorted[k] - plain[k]));
+  EXPECT_LT(worst, 1e-9);  // round-off grown over ~1000 steps of a falling, colliding bed
+  EXPECT_GT(worst, 0.0);   // the sums really were taken in another order (2e-13 when written)
+}

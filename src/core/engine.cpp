@@ -7,7 +7,7 @@ namespace sedonset {
 
 namespace {
 double probe_cut_for(const EngineParams& p) {
-  if (!p.fluid.enabled || p.fluid.phi_mode != PhiMode::kLocal) return 0.0;
+  if (!p.fluid.enabled || p.fluid.still || p.fluid.phi_mode != PhiMode::kLocal) return 0.0;
   return probe_reach(p.d_large, p.fluid.lambda != 0.0);
 }
 }  // namespace
@@ -37,7 +37,7 @@ Engine<D>::Engine(Grains<D> grains, const Box<D>& box, const EngineParams& param
 
 template <int D>
 void Engine<D>::refresh_fluid() {
-  if (!p_.fluid.enabled) return;
+  if (!p_.fluid.enabled || p_.fluid.still) return;  // still fluid: u_i, l_i stay 0
   const bool lift = p_.fluid.lambda != 0.0;
   if (p_.fluid.phi_mode == PhiMode::kLocal)
     local_packing(g_, lists_, p_.d_large, lift, lift_scratch_);
@@ -61,7 +61,7 @@ void Engine<D>::step() {
   for (std::size_t i = 0; i < n; ++i) g_.vp[i] = g_.v[i] + g_.f[i] * (h * g_.inv_mass[i]);
   ++steps_;
   time_ += dt;
-  if (p_.fluid.enabled && steps_ % p_.fluid.phi_interval == 0) refresh_fluid();
+  if (steps_ % p_.fluid.phi_interval == 0) refresh_fluid();
   compute_forces();
   // Second half kick: v(t + dt) = v(t + dt/2) + a(t + dt) dt/2.
   for (std::size_t i = 0; i < n; ++i) g_.v[i] += g_.f[i] * (h * g_.inv_mass[i]);

@@ -20,6 +20,7 @@ namespace sedonset {
 /// The fluid as the engine sees it: coefficients of the mean grain and the profile.
 struct FluidModel {
   bool enabled = true;
+  bool still = false;   ///< fluid at rest: u = 0 everywhere, no φ (settling, bed preparation)
   double B1 = 0.0;      ///< m/t0
   double B2 = 0.0;      ///< m/D
   double v0 = 0.0;      ///< sqrt(g'D)

@@ -77,6 +77,8 @@ const std::vector<KeySpec>& schema() {
             "normal restitution e_n of a head-on collision of mean grains"),
 
       flag("fluid.enabled", true, "apply the model fluid (false: gravity and contacts only)"),
+      choice("fluid.flow", "model", {"model", "still"},
+             "model: u = v0 f(φ) x̂; still: fluid at rest, drag only (settling, benchmarks)"),
       special("fluid.theta", Kind::kReal, Missing::kRequired, 0.0, 100.0, true, false, "", "Shields number Θ"),
       special("fluid.re_star", Kind::kReal, Missing::kRequired, 0.0, 1e7, true, false, "",
               "shear Reynolds number Re*, in fluid.re_star_convention"),

@@ -81,6 +81,7 @@ PlanResult make_plan(Config cfg) {
   p.coeffs = derive_coefficients(fi);
   FluidModel& fm = p.engine.fluid;
   fm.enabled = cfg.flag("fluid.enabled");
+  fm.still = cfg.text("fluid.flow") == "still";
   fm.B1 = p.coeffs.B1;
   fm.B2 = p.coeffs.B2;
   fm.v0 = p.coeffs.v0;

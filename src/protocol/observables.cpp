@@ -68,7 +68,7 @@ void ProfileAccumulator::add(const Engine<D>& e) {
   const FluidModel& fl = e.params().fluid;
   for (std::size_t k = 0; k < bins_; ++k) {
     fr.phi[k] = std::min(1.0, fr.solid[k] / slab);
-    fr.fluid[k] = fl.enabled ? fl.v0 * fl.profile.template f<D>(fr.phi[k]) : 0.0;
+    fr.fluid[k] = fl.enabled && !fl.still ? fl.v0 * fl.profile.template f<D>(fr.phi[k]) : 0.0;
   }
   frames_.push_back(std::move(fr));
   if (frames_.size() >= capacity_) {

@@ -65,6 +65,28 @@ void settles_at_terminal_velocity(double B1, double B2) {
 
 TEST(Drag, RelaxationInUniformFlow3D) { relaxes_in_uniform_flow<3>(); }
 TEST(Drag, RelaxationInUniformFlow2D) { relaxes_in_uniform_flow<2>(); }
+TEST(Drag, StillFluidBrakesAGrainExactly) {
+  // fluid.flow = "still": u = 0, so a grain launched at V0 obeys dV/dt = −(B1 V + B2 V²),
+  // V(t) = B1 V0 e^(−B1 t) / (B1 + B2 V0 (1 − e^(−B1 t))); φ is never computed.
+  const double B1 = 0.5, B2 = 0.1, V0 = 2.0;
+  EngineParams p = fluid_params<3>(B1, B2, 1.0, 0.0);
+  p.fluid.still = true;
+  Grains<3> g;
+  g.add({1.0, 1.0, 50.0}, 1.0, Species::kSmall);
+  g.v[0][0] = V0;
+  Engine<3> e(std::move(g), testkit::cube<3>(10.0), p);
+  double worst = 0.0;
+  while (e.time() < 10.0) {
+    e.step();
+    const double ex = std::exp(-B1 * e.time());
+    const double V = B1 * V0 * ex / (B1 + B2 * V0 * (1.0 - ex));
+    worst = std::max(worst, std::abs(e.grains().v[0][0] - V) / V);
+  }
+  EXPECT_LT(worst, 1e-4);
+  EXPECT_EQ(e.grains().phi[0], 0.0);
+  EXPECT_EQ(e.lists().probe().pairs(), 0u);
+}
+
 TEST(Drag, TerminalVelocityQuadratic) {
   settles_at_terminal_velocity<3>(0.5, 0.1);
   settles_at_terminal_velocity<2>(0.5, 0.1);

@@ -176,6 +176,12 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
   preset->add_option("name", preset_name, "preset name");
   preset->add_flag("--list", preset_list, "list the presets");
 
+  RunArgs ca;
+  auto* config = app.add_subcommand(
+      "config", "validate a config and print it resolved (defaults, derived values), without running");
+  config->add_option("config", ca.config, "TOML file or preset name")->required();
+  config->add_option("--set", ca.set, "override a key: section.key=value (repeatable)")->allow_extra_args(false);
+
   auto* keys = app.add_subcommand("keys", "print the configuration reference (Markdown)");
 
   try {
@@ -190,6 +196,17 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
   try {
     if (run->parsed()) return cmd_run(ra, out, err);
     if (params->parsed()) return cmd_params(pa, out);
+    if (config->parsed()) {
+      std::string text, stem;
+      if (!read_config_source(ca.config, text, stem, err)) return 2;
+      PlanResult pr = plan_from_text(text, ca.config, ca.set);
+      if (!pr.plan) {
+        print_errors(ca.config, pr.errors, err);
+        return 2;
+      }
+      out << resolved_toml(*pr.plan);
+      return 0;
+    }
     if (keys->parsed()) {
       out << schema_markdown();
       return 0;

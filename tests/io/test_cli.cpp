@@ -105,6 +105,17 @@ TEST(Cli, SetMayComeBeforeTheConfig) {
   EXPECT_NE(c.find("t_max = 1.0"), std::string::npos);
 }
 
+TEST(Cli, ConfigPrintsTheResolvedConfigWithoutRunning) {
+  const Result r = cli({"config", "S-2-quick", "--set", "system.n=80"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("n = 80"), std::string::npos);
+  EXPECT_NE(r.out.find("[derived]"), std::string::npos);
+  EXPECT_NE(r.out.find("drag = \"linear\""), std::string::npos);
+  const Result bad = cli({"config", "S-2-quick", "--set", "contact.restitution=0"});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("contact.restitution = 0: must be in (0, 1]"), std::string::npos) << bad.err;
+}
+
 TEST(Cli, ParamsJson) {
   const Result r = cli({"params", "--dim", "3", "--theta", "0.1", "--re-star", "1", "--drag", "linear", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;

@@ -4,7 +4,9 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
@@ -101,6 +103,43 @@ int cmd_run(const RunArgs& a, std::ostream& out, std::ostream& err) {
   return o.exit_code;
 }
 
+struct BenchArgs {
+  std::string config;
+  std::vector<std::string> set;
+  double settle = 50.0;  // t0 run before timing
+  double seconds = 5.0;  // wall time timed
+  int repeats = 3;
+};
+
+/// Settles the configured bed, then times whole steps: the number users compare.
+template <int D>
+int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
+  Engine<D> e = build_engine<D>(plan);
+  while (e.time() < a.settle) e.step();
+  std::vector<double> rates;
+  for (int r = 0; r < a.repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const long s0 = e.steps();
+    double wall = 0.0;
+    do {
+      for (int k = 0; k < 100; ++k) e.step();
+      wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    } while (wall < a.seconds);
+    rates.push_back(static_cast<double>(plan.n) * static_cast<double>(e.steps() - s0) / wall);
+  }
+  std::sort(rates.begin(), rates.end());
+  nlohmann::ordered_json j{
+      {"n", plan.n},
+      {"dim", plan.dim},
+      {"median_particle_steps_per_second", rates[rates.size() / 2]},
+      {"particle_steps_per_second", rates},
+      {"seconds_each", a.seconds},
+      {"settle", a.settle},
+      {"contact_pairs_per_grain", static_cast<double>(e.lists().contact().pairs()) / static_cast<double>(plan.n)}};
+  out << j.dump() << "\n";
+  return 0;
+}
+
 struct ParamsArgs {
   int dim = 3;
   double theta = 0, re_star = 0, density_ratio = 3.0, lift = 0.0;
@@ -176,6 +215,14 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
   preset->add_option("name", preset_name, "preset name");
   preset->add_flag("--list", preset_list, "list the presets");
 
+  BenchArgs ba;
+  auto* bench = app.add_subcommand("bench", "settle a bed, then time whole steps (median particle-steps/s, JSON)");
+  bench->add_option("config", ba.config, "TOML file or preset name")->required();
+  bench->add_option("--set", ba.set, "override a key: section.key=value (repeatable)")->allow_extra_args(false);
+  bench->add_option("--settle", ba.settle, "time to run before timing, t0")->check(CLI::NonNegativeNumber);
+  bench->add_option("--seconds", ba.seconds, "wall seconds per repetition")->check(CLI::PositiveNumber);
+  bench->add_option("--repeats", ba.repeats, "repetitions (the median is reported)")->check(CLI::Range(1, 100));
+
   RunArgs ca;
   auto* config = app.add_subcommand(
       "config", "validate a config and print it resolved (defaults, derived values), without running");
@@ -196,6 +243,16 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
   try {
     if (run->parsed()) return cmd_run(ra, out, err);
     if (params->parsed()) return cmd_params(pa, out);
+    if (bench->parsed()) {
+      std::string text, stem;
+      if (!read_config_source(ba.config, text, stem, err)) return 2;
+      PlanResult pr = plan_from_text(text, ba.config, ba.set);
+      if (!pr.plan) {
+        print_errors(ba.config, pr.errors, err);
+        return 2;
+      }
+      return pr.plan->dim == 2 ? bench_dim<2>(*pr.plan, ba, out) : bench_dim<3>(*pr.plan, ba, out);
+    }
     if (config->parsed()) {
       std::string text, stem;
       if (!read_config_source(ca.config, text, stem, err)) return 2;

@@ -116,6 +116,14 @@ TEST(Cli, ConfigPrintsTheResolvedConfigWithoutRunning) {
   EXPECT_NE(bad.err.find("contact.restitution = 0: must be in (0, 1]"), std::string::npos) << bad.err;
 }
 
+TEST(Cli, BenchTimesASettledBed) {
+  const Result r =
+      cli({"bench", "S-1-quick", "--set", "system.n=60", "--settle", "1", "--seconds", "0.05", "--repeats", "3"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"median_particle_steps_per_second\""), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"n\":60"), std::string::npos) << r.out;
+}
+
 TEST(Cli, ParamsJson) {
   const Result r = cli({"params", "--dim", "3", "--theta", "0.1", "--re-star", "1", "--drag", "linear", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;

@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# Side-by-side throughput of sedonset and LAMMPS (Debian package `lammps`) on the same
+# settled bed: frictionless Hookean normal contacts of the same stiffness, damping and
+# time step, gravity, a rigid floor, a linear drag toward zero velocity (LAMMPS
+# `fix viscous`, sedonset `fluid.flow = "still"` with linear drag), the same neighbor
+# skin, box and N. Each code settles its bed from a loose start, then runs REPEATS timed
+# stretches of at least SECONDS; the table gives medians in particle-steps/s.
+#
+#   bench/compare_lammps.sh            # 3D rows N = 400, 4000, 40000
+#   ROWS="400 4000" bench/compare_lammps.sh
+#
+# Status (issue #3): 3D fluid-off rows only; the 2D rows and the full-model rows are to come.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROWS=${ROWS:-"400 4000 40000"}
+SECONDS_EACH=${SECONDS_EACH:-5}
+REPEATS=${REPEATS:-3}
+SETTLE=${SETTLE:-20}  # t0
+
+if ! command -v lmp >/dev/null 2>&1; then
+  sudo=""; [ "$(id -u)" -eq 0 ] || sudo=sudo
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq lammps >/dev/null
+fi
+make -s build >/dev/null
+SED=build/sedonset
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+value() { grep -E "^$1 = " "$2" | head -1 | sed -E 's/^[^=]+= ([^ ]+).*/\1/'; }
+median() { tr ' ' '\n' | grep -v '^$' | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
+
+printf "%-28s %8s %16s %16s %7s\n" "scene" "N" "sedonset" "LAMMPS" "ratio"
+for n in $ROWS; do
+  sets=(--set system.n="$n" --set fluid.flow=still --set fluid.drag=linear --set fluid.theta=0.1 --set fluid.re_star=10)
+  $SED config S-1 "${sets[@]}" > "$work/cfg.toml"
+  lx=$(value lx "$work/cfg.toml"); ly=$(value ly "$work/cfg.toml")
+  dt=$(value dt "$work/cfg.toml"); gamma=$(value gamma "$work/cfg.toml")
+  K=$(value stiffness "$work/cfg.toml"); B1=$(value B1 "$work/cfg.toml")
+  ds=$(value d_small "$work/cfg.toml"); dl=$(value d_large "$work/cfg.toml")
+  skin=$(value skin "$work/cfg.toml")
+
+  sed_rate=$($SED bench S-1 "${sets[@]}" --settle "$SETTLE" --seconds "$SECONDS_EACH" --repeats "$REPEATS" |
+             sed -E 's/.*"median_particle_steps_per_second":([0-9.e+]+).*/\1/')
+
+  # LAMMPS: mass = (D_i/D)^3 needs density 6/π; kn δ equals K(1 − r/D_ij) for mean grains.
+  settle_steps=$(awk -v t="$SETTLE" -v dt="$dt" 'BEGIN {printf "%d", t / dt}')
+  timed_steps=$(awk -v n="$n" -v s="$SECONDS_EACH" 'BEGIN {x = s * 1.2e7 / n; printf "%d", x < 1000 ? 1000 : x}')
+  cat > "$work/bed.in" <<LMP
+units lj
+atom_style sphere
+dimension 3
+boundary p p fm
+newton off
+comm_modify vel yes
+region box block 0 $lx 0 $ly 0 $(awk -v n="$n" -v a="$lx" -v b="$ly" 'BEGIN {print 4 * n / (a * b) + 10}') units box
+create_box 2 box
+lattice sc $(awk -v d="$dl" 'BEGIN {print 1 / (1.01 * d) ^ 3}')
+region fill block 0 $lx 0 $ly 0.6 $(awk -v n="$n" -v a="$lx" -v b="$ly" 'BEGIN {print 3 * n / (a * b) + 3}') units box
+create_atoms 1 region fill
+group extra id > $n
+delete_atoms group extra
+set type 1 type/fraction 2 0.5 1234
+set type 1 diameter $ds
+set type 2 diameter $dl
+set group all density 1.9098593171
+pair_style gran/hooke $K 0.0 $gamma 0.0 0.0 0
+pair_coeff * *
+fix 1 all nve/sphere
+fix 2 all gravity 1.0 vector 0 0 -1
+fix 3 all wall/gran hooke $K 0.0 $gamma 0.0 0.0 0 zplane 0.0 NULL
+fix 4 all viscous $B1
+neighbor $skin bin
+neigh_modify delay 0 every 1 check yes
+timestep $dt
+thermo 100000
+run $settle_steps
+LMP
+  for r in $(seq "$REPEATS"); do echo "run $timed_steps" >> "$work/bed.in"; done
+  lmp -in "$work/bed.in" -log none -screen "$work/lmp.out" >/dev/null 2>&1 || { tail -5 "$work/lmp.out"; exit 1; }
+  lmp_rate=$(grep -E "^Loop time of" "$work/lmp.out" | tail -n "$REPEATS" |
+             awk '{printf "%.6g ", $12 * $9 / $4}' | median)
+  ratio=$(awk -v a="$sed_rate" -v b="$lmp_rate" 'BEGIN {printf "%.2f", a / b}')
+  printf "%-28s %8d %16.4g %16.4g %7s\n" "3D bed, fluid off + drag" "$n" "$sed_rate" "$lmp_rate" "$ratio"
+done

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "io/config.hpp"
 #include "io/files.hpp"
@@ -46,6 +47,21 @@ void print_errors(const std::string& source, const std::vector<std::string>& err
   for (const auto& e : errors) err << "  " << e << "\n";
 }
 
+/// Reads a config file or preset, applies overrides, validates and plans; prints every
+/// error and returns nothing when the input is bad.
+std::optional<RunPlan> load_plan(const std::string& source, const std::vector<std::string>& overrides,
+                                 std::ostream& err, std::string* stem_out = nullptr) {
+  std::string text, stem;
+  if (!read_config_source(source, text, stem, err)) return std::nullopt;
+  PlanResult pr = plan_from_text(text, source, overrides);
+  if (!pr.plan) {
+    print_errors(source, pr.errors, err);
+    return std::nullopt;
+  }
+  if (stem_out) *stem_out = stem;
+  return std::move(pr.plan);
+}
+
 struct RunArgs {
   std::string config;
   std::vector<std::string> set;
@@ -56,15 +72,11 @@ struct RunArgs {
 };
 
 int cmd_run(const RunArgs& a, std::ostream& out, std::ostream& err) {
-  std::string text, stem;
-  if (!read_config_source(a.config, text, stem, err)) return 2;
   std::vector<std::string> overrides = a.set;
   if (a.seed >= 0) overrides.push_back(fmt::format("run.seed={}", a.seed));
-  PlanResult pr = plan_from_text(text, a.config, overrides);
-  if (!pr.plan) {
-    print_errors(a.config, pr.errors, err);
-    return 2;
-  }
+  std::string stem;
+  const std::optional<RunPlan> plan = load_plan(a.config, overrides, err, &stem);
+  if (!plan) return 2;
   const std::filesystem::path dir = a.out.empty() ? std::filesystem::path("runs") / stem : std::filesystem::path(a.out);
   if (std::filesystem::exists(dir / "summary.json") && !a.force) {
     err << fmt::format(
@@ -80,7 +92,7 @@ int cmd_run(const RunArgs& a, std::ostream& out, std::ostream& err) {
   auto old = std::signal(SIGINT, on_sigint);
   RunOutcome o;
   try {
-    o = execute_run(*pr.plan, opt, err);
+    o = execute_run(*plan, opt, err);
   } catch (const std::exception& e) {
     std::signal(SIGINT, old);
     err << "sedonset: " << e.what() << "\n";
@@ -95,10 +107,9 @@ int cmd_run(const RunArgs& a, std::ostream& out, std::ostream& err) {
       out << fmt::format("at t = {:.6g}", r.t_stop);
     else
       out << fmt::format("at t = {:.6g}", r.t_end);
-    out << fmt::format(", q* = {:.4g}, phi_bulk = {:.3f}, {:.3g} particle-steps/s\n", r.q_star, r.bed.phi_bulk,
-                       r.wall_seconds > 0
-                           ? static_cast<double>(pr.plan->n * static_cast<std::size_t>(r.steps)) / r.wall_seconds
-                           : 0.0);
+    out << fmt::format(
+        ", q* = {:.4g}, phi_bulk = {:.3f}, {:.3g} particle-steps/s\n", r.q_star, r.bed.phi_bulk,
+        r.wall_seconds > 0 ? static_cast<double>(plan->n * static_cast<std::size_t>(r.steps)) / r.wall_seconds : 0.0);
   }
   return o.exit_code;
 }
@@ -244,24 +255,14 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
     if (run->parsed()) return cmd_run(ra, out, err);
     if (params->parsed()) return cmd_params(pa, out);
     if (bench->parsed()) {
-      std::string text, stem;
-      if (!read_config_source(ba.config, text, stem, err)) return 2;
-      PlanResult pr = plan_from_text(text, ba.config, ba.set);
-      if (!pr.plan) {
-        print_errors(ba.config, pr.errors, err);
-        return 2;
-      }
-      return pr.plan->dim == 2 ? bench_dim<2>(*pr.plan, ba, out) : bench_dim<3>(*pr.plan, ba, out);
+      const std::optional<RunPlan> plan = load_plan(ba.config, ba.set, err);
+      if (!plan) return 2;
+      return plan->dim == 2 ? bench_dim<2>(*plan, ba, out) : bench_dim<3>(*plan, ba, out);
     }
     if (config->parsed()) {
-      std::string text, stem;
-      if (!read_config_source(ca.config, text, stem, err)) return 2;
-      PlanResult pr = plan_from_text(text, ca.config, ca.set);
-      if (!pr.plan) {
-        print_errors(ca.config, pr.errors, err);
-        return 2;
-      }
-      out << resolved_toml(*pr.plan);
+      const std::optional<RunPlan> plan = load_plan(ca.config, ca.set, err);
+      if (!plan) return 2;
+      out << resolved_toml(*plan);
       return 0;
     }
     if (keys->parsed()) {

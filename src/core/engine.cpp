@@ -78,16 +78,19 @@ void Engine<D>::step() {
 
 template <int D>
 void Engine<D>::rebuild() {
-  lists_.build(g_, box_);
-  if (p_.sort_interval <= 0 || lists_.builds() % p_.sort_interval != 0) return;
-  // Grains that are near in space become near in memory, so the pair loops stream through
-  // cache lines instead of jumping across them. Identity travels in g_.id; the order is
-  // a deterministic function of the state, so a seed still fixes the trajectory.
-  const std::vector<std::uint32_t> order = lists_.cell_order();
-  g_.reorder(order);
-  for (auto* a : {&b1_, &b2_, &lift_force_}) {
-    const std::vector<double> copy = *a;
-    for (std::size_t k = 0; k < order.size(); ++k) (*a)[k] = copy[order[k]];
+  if (p_.sort_interval > 0 && (lists_.builds() + 1) % p_.sort_interval == 0) {
+    // Grains that are near in space become near in memory, so the pair loops stream
+    // through cache lines instead of jumping across them. The previous build's cell order
+    // is still a valid permutation (grains moved less than skin/2 since), so one build
+    // serves. Identity travels in g_.id; the order is a deterministic function of the
+    // state, so a seed still fixes the trajectory.
+    const std::vector<std::uint32_t> order = lists_.cell_order();
+    g_.reorder(order);
+    for (auto* a : {&b1_, &b2_, &lift_force_}) {
+      const std::vector<double> copy = *a;
+      for (std::size_t k = 0; k < order.size(); ++k) (*a)[k] = copy[order[k]];
+    }
+    ++sorts_;
   }
   lists_.build(g_, box_);
 }

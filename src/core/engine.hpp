@@ -61,6 +61,8 @@ class Engine {
   const Box<D>& box() const { return box_; }
   const EngineParams& params() const { return p_; }
   const NeighborLists<D>& lists() const { return lists_; }
+  /// Spatial re-sorts done so far (run.sort_interval).
+  long sorts() const { return sorts_; }
 
   /// Largest overlap fraction ξ = 1 − r/D_ij (grain or floor) of the last force evaluation.
   double max_overlap() const { return max_overlap_; }
@@ -74,7 +76,8 @@ class Engine {
 
  private:
   void compute_forces();
-  /// Rebuilds the lists, first re-sorting the grains into cell order when it is due.
+  /// Rebuilds the lists, first re-sorting the grains into the last build's cell order
+  /// when it is due.
   void rebuild();
 
   Grains<D> g_;
@@ -87,6 +90,7 @@ class Engine {
   std::vector<double> layer_scratch_;
   double time_ = 0.0;
   long steps_ = 0;
+  long sorts_ = 0;
   double max_overlap_ = 0.0;
 };
 

@@ -31,19 +31,10 @@ inline double disk_overlap(double r1, double r2, double d) {
   return r1 * r1 * std::acos(c1) + r2 * r2 * std::acos(c2) - 0.5 * std::sqrt(std::max(0.0, k));
 }
 
-/// Volume of the intersection of two balls: the sum of two spherical caps,
-/// V = π (r1 + r2 − d)² (d² + 2d(r1 + r2) − 3(r1 − r2)²) / (12 d).
-inline double ball_overlap(double r1, double r2, double d) {
-  if (d >= r1 + r2) return 0.0;
-  const double rmin = std::min(r1, r2);
-  if (d <= std::abs(r1 - r2)) return 4.0 / 3.0 * kPi * rmin * rmin * rmin;
-  const double s = r1 + r2 - d;
-  const double dr = r1 - r2;
-  return kPi * s * s * (d * d + 2.0 * d * (r1 + r2) - 3.0 * dr * dr) / (12.0 * d);
-}
-
-/// ball_overlap with 1/(12 d) supplied by the caller, so that the two lenses of one pair
-/// (probe_i ∩ grain_j and probe_j ∩ grain_i) share a single division.
+/// Volume of the intersection of two balls (sum of two spherical caps),
+/// V = π (r1 + r2 − d)² (d² + 2d(r1 + r2) − 3(r1 − r2)²) / (12 d), with 1/(12 d) supplied
+/// by the caller so the two lenses of one pair (probe_i ∩ grain_j, probe_j ∩ grain_i)
+/// share a single division.
 inline double ball_overlap_inv(double r1, double r2, double d, double inv12d) {
   if (d >= r1 + r2) return 0.0;
   const double rmin = std::min(r1, r2);
@@ -51,6 +42,11 @@ inline double ball_overlap_inv(double r1, double r2, double d, double inv12d) {
   const double s = r1 + r2 - d;
   const double dr = r1 - r2;
   return kPi * s * s * (d * d + 2.0 * d * (r1 + r2) - 3.0 * dr * dr) * inv12d;
+}
+
+/// Volume of the intersection of two balls of radii r1, r2 whose centres are d apart.
+inline double ball_overlap(double r1, double r2, double d) {
+  return d > 0.0 ? ball_overlap_inv(r1, r2, d, 1.0 / (12.0 * d)) : ball_overlap_inv(r1, r2, d, 0.0);
 }
 
 template <int Dim>

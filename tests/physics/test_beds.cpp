@@ -157,11 +157,12 @@ TEST(Beds, SpatialSortingLeavesTheTrajectoryUnchanged) {
       pos[1] += e.grains().image[k][1] * e.box().length[1];
       x[e.grains().id[k]] = pos;
     }
-    return std::make_pair(x, e.lists().builds());
+    return std::make_pair(x, e.sorts());
   };
-  const auto [sorted, builds] = trajectory(1);
-  const auto [plain, builds_plain] = trajectory(0);
-  EXPECT_GT(builds, builds_plain);  // sorting did happen (each sort adds a build)
+  const auto [sorted, sorts] = trajectory(1);
+  const auto [plain, sorts_plain] = trajectory(0);
+  EXPECT_GT(sorts, 0);  // sorting did happen, at every build
+  EXPECT_EQ(sorts_plain, 0);
   double worst = 0.0;
   for (std::size_t k = 0; k < sorted.size(); ++k) worst = std::max(worst, norm(sorted[k] - plain[k]));
   EXPECT_LT(worst, 1e-9);  // round-off grown over ~1000 steps of a falling, colliding bed

@@ -11,7 +11,16 @@ endif()
 # trajectory whatever the compiler decides to fuse (results are bit-reproducible).
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 # -fno-math-errno: sqrt becomes one instruction (no errno branch); results unchanged.
-add_compile_options(-ffp-contract=off -fno-math-errno)
+# -fopenmp-simd: the `omp simd` loops over list rows (reductions in a fixed lane order).
+add_compile_options(-ffp-contract=off -fno-math-errno -fopenmp-simd)
+
+# Wide vectors (AVX2/AVX-512) for the pair loops. The binary then runs only on CPUs like
+# the one that built it; turn off for a portable build (results differ only in the
+# summation order of the vectorised row sums).
+option(SEDONSET_NATIVE "Compile for the building machine's CPU (-march=native)" ON)
+if(SEDONSET_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 option(SEDONSET_WERROR "Treat warnings as errors" OFF)
 option(SEDONSET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)

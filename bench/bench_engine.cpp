@@ -57,7 +57,7 @@ void BM_LocalPacking(benchmark::State& state) {
     g.reorder(nl.cell_order());
     nl.build(g, e.box());
   }
-  LiftScratch scratch;
+  PackingScratch scratch;
   for (auto _ : state) local_packing(g, nl, e.params().d_large, false, scratch);
   state.counters["grains_per_s"] = benchmark::Counter(
       static_cast<double>(g.size()) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);

@@ -40,7 +40,7 @@ void Engine<D>::refresh_fluid() {
   if (!p_.fluid.enabled || p_.fluid.still) return;  // still fluid: u_i, l_i stay 0
   const bool lift = p_.fluid.lambda != 0.0;
   if (p_.fluid.phi_mode == PhiMode::kLocal)
-    local_packing(g_, lists_, p_.d_large, lift, lift_scratch_);
+    local_packing(g_, lists_, p_.d_large, lift, packing_scratch_);
   else
     layer_packing(g_, box_, p_.fluid.layer_dz, lift, layer_scratch_);
   for (std::size_t i = 0; i < g_.size(); ++i) g_.u_fluid[i] = p_.fluid.v0 * p_.fluid.profile.template f<D>(g_.phi[i]);
@@ -108,30 +108,36 @@ void Engine<D>::compute_forces() {
     g_.f[i][Z] = -g_.mass[i] * p_.gravity;
   }
 
-  // Normal contacts, F = [K ξ − γ m_ij (v_i − v_j)·n] n  (SPEC §3).
+  // Normal contacts, F = [K ξ − γ m_ij (v_i − v_j)·n] n  (SPEC §3). Pass 1 over pairs
+  // writes F to i's slot and −F to j's; pass 2 adds each grain's slots in slot order.
   const PairList& list = lists_.contact();
+  pair_force_.resize(list.slots());
   for (std::size_t i = 0; i < n; ++i) {
     const Vec<D> xi_pos = g_.x[i];
     const double ri = 0.5 * g_.diameter[i];
-    Vec<D> fi{};
     for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
       const std::uint32_t j = list.j[q];
+      Vec<D>& Fi = pair_force_[list.own_slot(i, q)];
+      Vec<D>& Fj = pair_force_[list.mirror[q]];
       const Vec<D> d = xi_pos - (g_.x[j] + lists_.shift(list.image[q]));
       const double dij = ri + 0.5 * g_.diameter[j];
       const double r2 = norm2(d);
-      if (r2 >= dij * dij) continue;
+      if (r2 >= dij * dij) {
+        Fi = Fj = Vec<D>{};
+        continue;
+      }
       const double r = std::sqrt(r2);
       const Vec<D> nrm = d * (1.0 / r);
       const double xi = 1.0 - r / dij;
       max_xi = std::max(max_xi, xi);
       const double m_ij = g_.mass[i] * g_.mass[j] / (g_.mass[i] + g_.mass[j]);
       const double vn = dot(g_.vp[i] - g_.vp[j], nrm);
-      const Vec<D> F = nrm * p_.normal.force(xi, m_ij, vn);
-      fi += F;
-      g_.f[j] -= F;
+      Fi = nrm * p_.normal.force(xi, m_ij, vn);
+      Fj = -Fi;
     }
-    g_.f[i] += fi;
   }
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) g_.f[i] += pair_force_[k];
 
   if (p_.fluid.enabled) {
     // F_f = B1_i w + B2_i |w| w + λ (B1_i v0 + B2_i v0²) l_i ẑ, w = u_i x̂ − v_i  (SPEC §4).

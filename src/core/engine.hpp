@@ -86,7 +86,8 @@ class Engine {
   NeighborLists<D> lists_;
   // Per-grain fluid constants: B1 D_i, B2 D_i², λ (B1_i v0 + B2_i v0²).
   std::vector<double> b1_, b2_, lift_force_;
-  LiftScratch lift_scratch_;
+  PackingScratch packing_scratch_;
+  std::vector<Vec<D>> pair_force_;  // one per contact-list slot
   std::vector<double> layer_scratch_;
   double time_ = 0.0;
   long steps_ = 0;

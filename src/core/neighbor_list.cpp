@@ -1,6 +1,7 @@
 #include "core/neighbor_list.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -39,16 +40,18 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
     shift_[c] = s;
   }
 
-  // Cell grid: cells at least the list cut-off wide; the stencil reaches as many cells
-  // as needed, so a box narrower than the cut-off still finds every image.
+  // Cell grid: cells about half the list cut-off wide (a stencil of 5³ half-width cells
+  // holds ~40 % fewer candidates than 3³ full-width ones); the stencil reaches as many
+  // cells as needed, so a box narrower than the cut-off still finds every image.
   const double list_cut = std::max(contact_cut_, probe_cut_) + skin_;
+  const double cell_target = list_cut / kCellsPerCut;
   int nc[D], reach[D];
   double cs[D], lo[D];
   for (int k = 0; k < P; ++k) {
-    nc[k] = std::max(1, static_cast<int>(std::floor(box.length[k] / list_cut)));
+    nc[k] = std::max(1, static_cast<int>(std::floor(box.length[k] / cell_target)));
     cs[k] = box.length[k] / nc[k];
     reach[k] = static_cast<int>(std::ceil(list_cut / cs[k]));
-    if (reach[k] > kMaxImage)
+    if (reach[k] > kMaxImage * nc[k])
       throw std::invalid_argument("box length " + std::to_string(box.length[k]) +
                                   " is too short for the neighbor cut-off " + std::to_string(list_cut));
     lo[k] = 0.0;
@@ -67,10 +70,11 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
     for (int k = 0; k < P; ++k) lateral *= nc[k];
     // A grain thrown far up must not create millions of empty cells: cap the layers.
     const long max_layers = std::max<long>(1, 4 * static_cast<long>(n) / lateral + 1);
-    nc[Z] = static_cast<int>(std::clamp<long>(static_cast<long>(std::floor((zhi - zlo) / list_cut)), 1, max_layers));
-    cs[Z] = std::max(list_cut, (zhi - zlo) / nc[Z]);
+    nc[Z] = static_cast<int>(
+        std::clamp<long>(static_cast<long>(std::floor((zhi - zlo) / cell_target)), 1, max_layers));
+    cs[Z] = std::max(cell_target, (zhi - zlo) / nc[Z]);
     lo[Z] = zlo;
-    reach[Z] = 1;
+    reach[Z] = std::min(nc[Z] - 1, static_cast<int>(std::ceil(list_cut / cs[Z])));
   }
   std::size_t n_cells = 1;
   for (int k = 0; k < D; ++k) n_cells *= static_cast<std::size_t>(nc[k]);
@@ -78,11 +82,25 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
   auto cell_coord = [&](const Vec<D>& p, int k) {
     return std::clamp(static_cast<int>((p[k] - lo[k]) / cs[k]), 0, nc[k] - 1);
   };
-  auto cell_index = [&](const int* c) {
-    std::size_t idx = 0;
-    for (int k = D - 1; k >= 0; --k) idx = idx * static_cast<std::size_t>(nc[k]) + static_cast<std::size_t>(c[k]);
-    return idx;
-  };
+
+  // When every periodic axis has at least 2·reach + 1 cells, each neighbouring cell is
+  // reached by exactly one stencil offset, so half the stencil suffices: the forward
+  // cells in full, and in a grain's own cell only the partners with a larger index.
+  // Narrower boxes take the full stencil, where one cell recurs under several images.
+  bool half_stencil = true;
+  for (int k = 0; k < P; ++k) half_stencil = half_stencil && nc[k] >= 2 * reach[k] + 1;
+
+  // The stencil of every cell: (cell, image code, own-cell flag). Offsets whose nearest
+  // point lies beyond the cut-off are dropped (measured with the smallest cell size, so
+  // the stencil depends on the cell counts only and is reused while they stay the same).
+  std::array<int, 2 * D + 1> key{};
+  std::copy(nc, nc + D, key.begin());
+  std::copy(reach, reach + D, key.begin() + D);
+  key[2 * D] = half_stencil ? 1 : 0;
+  if (key != stencil_key_) {
+    stencil_key_ = key;
+    build_stencil(nc, reach, half_stencil, list_cut, cell_target);
+  }
 
   // Counting sort of grains into cells.
   cell_of_.resize(n);
@@ -101,25 +119,76 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
   const double cc2 = (contact_cut_ + skin_) * (contact_cut_ + skin_);
   const double pc2 = probe_cut_ > 0.0 ? (probe_cut_ + skin_) * (probe_cut_ + skin_) : -1.0;
 
-  // When every periodic axis has at least 2·reach + 1 cells, each neighbouring cell is
-  // reached by exactly one stencil offset, so half the stencil suffices: the forward
-  // cells in full, and in a grain's own cell only the partners with a larger index.
-  // Narrower boxes take the full stencil, where one cell recurs under several images.
-  bool half_stencil = true;
-  for (int k = 0; k < P; ++k) half_stencil = half_stencil && nc[k] >= 2 * reach[k] + 1;
+  // Each (pair, image) once, in half lists.
+  for (PairList* l : {&contact_, &probe_}) {
+    l->start.assign(n + 1, 0);
+    l->j.clear();
+    l->image.clear();
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t cell = cell_of_[i];
+    const Vec<D> xi = g.x[i];
+    for (std::uint32_t t = stencil_start_[cell]; t < stencil_start_[cell + 1]; ++t) {
+      const StencilEntry& st = stencil_[t];
+      const Vec<D> xs = xi - shift_[st.code];
+      for (std::uint32_t q = cell_start_[st.cell]; q < cell_start_[st.cell + 1]; ++q) {
+        const std::uint32_t j = cell_items_[q];
+        // Half list: each (pair, image) once; a grain's own images once, positive shift.
+        if (st.filter && (j < i || (j == i && !st.positive_shift))) continue;
+        const double r2 = norm2(xs - g.x[j]);
+        if (r2 < pc2) {
+          probe_.j.push_back(j);
+          probe_.image.push_back(st.code);
+        }
+        if (r2 < cc2) {
+          contact_.j.push_back(j);
+          contact_.image.push_back(st.code);
+        }
+      }
+    }
+    contact_.start[i + 1] = static_cast<std::uint32_t>(contact_.j.size());
+    probe_.start[i + 1] = static_cast<std::uint32_t>(probe_.j.size());
+  }
+  index_rows(contact_);
+  index_rows(probe_);
+  x_build_.assign(g.x.begin(), g.x.end());
+  ++builds_;
+}
 
-  // The stencil of every cell, computed once per build: (cell, image code, own-cell flag).
+template <int D>
+void NeighborLists<D>::build_stencil(const int* nc, const int* reach, bool half_stencil, double list_cut,
+                                     double min_cell) {
+  std::size_t n_cells = 1;
+  for (int k = 0; k < D; ++k) n_cells *= static_cast<std::size_t>(nc[k]);
+  // Cells are numbered column by column (z fastest: a bed is only a few cells deep), the
+  // columns along a Morton curve, so cells that are near in space are near in number,
+  // in boxes of any size; the spatial sort (cell_order) inherits this locality.
+  const std::uint32_t n_cols = static_cast<std::uint32_t>(D == 3 ? nc[0] * nc[1] : nc[0]);
+  column_at_rank_.resize(n_cols);
+  for (std::uint32_t c = 0; c < n_cols; ++c) column_at_rank_[c] = c;
+  auto morton = [&](std::uint32_t col) {
+    const std::uint32_t cx = col % static_cast<std::uint32_t>(nc[0]);
+    const std::uint32_t cy = col / static_cast<std::uint32_t>(nc[0]);
+    std::uint64_t m = 0;
+    for (int b = 0; b < 16; ++b) m |= (std::uint64_t{(cx >> b) & 1u} << (2 * b)) | (std::uint64_t{(cy >> b) & 1u} << (2 * b + 1));
+    return m;
+  };
+  std::sort(column_at_rank_.begin(), column_at_rank_.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return morton(a) < morton(b); });
+  column_rank_.resize(n_cols);
+  for (std::uint32_t r = 0; r < n_cols; ++r) column_rank_[column_at_rank_[r]] = r;
+  for (int k = 0; k < D; ++k) nc_[k] = nc[k];
   const int ry = D == 3 ? reach[1] : 0;
+  auto gap = [&](int d) { return std::max(0, std::abs(d) - 1) * min_cell; };
   stencil_start_.assign(n_cells + 1, 0);
   stencil_.clear();
   for (std::size_t cell = 0; cell < n_cells; ++cell) {
     int ci[D];
-    std::size_t rest = cell;
-    for (int k = 0; k < D; ++k) {
-      ci[k] = static_cast<int>(rest % static_cast<std::size_t>(nc[k]));
-      rest /= static_cast<std::size_t>(nc[k]);
-    }
-    for (int dz = -1; dz <= 1; ++dz) {
+    const std::uint32_t col = column_at_rank_[cell / static_cast<std::size_t>(nc[kZ<D>])];
+    ci[0] = static_cast<int>(col % static_cast<std::uint32_t>(nc[0]));
+    if constexpr (D == 3) ci[1] = static_cast<int>(col / static_cast<std::uint32_t>(nc[0]));
+    ci[kZ<D>] = static_cast<int>(cell % static_cast<std::size_t>(nc[kZ<D>]));
+    for (int dz = -reach[kZ<D>]; dz <= reach[kZ<D>]; ++dz) {
       const int cz = ci[kZ<D>] + dz;
       if (cz < 0 || cz >= nc[kZ<D>]) continue;
       for (int dy = -ry; dy <= ry; ++dy) {
@@ -130,6 +199,9 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
           cy = u - ky * nc[1];
         }
         for (int dx = -reach[0]; dx <= reach[0]; ++dx) {
+          double g2 = gap(dx) * gap(dx) + gap(dz) * gap(dz);
+          if constexpr (D == 3) g2 += gap(dy) * gap(dy);
+          if (g2 >= list_cut * list_cut) continue;
           const bool own = dx == 0 && dy == 0 && dz == 0;
           const bool forward = dz > 0 || (dz == 0 && (dy > 0 || (dy == 0 && dx > 0)));
           if (half_stencil && !own && !forward) continue;
@@ -148,42 +220,24 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
     }
     stencil_start_[cell + 1] = static_cast<std::uint32_t>(stencil_.size());
   }
+}
 
-  contact_.start.assign(n + 1, 0);
-  contact_.j.clear();
-  contact_.image.clear();
-  probe_.start.assign(n + 1, 0);
-  probe_.j.clear();
-  probe_.image.clear();
+template <int D>
+void NeighborLists<D>::index_rows(PairList& l) {
+  const std::size_t n = l.start.size() - 1;
+  // Row of grain i: its own pairs in list order, then the pairs that name it as j, in the
+  // order of their first grain.
+  l.row.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t cell = cell_of_[i];
-    const Vec<D> xi = g.x[i];
-    for (std::uint32_t t = stencil_start_[cell]; t < stencil_start_[cell + 1]; ++t) {
-      const StencilEntry& st = stencil_[t];
-      const Vec<D> xs = xi - shift_[st.code];
-      for (std::uint32_t q = cell_start_[st.cell]; q < cell_start_[st.cell + 1]; ++q) {
-        const std::uint32_t j = cell_items_[q];
-        // Half list: each (pair, image) once; a grain's own images once, positive shift.
-        if (st.filter && (j < i || (j == i && !st.positive_shift))) continue;
-        const double r2 = norm2(xs - g.x[j]);
-        if (r2 < pc2) {
-          probe_.j.push_back(j);
-          probe_.image.push_back(st.code);
-          if (r2 < cc2) {
-            contact_.j.push_back(j);
-            contact_.image.push_back(st.code);
-          }
-        } else if (r2 < cc2) {  // only when there is no probe list
-          contact_.j.push_back(j);
-          contact_.image.push_back(st.code);
-        }
-      }
-    }
-    contact_.start[i + 1] = static_cast<std::uint32_t>(contact_.j.size());
-    probe_.start[i + 1] = static_cast<std::uint32_t>(probe_.j.size());
+    l.row[i + 1] += l.start[i + 1] - l.start[i];
+    for (std::uint32_t q = l.start[i]; q < l.start[i + 1]; ++q) ++l.row[l.j[q] + 1];
   }
-  x_build_.assign(g.x.begin(), g.x.end());
-  ++builds_;
+  for (std::size_t i = 0; i < n; ++i) l.row[i + 1] += l.row[i];
+  fill_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) fill_[i] = l.row[i] + (l.start[i + 1] - l.start[i]);
+  l.mirror.resize(l.pairs());
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t q = l.start[i]; q < l.start[i + 1]; ++q) l.mirror[q] = fill_[l.j[q]]++;
 }
 
 template <int D>

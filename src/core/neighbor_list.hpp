@@ -1,8 +1,15 @@
-// Cell list + Verlet neighbor lists in CSR form (half lists, each pair once), with a
-// skin: rebuilt when a grain has moved more than half the skin since the last build.
-// Two lists come out of one cell pass: the contact list (cut-off D_l + skin) and the
-// wider probe list the packing fraction needs (SPEC §4: probe radius R_i + D_l, so a
-// grain j matters up to R_i + D_l + R_j ≤ 2 D_l, more with lift probes).
+// Cell list + Verlet neighbor lists in CSR form, with a skin: rebuilt when a grain has
+// moved more than half the skin since the last build. Two lists come out of one cell
+// pass: the contact list (cut-off D_l + skin) and the wider probe list the packing
+// fraction needs (SPEC §4: probe radius R_i + D_l, so a grain j matters up to
+// R_i + D_l + R_j ≤ 2 D_l, more with lift probes).
+//
+// The lists are half lists (each pair once, so each pair's geometry is computed once),
+// and each carries a row index: every grain owns one slot per pair it belongs to, its
+// own pairs first, then those that name it as partner. A pair loop writes its two
+// results into the two slots (no two pairs share a slot, so threads never collide), and
+// each grain then sums its row in slot order. The sums therefore have one fixed order,
+// whatever the number of threads.
 //
 // Periodic images are explicit: a pair is (i, j, image) with r_ij = x_i − (x_j + shift),
 // so boxes shorter than two cut-offs (S-7 has L_x = 2.5 D) are handled exactly, including
@@ -10,6 +17,7 @@
 // Positions are wrapped into the box only at a rebuild, so shifts stay valid in between.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -19,13 +27,20 @@
 
 namespace sedonset {
 
-/// One half list in CSR form: the partners of i are j[start[i] .. start[i+1]); each
-/// interacting (pair, image) appears once, under either of its two grains.
+/// One half list in CSR form: the partners of i are j[start[i] .. start[i+1]), each with
+/// the image code of the shift to add to x_j; each interacting (pair, image) appears once,
+/// under either of its two grains. Slots: pair q of grain i writes its result for i to
+/// slot own_slot(i, q) and its result for j to slot mirror[q]; grain i's slots are
+/// row[i] .. row[i+1].
 struct PairList {
   std::vector<std::uint32_t> start;
   std::vector<std::uint32_t> j;
   std::vector<std::uint8_t> image;  ///< index into NeighborLists::shift()
+  std::vector<std::uint32_t> row;
+  std::vector<std::uint32_t> mirror;
   std::size_t pairs() const { return j.size(); }
+  std::size_t slots() const { return 2 * j.size(); }
+  std::uint32_t own_slot(std::size_t i, std::uint32_t q) const { return row[i] + (q - start[i]); }
 };
 
 /// A pair as the reference finder and the tests see it: i ≤ j, integer image (kx, ky).
@@ -47,6 +62,7 @@ template <int D>
 class NeighborLists {
  public:
   static constexpr int kMaxImage = 7;  ///< |k| ≤ 7 per periodic axis: fits a uint8 code
+  static constexpr int kCellsPerCut = 2;  ///< cells per list cut-off along each axis
 
   /// contact_cut, probe_cut: largest centre distance that can matter for each list
   /// (probe_cut = 0: no probe list). skin: extra distance so the lists stay valid until
@@ -85,9 +101,21 @@ class NeighborLists {
     return static_cast<std::uint8_t>((kx + kMaxImage) + (D == 3 ? (2 * kMaxImage + 1) * (ky + kMaxImage) : 0));
   }
 
+  /// Number of the cell at integer coordinates c (see build_stencil).
+  std::size_t cell_index(const int* c) const {
+    const std::uint32_t col = static_cast<std::uint32_t>(D == 3 ? c[0] + nc_[0] * c[1] : c[0]);
+    return static_cast<std::size_t>(column_rank_[col]) * static_cast<std::size_t>(nc_[kZ<D>]) +
+           static_cast<std::size_t>(c[kZ<D>]);
+  }
+  /// The per-cell stencils for a grid of nc cells with the given reach (in cells).
+  void build_stencil(const int* nc, const int* reach, bool half_stencil, double list_cut, double min_cell);
+  /// Fills row and mirror of a freshly built half list.
+  void index_rows(PairList& l);
+
   double contact_cut_, probe_cut_, skin_;
   long builds_ = 0;
   PairList contact_, probe_;
+  std::vector<std::uint32_t> fill_;
   std::vector<Vec<D>> shift_;
   std::vector<Vec<D>> x_build_;
   // Cell scratch, kept to avoid allocation on rebuild.
@@ -98,6 +126,9 @@ class NeighborLists {
     bool filter;          ///< apply the j > i rule (own cell, or any cell of the full stencil)
     bool positive_shift;  ///< the image keeps a grain's pair with itself (j == i)
   };
+  std::array<int, 2 * D + 1> stencil_key_{};  // nc, reach, half flag of the cached stencil
+  int nc_[D]{};
+  std::vector<std::uint32_t> column_rank_, column_at_rank_;
   std::vector<std::uint32_t> stencil_start_;
   std::vector<StencilEntry> stencil_;
 };

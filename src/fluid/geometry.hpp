@@ -18,30 +18,40 @@ constexpr double measure(double r) {
     return 4.0 / 3.0 * kPi * r * r * r;
 }
 
-/// Area of the intersection of two disks of radii r1, r2 whose centres are d apart.
-/// Lens = two circular segments: r² acos(c) − c r sqrt(1 − c²) for each circle, with
-/// c the cosine of the half-angle the chord subtends.
-inline double disk_overlap(double r1, double r2, double d) {
-  if (d >= r1 + r2) return 0.0;
-  const double rmin = std::min(r1, r2);
-  if (d <= std::abs(r1 - r2)) return kPi * rmin * rmin;
+/// The lens of two disks of radii r1, r2 whose centres are d apart, |r1 − r2| < d < r1 + r2:
+/// two circular segments, r² acos(c) − c r sqrt(1 − c²) for each circle, with c the
+/// cosine of the half-angle the chord subtends.
+inline double disk_lens(double r1, double r2, double d) {
   const double c1 = std::clamp((d * d + r1 * r1 - r2 * r2) / (2.0 * d * r1), -1.0, 1.0);
   const double c2 = std::clamp((d * d + r2 * r2 - r1 * r1) / (2.0 * d * r2), -1.0, 1.0);
   const double k = (-d + r1 + r2) * (d + r1 - r2) * (d - r1 + r2) * (d + r1 + r2);
   return r1 * r1 * std::acos(c1) + r2 * r2 * std::acos(c2) - 0.5 * std::sqrt(std::max(0.0, k));
 }
 
+/// Area of the intersection of two disks of radii r1, r2 whose centres are d apart.
+inline double disk_overlap(double r1, double r2, double d) {
+  if (d >= r1 + r2) return 0.0;
+  const double rmin = std::min(r1, r2);
+  if (d <= std::abs(r1 - r2)) return kPi * rmin * rmin;
+  return disk_lens(r1, r2, d);
+}
+
 /// Volume of the intersection of two balls (sum of two spherical caps),
 /// V = π (r1 + r2 − d)² (d² + 2d(r1 + r2) − 3(r1 − r2)²) / (12 d), with 1/(12 d) supplied
 /// by the caller so the two lenses of one pair (probe_i ∩ grain_j, probe_j ∩ grain_i)
 /// share a single division.
+/// ball_lens: the lens formula alone, for |r1 − r2| < d < r1 + r2.
+inline double ball_lens(double r1, double r2, double d, double inv12d) {
+  const double s = r1 + r2 - d;
+  const double dr = r1 - r2;
+  return kPi * s * s * (d * d + 2.0 * d * (r1 + r2) - 3.0 * dr * dr) * inv12d;
+}
+
 inline double ball_overlap_inv(double r1, double r2, double d, double inv12d) {
   if (d >= r1 + r2) return 0.0;
   const double rmin = std::min(r1, r2);
   if (d <= std::abs(r1 - r2)) return 4.0 / 3.0 * kPi * rmin * rmin * rmin;
-  const double s = r1 + r2 - d;
-  const double dr = r1 - r2;
-  return kPi * s * s * (d * d + 2.0 * d * (r1 + r2) - 3.0 * dr * dr) * inv12d;
+  return ball_lens(r1, r2, d, inv12d);
 }
 
 /// Volume of the intersection of two balls of radii r1, r2 whose centres are d apart.

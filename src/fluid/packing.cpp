@@ -8,70 +8,80 @@
 namespace sedonset {
 
 template <int D>
-void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, LiftScratch& scratch) {
+void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch) {
   using geometry::below_plane;
-  using geometry::overlap;
   constexpr int Z = kZ<D>;
   const std::size_t n = g.size();
-  // Covered measure of each probe, normalised at the end.
+  const PairList& list = nl.probe();
+  // Pass 1, over pairs: the part of each grain that lies in the other's probe (and, with
+  // lift, in its two shifted probes), written to the pair's two slots.
+  std::vector<double>& cov = scratch.phi;
   std::vector<double>& lo = scratch.below;
   std::vector<double>& hi = scratch.above;
+  cov.resize(list.slots());
   if (lift) {
-    lo.resize(n);
-    hi.resize(n);
+    lo.resize(list.slots());
+    hi.resize(list.slots());
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    const double r = 0.5 * g.diameter[i];
-    const double p = r + d_large;
-    g.phi[i] = g.volume[i] + below_plane<D>(p, g.x[i][Z]);
-    if (lift) {
-      lo[i] = below_plane<D>(p, g.x[i][Z] - r);
-      hi[i] = below_plane<D>(p, g.x[i][Z] + r);
-    }
-  }
-  const PairList& list = nl.probe();
   for (std::size_t i = 0; i < n; ++i) {
     const double ri = 0.5 * g.diameter[i];
     const double pi = ri + d_large;
     for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
       const std::uint32_t j = list.j[q];
+      const std::uint32_t si = list.own_slot(i, q), sj = list.mirror[q];
       const double rj = 0.5 * g.diameter[j];
       const double pj = rj + d_large;
       const Vec<D> d = g.x[i] - (g.x[j] + nl.shift(list.image[q]));
       const double d2 = norm2(d);
-      // The list reaches 2 D_l + skin; most pairs in the skin shell touch neither probe.
-      const double reach = d_large + ri + rj + (lift ? std::max(ri, rj) : 0.0);
-      if (d2 >= reach * reach) continue;
-      const double dist = std::sqrt(d2);
-      // A self-image pair (j == i) adds both images ±shift: same volume twice.
+      // Probe i ∩ grain j and probe j ∩ grain i; both probes reach the other grain out to
+      // the same distance, pi + rj = pj + ri. Written without branches in 3D: which case a
+      // pair falls in changes from pair to pair, and mispredicted branches would cost more
+      // than the arithmetic they skip.
+      const double in_i = (pi - rj) * (pi - rj), in_j = (pj - ri) * (pj - ri);
+      const bool in_reach = d2 < (pi + rj) * (pi + rj);
       if constexpr (D == 3) {
+        const double dist = std::sqrt(d2);
         const double inv12d = 1.0 / (12.0 * dist);
-        g.phi[i] += geometry::ball_overlap_inv(pi, rj, dist, inv12d);
-        g.phi[j] += geometry::ball_overlap_inv(pj, ri, dist, inv12d);
+        const double li = d2 <= in_i ? g.volume[j] : geometry::ball_lens(pi, rj, dist, inv12d);
+        const double lj = d2 <= in_j ? g.volume[i] : geometry::ball_lens(pj, ri, dist, inv12d);
+        cov[si] = in_reach ? li : 0.0;
+        cov[sj] = in_reach ? lj : 0.0;
+      } else if (!in_reach) {
+        cov[si] = cov[sj] = 0.0;
       } else {
-        g.phi[i] += overlap<D>(pi, rj, dist);
-        g.phi[j] += overlap<D>(pj, ri, dist);
+        const double dist = std::sqrt(d2);
+        cov[si] = d2 <= in_i ? g.volume[j] : geometry::disk_lens(pi, rj, dist);
+        cov[sj] = d2 <= in_j ? g.volume[i] : geometry::disk_lens(pj, ri, dist);
       }
       if (lift) {
+        using geometry::overlap;
         Vec<D> dlo = d, dhi = d;  // probe centre minus the other grain's centre
         dlo[Z] -= ri;
         dhi[Z] += ri;
-        lo[i] += overlap<D>(pi, rj, norm(dlo));
-        hi[i] += overlap<D>(pi, rj, norm(dhi));
+        lo[si] = overlap<D>(pi, rj, norm(dlo));
+        hi[si] = overlap<D>(pi, rj, norm(dhi));
         Vec<D> elo = d, ehi = d;  // j's probes at x_j ∓ R_j ẑ, seen from x_i: −(d ± R_j ẑ)
         elo[Z] += rj;
         ehi[Z] -= rj;
-        lo[j] += overlap<D>(pj, ri, norm(elo));
-        hi[j] += overlap<D>(pj, ri, norm(ehi));
+        lo[sj] = overlap<D>(pj, ri, norm(elo));
+        hi[sj] = overlap<D>(pj, ri, norm(ehi));
       }
     }
   }
+  // Pass 2, over grains: sum the grain's slots in slot order. The part of the probe below
+  // the floor counts as covered; grain i itself lies inside its probe. A self-image pair
+  // (j == i) fills two slots of the same row: both images ±shift count.
   for (std::size_t i = 0; i < n; ++i) {
-    const double inv = 1.0 / geometry::measure<D>(0.5 * g.diameter[i] + d_large);
-    g.phi[i] = std::min(1.0, g.phi[i] * inv);
+    const double r = 0.5 * g.diameter[i];
+    const double p = r + d_large;
+    const double inv = 1.0 / geometry::measure<D>(p);
+    const double z = g.x[i][Z];
+    const std::uint32_t b = list.row[i], e = list.row[i + 1];
+    g.phi[i] = std::min(1.0, (g.volume[i] + below_plane<D>(p, z) + slot_sum(cov.data(), b, e)) * inv);
     if (lift) {
-      const double dphi = std::min(1.0, lo[i] * inv) - std::min(1.0, hi[i] * inv);
-      g.lift[i] = dphi / 0.3;
+      const double l = below_plane<D>(p, z - r) + slot_sum(lo.data(), b, e);
+      const double h = below_plane<D>(p, z + r) + slot_sum(hi.data(), b, e);
+      g.lift[i] = (std::min(1.0, l * inv) - std::min(1.0, h * inv)) / 0.3;
     } else {
       g.lift[i] = 0.0;
     }
@@ -122,8 +132,8 @@ void layer_packing(Grains<D>& g, const Box<D>& box, double dz, bool lift, std::v
   }
 }
 
-template void local_packing<2>(Grains<2>&, const NeighborLists<2>&, double, bool, LiftScratch&);
-template void local_packing<3>(Grains<3>&, const NeighborLists<3>&, double, bool, LiftScratch&);
+template void local_packing<2>(Grains<2>&, const NeighborLists<2>&, double, bool, PackingScratch&);
+template void local_packing<3>(Grains<3>&, const NeighborLists<3>&, double, bool, PackingScratch&);
 template void layer_profile<2>(const Grains<2>&, const Box<2>&, double, std::vector<double>&);
 template void layer_profile<3>(const Grains<3>&, const Box<3>&, double, std::vector<double>&);
 template void layer_packing<2>(Grains<2>&, const Box<2>&, double, bool, std::vector<double>&);

@@ -20,14 +20,24 @@ namespace sedonset {
 /// (R_i + D_l + R_j ≤ 2 D_l), or one of its lift probes (≤ 2.5 D_l).
 inline double probe_reach(double d_large, bool lift) { return (lift ? 2.5 : 2.0) * d_large; }
 
-/// Covered measure of the two lift probes per grain; kept between calls (no allocation).
-struct LiftScratch {
-  std::vector<double> below, above;
+/// Per-slot covered measures of the probe list (see PairList); kept between calls so a
+/// refresh allocates nothing.
+struct PackingScratch {
+  std::vector<double> phi, below, above;
 };
 
-/// Fills g.phi (and g.lift when `lift`) from the probe list, exactly.
+/// Sum of slot values b .. e in slot order (the fixed order every per-grain sum uses).
+inline double slot_sum(const double* v, std::uint32_t b, std::uint32_t e) {
+  double s = 0.0;
+  for (std::uint32_t k = b; k < e; ++k) s += v[k];
+  return s;
+}
+
+/// Fills g.phi (and g.lift when `lift`) from the probe list, exactly. Each pair's lenses
+/// are computed once; each grain's value is the sum of its row slots in slot order, so
+/// the result does not depend on how the pairs are split over threads.
 template <int D>
-void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, LiftScratch& scratch);
+void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch);
 
 /// The horizontally averaged profile φ(z) in bins [k dz, (k+1) dz), from exact slab
 /// intersections; `profile` is resized to cover every grain.

@@ -20,7 +20,7 @@ template <int D>
 void compute(Grains<D>& g, const Box<D>& box, bool lift = false) {
   NeighborLists<D> nl(kDl, probe_reach(kDl, lift), 0.3);
   nl.build(g, box);
-  LiftScratch s;
+  PackingScratch s;
   local_packing(g, nl, kDl, lift, s);
 }
 

@@ -37,6 +37,7 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(fmt REQUIRED)
+find_package(OpenMP REQUIRED)
 
 function(sedonset_library name)
   add_library(${name} STATIC ${ARGN})
@@ -45,8 +46,9 @@ function(sedonset_library name)
 endfunction()
 
 sedonset_library(sedonset_core src/core/neighbor_list.cpp src/core/engine.cpp)
-target_link_libraries(sedonset_core PUBLIC sedonset_fluid)
+target_link_libraries(sedonset_core PUBLIC sedonset_fluid OpenMP::OpenMP_CXX)
 sedonset_library(sedonset_fluid src/fluid/fluid_params.cpp src/fluid/packing.cpp)
+target_link_libraries(sedonset_fluid PUBLIC OpenMP::OpenMP_CXX)
 
 sedonset_library(sedonset_protocol src/protocol/lattice.cpp src/protocol/observables.cpp src/protocol/cessation.cpp)
 target_link_libraries(sedonset_protocol PUBLIC sedonset_core)

@@ -69,6 +69,7 @@ struct RunArgs {
   std::int64_t seed = -1;
   bool quiet = false;
   bool force = false;
+  int threads = 1;
 };
 
 int cmd_run(const RunArgs& a, std::ostream& out, std::ostream& err) {
@@ -88,6 +89,7 @@ int cmd_run(const RunArgs& a, std::ostream& out, std::ostream& err) {
   opt.out_dir = dir;
   opt.progress = !a.quiet && isatty(STDERR_FILENO);
   opt.interrupt = &g_interrupted;
+  opt.threads = a.threads;
   g_interrupted.store(false);
   auto old = std::signal(SIGINT, on_sigint);
   RunOutcome o;
@@ -120,12 +122,13 @@ struct BenchArgs {
   double settle = 50.0;  // t0 run before timing
   double seconds = 5.0;  // wall time timed
   int repeats = 3;
+  int threads = 1;
 };
 
 /// Settles the configured bed, then times whole steps: the number users compare.
 template <int D>
 int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
-  Engine<D> e = build_engine<D>(plan);
+  Engine<D> e = build_engine<D>(plan, a.threads);
   while (e.time() < a.settle) e.step();
   std::vector<double> rates;
   for (int r = 0; r < a.repeats; ++r) {
@@ -145,6 +148,7 @@ int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
       {"median_particle_steps_per_second", rates[rates.size() / 2]},
       {"particle_steps_per_second", rates},
       {"seconds_each", a.seconds},
+      {"threads", a.threads},
       {"settle", a.settle},
       {"contact_pairs_per_grain", static_cast<double>(e.lists().contact().pairs()) / static_cast<double>(plan.n)}};
   out << j.dump() << "\n";
@@ -207,6 +211,8 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
   run->add_option("--seed", ra.seed, "random seed (overrides run.seed)")->check(CLI::NonNegativeNumber);
   run->add_flag("--quiet", ra.quiet, "no progress line and no summary line");
   run->add_flag("--force", ra.force, "overwrite a finished run in --out");
+  run->add_option("--threads", ra.threads, "OpenMP threads for this run (same results for any number)")
+      ->check(CLI::Range(1, 1024));
 
   ParamsArgs pa;
   auto* params = app.add_subcommand("params", "print the fluid coefficients and time scales of (Θ, Re*)");
@@ -233,6 +239,7 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
   bench->add_option("--settle", ba.settle, "time to run before timing, t0")->check(CLI::NonNegativeNumber);
   bench->add_option("--seconds", ba.seconds, "wall seconds per repetition")->check(CLI::PositiveNumber);
   bench->add_option("--repeats", ba.repeats, "repetitions (the median is reported)")->check(CLI::Range(1, 100));
+  bench->add_option("--threads", ba.threads, "OpenMP threads")->check(CLI::Range(1, 1024));
 
   RunArgs ca;
   auto* config = app.add_subcommand(

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/parallel.hpp"
+
 namespace sedonset {
 
 namespace {
@@ -16,6 +18,8 @@ template <int D>
 Engine<D>::Engine(Grains<D> grains, const Box<D>& box, const EngineParams& params)
     : g_(std::move(grains)), box_(box), p_(params), lists_(params.d_large, probe_cut_for(params), params.skin) {
   const std::size_t n = g_.size();
+  lists_.set_threads(p_.threads);
+  team_ = team_size(p_.threads, n);
   b1_.resize(n);
   b2_.resize(n);
   lift_force_.resize(n);
@@ -40,10 +44,12 @@ void Engine<D>::refresh_fluid() {
   if (!p_.fluid.enabled || p_.fluid.still) return;  // still fluid: u_i, l_i stay 0
   const bool lift = p_.fluid.lambda != 0.0;
   if (p_.fluid.phi_mode == PhiMode::kLocal)
-    local_packing(g_, lists_, p_.d_large, lift, packing_scratch_);
+    local_packing(g_, lists_, p_.d_large, lift, packing_scratch_, p_.threads);
   else
     layer_packing(g_, box_, p_.fluid.layer_dz, lift, layer_scratch_);
-  for (std::size_t i = 0; i < g_.size(); ++i) g_.u_fluid[i] = p_.fluid.v0 * p_.fluid.profile.template f<D>(g_.phi[i]);
+  const std::size_t n = g_.size();
+#pragma omp parallel for schedule(static) num_threads(team_) if (team_ > 1)
+  for (std::size_t i = 0; i < n; ++i) g_.u_fluid[i] = p_.fluid.v0 * p_.fluid.profile.template f<D>(g_.phi[i]);
 }
 
 template <int D>
@@ -52,24 +58,26 @@ void Engine<D>::step() {
   const double dt = p_.dt;
   const double h = 0.5 * dt;
   // Half kick and drift: v(t + dt/2) = v + a dt/2, x(t + dt) = x + v(t + dt/2) dt.
+#pragma omp parallel for simd schedule(static) num_threads(team_) if (team_ > 1)
   for (std::size_t i = 0; i < n; ++i) {
     g_.v[i] += g_.f[i] * (h * g_.inv_mass[i]);
     g_.x[i] += g_.v[i] * dt;
   }
   if (lists_.needs_rebuild(g_)) rebuild();
   // Predicted velocity v(t) + a(t) dt for the dissipative and fluid forces.
+#pragma omp parallel for simd schedule(static) num_threads(team_) if (team_ > 1)
   for (std::size_t i = 0; i < n; ++i) g_.vp[i] = g_.v[i] + g_.f[i] * (h * g_.inv_mass[i]);
   ++steps_;
   time_ += dt;
   if (steps_ % p_.fluid.phi_interval == 0) refresh_fluid();
   compute_forces();
-  // Second half kick: v(t + dt) = v(t + dt/2) + a(t + dt) dt/2.
-  for (std::size_t i = 0; i < n; ++i) g_.v[i] += g_.f[i] * (h * g_.inv_mass[i]);
-  // The floor has infinite friction: a touching grain's horizontal velocity and spin
-  // are held at zero (its horizontal force was zeroed in compute_forces).
-  if (p_.floor) {
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!on_floor(i)) continue;
+  // Second half kick: v(t + dt) = v(t + dt/2) + a(t + dt) dt/2. The floor has infinite
+  // friction: a touching grain's horizontal velocity and spin are held at zero (its
+  // horizontal force was zeroed in compute_forces).
+#pragma omp parallel for schedule(static) num_threads(team_) if (team_ > 1)
+  for (std::size_t i = 0; i < n; ++i) {
+    g_.v[i] += g_.f[i] * (h * g_.inv_mass[i]);
+    if (p_.floor && on_floor(i)) {
       for (int k = 0; k < kZ<D>; ++k) g_.v[i][k] = 0.0;
       g_.omega[i] = Spin<D>{};
     }
@@ -101,17 +109,13 @@ void Engine<D>::compute_forces() {
   const std::size_t n = g_.size();
   const double K = p_.normal.stiffness;
   const double gamma = p_.normal.gamma;
+  const PairList& list = lists_.contact();
+  pair_force_.resize(list.slots());
   double max_xi = 0.0;
-
-  for (std::size_t i = 0; i < n; ++i) {
-    g_.f[i] = Vec<D>{};
-    g_.f[i][Z] = -g_.mass[i] * p_.gravity;
-  }
 
   // Normal contacts, F = [K ξ − γ m_ij (v_i − v_j)·n] n  (SPEC §3). Pass 1 over pairs
   // writes F to i's slot and −F to j's; pass 2 adds each grain's slots in slot order.
-  const PairList& list = lists_.contact();
-  pair_force_.resize(list.slots());
+#pragma omp parallel for schedule(static) num_threads(team_) if (team_ > 1) reduction(max : max_xi)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec<D> xi_pos = g_.x[i];
     const double ri = 0.5 * g_.diameter[i];
@@ -136,32 +140,36 @@ void Engine<D>::compute_forces() {
       Fj = -Fi;
     }
   }
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) g_.f[i] += pair_force_[k];
 
-  if (p_.fluid.enabled) {
-    // F_f = B1_i w + B2_i |w| w + λ (B1_i v0 + B2_i v0²) l_i ẑ, w = u_i x̂ − v_i  (SPEC §4).
-    for (std::size_t i = 0; i < n; ++i) {
+  // Pass 2 and the one-grain forces: gravity, the fluid (SPEC §4),
+  // F_f = B1_i w + B2_i |w| w + λ (B1_i v0 + B2_i v0²) l_i ẑ, w = u_i x̂ − v_i, and the
+  // floor as a mirror image, F = K (1 − 2z/D_i) − γ m_i v_z with reduced mass m_i
+  // (SPEC §2); the horizontal force on a touching grain is taken up by the floor's
+  // infinite friction.
+  const bool fluid = p_.fluid.enabled;
+#pragma omp parallel for schedule(static) num_threads(team_) if (team_ > 1) reduction(max : max_xi)
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec<D> f{};
+    f[Z] = -g_.mass[i] * p_.gravity;
+    for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) f += pair_force_[k];
+    if (fluid) {
       Vec<D> w = -g_.vp[i];
       w[0] += g_.u_fluid[i];
       const double coef = b1_[i] + b2_[i] * norm(w);
-      g_.f[i] += w * coef;
-      g_.f[i][Z] += lift_force_[i] * g_.lift[i];
+      f += w * coef;
+      f[Z] += lift_force_[i] * g_.lift[i];
     }
-  }
-
-  if (p_.floor) {
-    // Floor as a mirror image: F = K (1 − 2z/D_i) − γ m_i v_z, reduced mass m_i (SPEC §2);
-    // the horizontal force on a touching grain is taken up by the floor's infinite friction.
-    for (std::size_t i = 0; i < n; ++i) {
+    if (p_.floor) {
       const double z = g_.x[i][Z];
       const double ri = 0.5 * g_.diameter[i];
-      if (z >= ri) continue;
-      const double xi = 1.0 - z / ri;
-      max_xi = std::max(max_xi, xi);
-      g_.f[i][Z] += K * xi - gamma * g_.mass[i] * g_.vp[i][Z];
-      for (int k = 0; k < Z; ++k) g_.f[i][k] = 0.0;
+      if (z < ri) {
+        const double xi = 1.0 - z / ri;
+        max_xi = std::max(max_xi, xi);
+        f[Z] += K * xi - gamma * g_.mass[i] * g_.vp[i][Z];
+        for (int k = 0; k < Z; ++k) f[k] = 0.0;
+      }
     }
+    g_.f[i] = f;
   }
   max_overlap_ = max_xi;
 }

@@ -39,6 +39,7 @@ struct EngineParams {
   double skin = 0.3;      ///< neighbor-list skin, D
   int sort_interval = 8;  ///< list builds between spatial re-sorts of the grains (0: never)
   double d_large = 1.0;   ///< largest grain diameter: sets the probe radius and cut-offs
+  int threads = 1;        ///< OpenMP threads per engine; results do not depend on it
   FluidModel fluid;
 };
 
@@ -63,6 +64,8 @@ class Engine {
   const NeighborLists<D>& lists() const { return lists_; }
   /// Spatial re-sorts done so far (run.sort_interval).
   long sorts() const { return sorts_; }
+  /// Threads the per-grain loops actually use (params().threads, fewer for small beds).
+  int threads_in_use() const { return team_; }
 
   /// Largest overlap fraction ξ = 1 − r/D_ij (grain or floor) of the last force evaluation.
   double max_overlap() const { return max_overlap_; }
@@ -92,6 +95,7 @@ class Engine {
   double time_ = 0.0;
   long steps_ = 0;
   long sorts_ = 0;
+  int team_ = 1;  // threads for the per-grain loops (team_size of p_.threads and N)
   double max_overlap_ = 0.0;
 };
 

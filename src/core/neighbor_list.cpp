@@ -1,5 +1,7 @@
 #include "core/neighbor_list.hpp"
 
+#include "core/parallel.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -119,35 +121,61 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
   const double cc2 = (contact_cut_ + skin_) * (contact_cut_ + skin_);
   const double pc2 = probe_cut_ > 0.0 ? (probe_cut_ + skin_) * (probe_cut_ + skin_) : -1.0;
 
-  // Each (pair, image) once, in half lists.
-  for (PairList* l : {&contact_, &probe_}) {
-    l->start.assign(n + 1, 0);
-    l->j.clear();
-    l->image.clear();
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t cell = cell_of_[i];
-    const Vec<D> xi = g.x[i];
-    for (std::uint32_t t = stencil_start_[cell]; t < stencil_start_[cell + 1]; ++t) {
-      const StencilEntry& st = stencil_[t];
-      const Vec<D> xs = xi - shift_[st.code];
-      for (std::uint32_t q = cell_start_[st.cell]; q < cell_start_[st.cell + 1]; ++q) {
-        const std::uint32_t j = cell_items_[q];
-        // Half list: each (pair, image) once; a grain's own images once, positive shift.
-        if (st.filter && (j < i || (j == i && !st.positive_shift))) continue;
-        const double r2 = norm2(xs - g.x[j]);
-        if (r2 < pc2) {
-          probe_.j.push_back(j);
-          probe_.image.push_back(st.code);
-        }
-        if (r2 < cc2) {
-          contact_.j.push_back(j);
-          contact_.image.push_back(st.code);
+  // Each (pair, image) once, in half lists. Threads take blocks of grains and fill
+  // private lists; a grain's row depends only on the cells, so the joined lists are the
+  // same for any split.
+  const int T = team_size(threads_, n);
+  if (static_cast<int>(parts_.size()) < T) parts_.resize(static_cast<std::size_t>(T));
+  contact_.start.assign(n + 1, 0);
+  probe_.start.assign(n + 1, 0);
+#pragma omp parallel num_threads(T) if (T > 1)
+  {
+    const int t = omp_get_thread_num();
+    Part& part = parts_[static_cast<std::size_t>(t)];
+    for (PairList* l : {&part.contact, &part.probe}) {
+      l->j.clear();
+      l->image.clear();
+    }
+    for (std::size_t i = block_begin(n, t, T); i < block_begin(n, t + 1, T); ++i) {
+      const std::uint32_t cell = cell_of_[i];
+      const Vec<D> xi = g.x[i];
+      const std::size_t c0 = part.contact.j.size(), p0 = part.probe.j.size();
+      for (std::uint32_t s = stencil_start_[cell]; s < stencil_start_[cell + 1]; ++s) {
+        const StencilEntry& st = stencil_[s];
+        const Vec<D> xs = xi - shift_[st.code];
+        for (std::uint32_t q = cell_start_[st.cell]; q < cell_start_[st.cell + 1]; ++q) {
+          const std::uint32_t j = cell_items_[q];
+          // Half list: each (pair, image) once; a grain's own images once, positive shift.
+          if (st.filter && (j < i || (j == i && !st.positive_shift))) continue;
+          const double r2 = norm2(xs - g.x[j]);
+          if (r2 < pc2) {
+            part.probe.j.push_back(j);
+            part.probe.image.push_back(st.code);
+          }
+          if (r2 < cc2) {
+            part.contact.j.push_back(j);
+            part.contact.image.push_back(st.code);
+          }
         }
       }
+      contact_.start[i + 1] = static_cast<std::uint32_t>(part.contact.j.size() - c0);
+      probe_.start[i + 1] = static_cast<std::uint32_t>(part.probe.j.size() - p0);
     }
-    contact_.start[i + 1] = static_cast<std::uint32_t>(contact_.j.size());
-    probe_.start[i + 1] = static_cast<std::uint32_t>(probe_.j.size());
+  }
+  for (PairList* l : {&contact_, &probe_}) {
+    for (std::size_t i = 0; i < n; ++i) l->start[i + 1] += l->start[i];
+    l->j.resize(l->start[n]);
+    l->image.resize(l->start[n]);
+  }
+#pragma omp parallel num_threads(T) if (T > 1)
+  {
+    const int t = omp_get_thread_num();
+    const std::size_t i0 = block_begin(n, t, T);
+    const Part& part = parts_[static_cast<std::size_t>(t)];
+    std::copy(part.contact.j.begin(), part.contact.j.end(), contact_.j.begin() + contact_.start[i0]);
+    std::copy(part.contact.image.begin(), part.contact.image.end(), contact_.image.begin() + contact_.start[i0]);
+    std::copy(part.probe.j.begin(), part.probe.j.end(), probe_.j.begin() + probe_.start[i0]);
+    std::copy(part.probe.image.begin(), part.probe.image.end(), probe_.image.begin() + probe_.start[i0]);
   }
   index_rows(contact_);
   index_rows(probe_);
@@ -244,9 +272,12 @@ template <int D>
 bool NeighborLists<D>::needs_rebuild(const Grains<D>& g) const {
   if (x_build_.size() != g.size()) return true;
   const double limit = 0.25 * skin_ * skin_;  // (skin/2)²
-  for (std::size_t i = 0; i < g.size(); ++i)
-    if (norm2(g.x[i] - x_build_[i]) > limit) return true;
-  return false;
+  const std::size_t n = g.size();
+  const int T = team_size(threads_, n);
+  bool moved = false;
+#pragma omp parallel for simd num_threads(T) if (T > 1) reduction(|| : moved)
+  for (std::size_t i = 0; i < n; ++i) moved = moved || norm2(g.x[i] - x_build_[i]) > limit;
+  return moved;
 }
 
 template <int D>

@@ -73,6 +73,10 @@ class NeighborLists {
   /// remembers the positions for the displacement check. Allocates only when growing.
   void build(Grains<D>& g, const Box<D>& box);
 
+  /// Threads for build() and needs_rebuild() (see core/parallel.hpp); the lists do not
+  /// depend on it.
+  void set_threads(int threads) { threads_ = threads; }
+
   /// True when some grain moved more than skin/2 since the last build.
   bool needs_rebuild(const Grains<D>& g) const;
 
@@ -113,7 +117,12 @@ class NeighborLists {
   void index_rows(PairList& l);
 
   double contact_cut_, probe_cut_, skin_;
+  int threads_ = 1;
   long builds_ = 0;
+  struct Part {  // one thread's share of a build
+    PairList contact, probe;
+  };
+  std::vector<Part> parts_;
   PairList contact_, probe_;
   std::vector<std::uint32_t> fill_;
   std::vector<Vec<D>> shift_;

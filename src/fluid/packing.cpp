@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/parallel.hpp"
 #include "fluid/geometry.hpp"
 
 namespace sedonset {
 
 template <int D>
-void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch) {
+void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch,
+                   int threads) {
   using geometry::below_plane;
   constexpr int Z = kZ<D>;
   const std::size_t n = g.size();
@@ -23,6 +25,8 @@ void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, boo
     lo.resize(list.slots());
     hi.resize(list.slots());
   }
+  const int T = team_size(threads, n);
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
   for (std::size_t i = 0; i < n; ++i) {
     const double ri = 0.5 * g.diameter[i];
     const double pi = ri + d_large;
@@ -71,6 +75,7 @@ void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, boo
   // Pass 2, over grains: sum the grain's slots in slot order. The part of the probe below
   // the floor counts as covered; grain i itself lies inside its probe. A self-image pair
   // (j == i) fills two slots of the same row: both images ±shift count.
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
   for (std::size_t i = 0; i < n; ++i) {
     const double r = 0.5 * g.diameter[i];
     const double p = r + d_large;
@@ -132,8 +137,8 @@ void layer_packing(Grains<D>& g, const Box<D>& box, double dz, bool lift, std::v
   }
 }
 
-template void local_packing<2>(Grains<2>&, const NeighborLists<2>&, double, bool, PackingScratch&);
-template void local_packing<3>(Grains<3>&, const NeighborLists<3>&, double, bool, PackingScratch&);
+template void local_packing<2>(Grains<2>&, const NeighborLists<2>&, double, bool, PackingScratch&, int);
+template void local_packing<3>(Grains<3>&, const NeighborLists<3>&, double, bool, PackingScratch&, int);
 template void layer_profile<2>(const Grains<2>&, const Box<2>&, double, std::vector<double>&);
 template void layer_profile<3>(const Grains<3>&, const Box<3>&, double, std::vector<double>&);
 template void layer_packing<2>(Grains<2>&, const Box<2>&, double, bool, std::vector<double>&);

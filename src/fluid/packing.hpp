@@ -35,9 +35,10 @@ inline double slot_sum(const double* v, std::uint32_t b, std::uint32_t e) {
 
 /// Fills g.phi (and g.lift when `lift`) from the probe list, exactly. Each pair's lenses
 /// are computed once; each grain's value is the sum of its row slots in slot order, so
-/// the result does not depend on how the pairs are split over threads.
+/// the result does not depend on how the pairs are split over `threads`.
 template <int D>
-void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch);
+void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch,
+                   int threads = 1);
 
 /// The horizontally averaged profile φ(z) in bins [k dz, (k+1) dz), from exact slab
 /// intersections; `profile` is resized to cover every grain.

@@ -63,7 +63,7 @@ RunOutcome run_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& log
   fs::create_directories(dir);
   write_file_atomic(dir / "config.toml", resolved_toml(plan));
 
-  Engine<D> engine = build_engine<D>(plan);
+  Engine<D> engine = build_engine<D>(plan, opt.threads);
   StreamingFile ts(dir / "timeseries.csv");
   ts.stream() << "t,q_star,mobile,kinetic_energy,a_max,v_max,z_top,z_max_mobile\n";
 

@@ -21,6 +21,7 @@ struct RunOptions {
   std::filesystem::path out_dir;
   bool progress = false;  ///< progress line on the log stream
   const std::atomic<bool>* interrupt = nullptr;
+  int threads = 1;  ///< OpenMP threads of the engine (results do not depend on it)
 };
 
 struct RunOutcome {

@@ -165,16 +165,18 @@ std::string resolved_toml(const RunPlan& p) {
 }
 
 template <int D>
-Engine<D> build_engine(const RunPlan& plan) {
+Engine<D> build_engine(const RunPlan& plan, int threads) {
   Box<D> box;
   box.length[0] = plan.lx;
   if constexpr (D == 3) box.length[1] = plan.ly;
   Rng rng(plan.seed);
   Grains<D> g = lattice_start<D>(plan.n, plan.sizes, box, rng, plan.v_init);
-  return Engine<D>(std::move(g), box, plan.engine);
+  EngineParams params = plan.engine;
+  params.threads = threads;
+  return Engine<D>(std::move(g), box, params);
 }
 
-template Engine<2> build_engine<2>(const RunPlan&);
-template Engine<3> build_engine<3>(const RunPlan&);
+template Engine<2> build_engine<2>(const RunPlan&, int);
+template Engine<3> build_engine<3>(const RunPlan&, int);
 
 }  // namespace sedonset

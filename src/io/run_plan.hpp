@@ -41,9 +41,10 @@ PlanResult make_plan(Config cfg);
 /// The resolved config.toml: every key with its value, then a [derived] table.
 std::string resolved_toml(const RunPlan& plan);
 
-/// Box, lattice start and engine for the plan's seed.
+/// Box, lattice start and engine for the plan's seed, stepping with `threads` OpenMP
+/// threads (the trajectory is the same for any number).
 template <int D>
-Engine<D> build_engine(const RunPlan& plan);
+Engine<D> build_engine(const RunPlan& plan, int threads = 1);
 
 /// Convenience: load_config + make_plan, errors of both stages together.
 PlanResult plan_from_text(std::string_view toml_text, std::string_view source,

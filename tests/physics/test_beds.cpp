@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <tuple>
 
 #include "helpers.hpp"
 #include "io/files.hpp"
@@ -167,4 +168,23 @@ TEST(Beds, SpatialSortingLeavesTheTrajectoryUnchanged) {
   for (std::size_t k = 0; k < sorted.size(); ++k) worst = std::max(worst, norm(sorted[k] - plain[k]));
   EXPECT_LT(worst, 1e-9);  // round-off grown over ~1000 steps of a falling, colliding bed
   EXPECT_GT(worst, 0.0);   // the sums really were taken in another order (2e-13 when written)
+}
+
+TEST(Beds, ThreadCountDoesNotChangeABit) {
+  // Every parallel loop writes only its own grain or its own pair slots, and each grain
+  // sums its slots in one fixed order: 1 and 2 threads give the same bits, list builds,
+  // φ refreshes, re-sorts and all.
+  auto state = [](int threads) {
+    PlanResult p = plan_from_text(kBed3, "bed.toml", {"system.n=2400", "fluid.theta=0.3"});
+    Engine<3> e = build_engine<3>(*p.plan, threads);
+    while (e.time() < 1.5) e.step();
+    return std::make_tuple(e.grains().x, e.grains().v, e.grains().phi, e.threads_in_use(), e.sorts());
+  };
+  const auto one = state(1), two = state(2);
+  EXPECT_EQ(std::get<3>(one), 1);
+  EXPECT_EQ(std::get<3>(two), 2);
+  EXPECT_GT(std::get<4>(one), 0);  // the stretch includes spatial re-sorts
+  EXPECT_TRUE(std::get<0>(one) == std::get<0>(two)) << "positions differ";
+  EXPECT_TRUE(std::get<1>(one) == std::get<1>(two)) << "velocities differ";
+  EXPECT_TRUE(std::get<2>(one) == std::get<2>(two)) << "packing fractions differ";
 }

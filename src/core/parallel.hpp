@@ -1,0 +1,26 @@
+// Threads for the per-grain and per-pair loops (OpenMP). Every parallel loop in the
+// engine writes only to its own index (a grain, or a pair's two slots, see PairList), so
+// results are the same bits for any thread count; reductions are max/or only, which are
+// exact in any order.
+#pragma once
+
+#include <omp.h>
+
+namespace sedonset {
+
+/// Below this many grains a step is too short to share: fork/join would cost more.
+inline constexpr std::size_t kMinGrainsPerThread = 1000;
+
+/// Threads to use for a loop over n items with `threads` configured.
+inline int team_size(int threads, std::size_t n) {
+  if (threads <= 1) return 1;
+  const auto most = static_cast<int>(n / kMinGrainsPerThread);
+  return most < 1 ? 1 : (threads < most ? threads : most);
+}
+
+/// [begin, end) of block t of T equal blocks of n items.
+inline std::size_t block_begin(std::size_t n, int t, int T) {
+  return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(T);
+}
+
+}  // namespace sedonset

@@ -29,7 +29,7 @@ Engine<D>::Engine(Grains<D> grains, const Box<D>& box, const EngineParams& param
     b2_[i] = p_.fluid.B2 * d * d;
     lift_force_[i] = p_.fluid.lambda * (b1_[i] * p_.fluid.v0 + b2_[i] * p_.fluid.v0 * p_.fluid.v0);
   }
-  lists_.build(g_, box_);
+  rebuild_lists();
   if (p_.floor)
     for (std::size_t i = 0; i < n; ++i)
       if (on_floor(i))
@@ -47,9 +47,8 @@ void Engine<D>::refresh_fluid() {
     local_packing(g_, lists_, p_.d_large, lift, packing_scratch_, p_.threads);
   else
     layer_packing(g_, box_, p_.fluid.layer_dz, lift, layer_scratch_);
-  const std::size_t n = g_.size();
-#pragma omp parallel for schedule(static) num_threads(team_) if (team_ > 1)
-  for (std::size_t i = 0; i < n; ++i) g_.u_fluid[i] = p_.fluid.v0 * p_.fluid.profile.template f<D>(g_.phi[i]);
+  parallel_for(team_, g_.size(),
+               [&](std::size_t i) { g_.u_fluid[i] = p_.fluid.v0 * p_.fluid.profile.template f<D>(g_.phi[i]); });
 }
 
 template <int D>
@@ -58,15 +57,13 @@ void Engine<D>::step() {
   const double dt = p_.dt;
   const double h = 0.5 * dt;
   // Half kick and drift: v(t + dt/2) = v + a dt/2, x(t + dt) = x + v(t + dt/2) dt.
-#pragma omp parallel for simd schedule(static) num_threads(team_) if (team_ > 1)
-  for (std::size_t i = 0; i < n; ++i) {
+  parallel_for(team_, n, [&](std::size_t i) {
     g_.v[i] += g_.f[i] * (h * g_.inv_mass[i]);
     g_.x[i] += g_.v[i] * dt;
-  }
+  });
   if (lists_.needs_rebuild(g_)) rebuild();
   // Predicted velocity v(t) + a(t) dt for the dissipative and fluid forces.
-#pragma omp parallel for simd schedule(static) num_threads(team_) if (team_ > 1)
-  for (std::size_t i = 0; i < n; ++i) g_.vp[i] = g_.v[i] + g_.f[i] * (h * g_.inv_mass[i]);
+  parallel_for(team_, n, [&](std::size_t i) { g_.vp[i] = g_.v[i] + g_.f[i] * (h * g_.inv_mass[i]); });
   ++steps_;
   time_ += dt;
   if (steps_ % p_.fluid.phi_interval == 0) refresh_fluid();
@@ -74,14 +71,13 @@ void Engine<D>::step() {
   // Second half kick: v(t + dt) = v(t + dt/2) + a(t + dt) dt/2. The floor has infinite
   // friction: a touching grain's horizontal velocity and spin are held at zero (its
   // horizontal force was zeroed in compute_forces).
-#pragma omp parallel for schedule(static) num_threads(team_) if (team_ > 1)
-  for (std::size_t i = 0; i < n; ++i) {
+  parallel_for(team_, n, [&](std::size_t i) {
     g_.v[i] += g_.f[i] * (h * g_.inv_mass[i]);
     if (p_.floor && on_floor(i)) {
       for (int k = 0; k < kZ<D>; ++k) g_.v[i][k] = 0.0;
       g_.omega[i] = Spin<D>{};
     }
-  }
+  });
 }
 
 template <int D>
@@ -100,7 +96,24 @@ void Engine<D>::rebuild() {
     }
     ++sorts_;
   }
+  rebuild_lists();
+}
+
+template <int D>
+void Engine<D>::rebuild_lists() {
   lists_.build(g_, box_);
+  // Per-pair constants of the contact law, 1/D_ij and m_ij: two divisions per pair and
+  // build instead of per pair and step.
+  const PairList& list = lists_.contact();
+  pair_inv_dij_.resize(list.pairs());
+  pair_mass_.resize(list.pairs());
+  parallel_for(team_, g_.size(), [&](std::size_t i) {
+    for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
+      const std::uint32_t j = list.j[q];
+      pair_inv_dij_[q] = 2.0 / (g_.diameter[i] + g_.diameter[j]);
+      pair_mass_[q] = g_.mass[i] * g_.mass[j] / (g_.mass[i] + g_.mass[j]);
+    }
+  });
 }
 
 template <int D>
@@ -111,35 +124,37 @@ void Engine<D>::compute_forces() {
   const double gamma = p_.normal.gamma;
   const PairList& list = lists_.contact();
   pair_force_.resize(list.slots());
-  double max_xi = 0.0;
 
-  // Normal contacts, F = [K ξ − γ m_ij (v_i − v_j)·n] n  (SPEC §3). Pass 1 over pairs
-  // writes F to i's slot and −F to j's; pass 2 adds each grain's slots in slot order.
-#pragma omp parallel for schedule(static) num_threads(team_) if (team_ > 1) reduction(max : max_xi)
-  for (std::size_t i = 0; i < n; ++i) {
+  // Normal contacts, F = [K ξ − γ m_ij (v_i − v_j)·n] n  (SPEC §3). Pass 1 over the
+  // pairs of each grain i sums F on i and writes −F to j's slot; pass 2 adds the slots.
+  own_force_.resize(n);
+  const double max_pair = parallel_max(team_, n, [&](std::size_t i) {
     const Vec<D> xi_pos = g_.x[i];
     const double ri = 0.5 * g_.diameter[i];
+    double max_xi = 0.0;
+    Vec<D> fi{};
     for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
       const std::uint32_t j = list.j[q];
-      Vec<D>& Fi = pair_force_[list.own_slot(i, q)];
       Vec<D>& Fj = pair_force_[list.mirror[q]];
       const Vec<D> d = xi_pos - (g_.x[j] + lists_.shift(list.image[q]));
       const double dij = ri + 0.5 * g_.diameter[j];
       const double r2 = norm2(d);
       if (r2 >= dij * dij) {
-        Fi = Fj = Vec<D>{};
+        Fj = Vec<D>{};
         continue;
       }
       const double r = std::sqrt(r2);
       const Vec<D> nrm = d * (1.0 / r);
-      const double xi = 1.0 - r / dij;
+      const double xi = 1.0 - r * pair_inv_dij_[q];
       max_xi = std::max(max_xi, xi);
-      const double m_ij = g_.mass[i] * g_.mass[j] / (g_.mass[i] + g_.mass[j]);
       const double vn = dot(g_.vp[i] - g_.vp[j], nrm);
-      Fi = nrm * p_.normal.force(xi, m_ij, vn);
-      Fj = -Fi;
+      const Vec<D> F = nrm * p_.normal.force(xi, pair_mass_[q], vn);
+      fi += F;
+      Fj = -F;
     }
-  }
+    own_force_[i] = fi;
+    return max_xi;
+  });
 
   // Pass 2 and the one-grain forces: gravity, the fluid (SPEC §4),
   // F_f = B1_i w + B2_i |w| w + λ (B1_i v0 + B2_i v0²) l_i ẑ, w = u_i x̂ − v_i, and the
@@ -147,10 +162,10 @@ void Engine<D>::compute_forces() {
   // (SPEC §2); the horizontal force on a touching grain is taken up by the floor's
   // infinite friction.
   const bool fluid = p_.fluid.enabled;
-#pragma omp parallel for schedule(static) num_threads(team_) if (team_ > 1) reduction(max : max_xi)
-  for (std::size_t i = 0; i < n; ++i) {
-    Vec<D> f{};
-    f[Z] = -g_.mass[i] * p_.gravity;
+  const double max_floor = parallel_max(team_, n, [&](std::size_t i) {
+    double max_xi = 0.0;
+    Vec<D> f = own_force_[i];
+    f[Z] -= g_.mass[i] * p_.gravity;
     for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) f += pair_force_[k];
     if (fluid) {
       Vec<D> w = -g_.vp[i];
@@ -170,8 +185,9 @@ void Engine<D>::compute_forces() {
       }
     }
     g_.f[i] = f;
-  }
-  max_overlap_ = max_xi;
+    return max_xi;
+  });
+  max_overlap_ = std::max(max_pair, max_floor);
 }
 
 template <int D>

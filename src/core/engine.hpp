@@ -82,6 +82,8 @@ class Engine {
   /// Rebuilds the lists, first re-sorting the grains into the last build's cell order
   /// when it is due.
   void rebuild();
+  /// Builds the lists and the per-pair constants that go with them.
+  void rebuild_lists();
 
   Grains<D> g_;
   Box<D> box_;
@@ -91,6 +93,8 @@ class Engine {
   std::vector<double> b1_, b2_, lift_force_;
   PackingScratch packing_scratch_;
   std::vector<Vec<D>> pair_force_;  // one per contact-list slot
+  std::vector<Vec<D>> own_force_;   // per grain: the sum over its own pairs
+  std::vector<double> pair_inv_dij_, pair_mass_;  // one per contact pair: 1/D_ij, m_ij
   std::vector<double> layer_scratch_;
   double time_ = 0.0;
   long steps_ = 0;

@@ -128,9 +128,7 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
   if (static_cast<int>(parts_.size()) < T) parts_.resize(static_cast<std::size_t>(T));
   contact_.start.assign(n + 1, 0);
   probe_.start.assign(n + 1, 0);
-#pragma omp parallel num_threads(T) if (T > 1)
-  {
-    const int t = omp_get_thread_num();
+  auto fill = [&](int t) {
     Part& part = parts_[static_cast<std::size_t>(t)];
     for (PairList* l : {&part.contact, &part.probe}) {
       l->j.clear();
@@ -161,21 +159,35 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
       contact_.start[i + 1] = static_cast<std::uint32_t>(part.contact.j.size() - c0);
       probe_.start[i + 1] = static_cast<std::uint32_t>(part.probe.j.size() - p0);
     }
-  }
-  for (PairList* l : {&contact_, &probe_}) {
-    for (std::size_t i = 0; i < n; ++i) l->start[i + 1] += l->start[i];
-    l->j.resize(l->start[n]);
-    l->image.resize(l->start[n]);
-  }
-#pragma omp parallel num_threads(T) if (T > 1)
-  {
-    const int t = omp_get_thread_num();
-    const std::size_t i0 = block_begin(n, t, T);
-    const Part& part = parts_[static_cast<std::size_t>(t)];
-    std::copy(part.contact.j.begin(), part.contact.j.end(), contact_.j.begin() + contact_.start[i0]);
-    std::copy(part.contact.image.begin(), part.contact.image.end(), contact_.image.begin() + contact_.start[i0]);
-    std::copy(part.probe.j.begin(), part.probe.j.end(), probe_.j.begin() + probe_.start[i0]);
-    std::copy(part.probe.image.begin(), part.probe.image.end(), probe_.image.begin() + probe_.start[i0]);
+  };
+  for (PairList* l : {&contact_, &probe_}) l->start[0] = 0;
+  if (T == 1) {
+    fill(0);
+    // One share is the whole list: swap it in (the old buffers are reused next build).
+    std::swap(contact_.j, parts_[0].contact.j);
+    std::swap(contact_.image, parts_[0].contact.image);
+    std::swap(probe_.j, parts_[0].probe.j);
+    std::swap(probe_.image, parts_[0].probe.image);
+    for (PairList* l : {&contact_, &probe_})
+      for (std::size_t i = 0; i < n; ++i) l->start[i + 1] += l->start[i];
+  } else {
+#pragma omp parallel num_threads(T)
+    fill(omp_get_thread_num());
+    for (PairList* l : {&contact_, &probe_}) {
+      for (std::size_t i = 0; i < n; ++i) l->start[i + 1] += l->start[i];
+      l->j.resize(l->start[n]);
+      l->image.resize(l->start[n]);
+    }
+#pragma omp parallel num_threads(T)
+    {
+      const int t = omp_get_thread_num();
+      const std::size_t i0 = block_begin(n, t, T);
+      const Part& part = parts_[static_cast<std::size_t>(t)];
+      std::copy(part.contact.j.begin(), part.contact.j.end(), contact_.j.begin() + contact_.start[i0]);
+      std::copy(part.contact.image.begin(), part.contact.image.end(), contact_.image.begin() + contact_.start[i0]);
+      std::copy(part.probe.j.begin(), part.probe.j.end(), probe_.j.begin() + probe_.start[i0]);
+      std::copy(part.probe.image.begin(), part.probe.image.end(), probe_.image.begin() + probe_.start[i0]);
+    }
   }
   index_rows(contact_);
   index_rows(probe_);
@@ -253,31 +265,21 @@ void NeighborLists<D>::build_stencil(const int* nc, const int* reach, bool half_
 template <int D>
 void NeighborLists<D>::index_rows(PairList& l) {
   const std::size_t n = l.start.size() - 1;
-  // Row of grain i: its own pairs in list order, then the pairs that name it as j, in the
-  // order of their first grain.
+  // Slots of grain j: the pairs that name it as partner, in the order of their first grain.
   l.row.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    l.row[i + 1] += l.start[i + 1] - l.start[i];
-    for (std::uint32_t q = l.start[i]; q < l.start[i + 1]; ++q) ++l.row[l.j[q] + 1];
-  }
+  for (std::uint32_t q = 0; q < l.pairs(); ++q) ++l.row[l.j[q] + 1];
   for (std::size_t i = 0; i < n; ++i) l.row[i + 1] += l.row[i];
-  fill_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) fill_[i] = l.row[i] + (l.start[i + 1] - l.start[i]);
+  fill_.assign(l.row.begin(), l.row.end() - 1);
   l.mirror.resize(l.pairs());
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t q = l.start[i]; q < l.start[i + 1]; ++q) l.mirror[q] = fill_[l.j[q]]++;
+  for (std::uint32_t q = 0; q < l.pairs(); ++q) l.mirror[q] = fill_[l.j[q]]++;
 }
 
 template <int D>
 bool NeighborLists<D>::needs_rebuild(const Grains<D>& g) const {
   if (x_build_.size() != g.size()) return true;
   const double limit = 0.25 * skin_ * skin_;  // (skin/2)²
-  const std::size_t n = g.size();
-  const int T = team_size(threads_, n);
-  bool moved = false;
-#pragma omp parallel for simd num_threads(T) if (T > 1) reduction(|| : moved)
-  for (std::size_t i = 0; i < n; ++i) moved = moved || norm2(g.x[i] - x_build_[i]) > limit;
-  return moved;
+  return parallel_max(team_size(threads_, g.size()), g.size(),
+                      [&](std::size_t i) { return norm2(g.x[i] - x_build_[i]); }) > limit;
 }
 
 template <int D>

@@ -5,11 +5,10 @@
 // R_i + D_l + R_j ≤ 2 D_l, more with lift probes).
 //
 // The lists are half lists (each pair once, so each pair's geometry is computed once),
-// and each carries a row index: every grain owns one slot per pair it belongs to, its
-// own pairs first, then those that name it as partner. A pair loop writes its two
-// results into the two slots (no two pairs share a slot, so threads never collide), and
-// each grain then sums its row in slot order. The sums therefore have one fixed order,
-// whatever the number of threads.
+// and each carries a slot index: a pass over grain i's pairs adds their effect on i in
+// a register and writes their effect on each partner j to a slot of j's (no two pairs
+// share a slot, so threads never collide); each grain then adds its slots in slot order.
+// Every sum thus has one fixed order, whatever the number of threads.
 //
 // Periodic images are explicit: a pair is (i, j, image) with r_ij = x_i − (x_j + shift),
 // so boxes shorter than two cut-offs (S-7 has L_x = 2.5 D) are handled exactly, including
@@ -29,9 +28,9 @@ namespace sedonset {
 
 /// One half list in CSR form: the partners of i are j[start[i] .. start[i+1]), each with
 /// the image code of the shift to add to x_j; each interacting (pair, image) appears once,
-/// under either of its two grains. Slots: pair q of grain i writes its result for i to
-/// slot own_slot(i, q) and its result for j to slot mirror[q]; grain i's slots are
-/// row[i] .. row[i+1].
+/// under either of its two grains. Slots: a pass over the pairs of grain i sums the
+/// results for i itself in a register and writes the result for j to slot mirror[q];
+/// the slots of the pairs that name grain i as partner are row[i] .. row[i+1].
 struct PairList {
   std::vector<std::uint32_t> start;
   std::vector<std::uint32_t> j;
@@ -39,8 +38,7 @@ struct PairList {
   std::vector<std::uint32_t> row;
   std::vector<std::uint32_t> mirror;
   std::size_t pairs() const { return j.size(); }
-  std::size_t slots() const { return 2 * j.size(); }
-  std::uint32_t own_slot(std::size_t i, std::uint32_t q) const { return row[i] + (q - start[i]); }
+  std::size_t slots() const { return j.size(); }
 };
 
 /// A pair as the reference finder and the tests see it: i ≤ j, integer image (kx, ky).

@@ -6,6 +6,9 @@
 
 #include <omp.h>
 
+#include <algorithm>
+#include <cstddef>
+
 namespace sedonset {
 
 /// Below this many grains a step is too short to share: fork/join would cost more.
@@ -21,6 +24,31 @@ inline int team_size(int threads, std::size_t n) {
 /// [begin, end) of block t of T equal blocks of n items.
 inline std::size_t block_begin(std::size_t n, int t, int T) {
   return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(T);
+}
+
+/// f(i) for i in [0, n) on `team` threads, static blocks. With one thread no OpenMP region
+/// is entered at all (an empty fork/join still costs microseconds, a whole small step).
+template <class F>
+inline void parallel_for(int team, std::size_t n, F&& f) {
+  if (team <= 1) {
+    for (std::size_t i = 0; i < n; ++i) f(i);
+    return;
+  }
+#pragma omp parallel for schedule(static) num_threads(team)
+  for (std::size_t i = 0; i < n; ++i) f(i);
+}
+
+/// max(0, f(0), …, f(n − 1)), as parallel_for (a max is exact in any order).
+template <class F>
+inline double parallel_max(int team, std::size_t n, F&& f) {
+  double m = 0.0;
+  if (team <= 1) {
+    for (std::size_t i = 0; i < n; ++i) m = std::max(m, f(i));
+    return m;
+  }
+#pragma omp parallel for schedule(static) num_threads(team) reduction(max : m)
+  for (std::size_t i = 0; i < n; ++i) m = std::max(m, f(i));
+  return m;
 }
 
 }  // namespace sedonset

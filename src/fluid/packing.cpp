@@ -15,8 +15,9 @@ void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, boo
   constexpr int Z = kZ<D>;
   const std::size_t n = g.size();
   const PairList& list = nl.probe();
-  // Pass 1, over pairs: the part of each grain that lies in the other's probe (and, with
-  // lift, in its two shifted probes), written to the pair's two slots.
+  // Pass 1, over the pairs of each grain i: the part of j in i's probe (and, with lift,
+  // in its two shifted probes) is summed for i, the part of i in j's probes goes to j's
+  // slot.
   std::vector<double>& cov = scratch.phi;
   std::vector<double>& lo = scratch.below;
   std::vector<double>& hi = scratch.above;
@@ -24,46 +25,49 @@ void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, boo
   if (lift) {
     lo.resize(list.slots());
     hi.resize(list.slots());
+    scratch.own_above.resize(n);
   }
   const int T = team_size(threads, n);
-#pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
-  for (std::size_t i = 0; i < n; ++i) {
+  parallel_for(T, n, [&](std::size_t i) {
     const double ri = 0.5 * g.diameter[i];
     const double pi = ri + d_large;
+    double own = 0.0, own_lo = 0.0, own_hi = 0.0;
     for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
       const std::uint32_t j = list.j[q];
-      const std::uint32_t si = list.own_slot(i, q), sj = list.mirror[q];
+      const std::uint32_t sj = list.mirror[q];
       const double rj = 0.5 * g.diameter[j];
       const double pj = rj + d_large;
       const Vec<D> d = g.x[i] - (g.x[j] + nl.shift(list.image[q]));
       const double d2 = norm2(d);
       // Probe i ∩ grain j and probe j ∩ grain i; both probes reach the other grain out to
-      // the same distance, pi + rj = pj + ri. Written without branches in 3D: which case a
-      // pair falls in changes from pair to pair, and mispredicted branches would cost more
-      // than the arithmetic they skip.
+      // the same distance, pi + rj = pj + ri. Every test is on d², known before the root,
+      // and a neighbour inside the other's probe needs no root at all. (A branch-free form
+      // was measured slower: a third of the listed pairs are out of reach, and skipping
+      // their root and division wins over the mispredictions.)
       const double in_i = (pi - rj) * (pi - rj), in_j = (pj - ri) * (pj - ri);
-      const bool in_reach = d2 < (pi + rj) * (pi + rj);
-      if constexpr (D == 3) {
-        const double dist = std::sqrt(d2);
-        const double inv12d = 1.0 / (12.0 * dist);
-        const double li = d2 <= in_i ? g.volume[j] : geometry::ball_lens(pi, rj, dist, inv12d);
-        const double lj = d2 <= in_j ? g.volume[i] : geometry::ball_lens(pj, ri, dist, inv12d);
-        cov[si] = in_reach ? li : 0.0;
-        cov[sj] = in_reach ? lj : 0.0;
-      } else if (!in_reach) {
-        cov[si] = cov[sj] = 0.0;
+      if (d2 >= (pi + rj) * (pi + rj)) {
+        cov[sj] = 0.0;
+      } else if (d2 <= in_i && d2 <= in_j) {
+        own += g.volume[j];
+        cov[sj] = g.volume[i];
       } else {
         const double dist = std::sqrt(d2);
-        cov[si] = d2 <= in_i ? g.volume[j] : geometry::disk_lens(pi, rj, dist);
-        cov[sj] = d2 <= in_j ? g.volume[i] : geometry::disk_lens(pj, ri, dist);
+        if constexpr (D == 3) {
+          const double inv12d = 1.0 / (12.0 * dist);
+          own += d2 <= in_i ? g.volume[j] : geometry::ball_lens(pi, rj, dist, inv12d);
+          cov[sj] = d2 <= in_j ? g.volume[i] : geometry::ball_lens(pj, ri, dist, inv12d);
+        } else {
+          own += d2 <= in_i ? g.volume[j] : geometry::disk_lens(pi, rj, dist);
+          cov[sj] = d2 <= in_j ? g.volume[i] : geometry::disk_lens(pj, ri, dist);
+        }
       }
       if (lift) {
         using geometry::overlap;
         Vec<D> dlo = d, dhi = d;  // probe centre minus the other grain's centre
         dlo[Z] -= ri;
         dhi[Z] += ri;
-        lo[si] = overlap<D>(pi, rj, norm(dlo));
-        hi[si] = overlap<D>(pi, rj, norm(dhi));
+        own_lo += overlap<D>(pi, rj, norm(dlo));
+        own_hi += overlap<D>(pi, rj, norm(dhi));
         Vec<D> elo = d, ehi = d;  // j's probes at x_j ∓ R_j ẑ, seen from x_i: −(d ± R_j ẑ)
         elo[Z] += rj;
         ehi[Z] -= rj;
@@ -71,26 +75,31 @@ void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, boo
         hi[sj] = overlap<D>(pj, ri, norm(ehi));
       }
     }
-  }
-  // Pass 2, over grains: sum the grain's slots in slot order. The part of the probe below
-  // the floor counts as covered; grain i itself lies inside its probe. A self-image pair
-  // (j == i) fills two slots of the same row: both images ±shift count.
-#pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
-  for (std::size_t i = 0; i < n; ++i) {
+    // Parked in the outputs until pass 2 adds the slots.
+    g.phi[i] = own;
+    if (lift) {
+      g.lift[i] = own_lo;
+      scratch.own_above[i] = own_hi;
+    }
+  });
+  // Pass 2, over grains: own sum, then the slots in slot order. The part of the probe
+  // below the floor counts as covered; grain i itself lies inside its probe. A self-image
+  // pair (j == i) counts once in the own sum and once in a slot: both images ±shift.
+  parallel_for(T, n, [&](std::size_t i) {
     const double r = 0.5 * g.diameter[i];
     const double p = r + d_large;
     const double inv = 1.0 / geometry::measure<D>(p);
     const double z = g.x[i][Z];
     const std::uint32_t b = list.row[i], e = list.row[i + 1];
-    g.phi[i] = std::min(1.0, (g.volume[i] + below_plane<D>(p, z) + slot_sum(cov.data(), b, e)) * inv);
+    g.phi[i] = std::min(1.0, (g.volume[i] + below_plane<D>(p, z) + g.phi[i] + slot_sum(cov.data(), b, e)) * inv);
     if (lift) {
-      const double l = below_plane<D>(p, z - r) + slot_sum(lo.data(), b, e);
-      const double h = below_plane<D>(p, z + r) + slot_sum(hi.data(), b, e);
+      const double l = below_plane<D>(p, z - r) + g.lift[i] + slot_sum(lo.data(), b, e);
+      const double h = below_plane<D>(p, z + r) + scratch.own_above[i] + slot_sum(hi.data(), b, e);
       g.lift[i] = (std::min(1.0, l * inv) - std::min(1.0, h * inv)) / 0.3;
     } else {
       g.lift[i] = 0.0;
     }
-  }
+  });
 }
 
 template <int D>

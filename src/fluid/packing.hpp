@@ -20,10 +20,11 @@ namespace sedonset {
 /// (R_i + D_l + R_j ≤ 2 D_l), or one of its lift probes (≤ 2.5 D_l).
 inline double probe_reach(double d_large, bool lift) { return (lift ? 2.5 : 2.0) * d_large; }
 
-/// Per-slot covered measures of the probe list (see PairList); kept between calls so a
-/// refresh allocates nothing.
+/// Per-slot covered measures of the probe list (see PairList), and the own sum of the
+/// upper lift probe per grain; kept between calls so a refresh allocates nothing.
 struct PackingScratch {
   std::vector<double> phi, below, above;
+  std::vector<double> own_above;
 };
 
 /// Sum of slot values b .. e in slot order (the fixed order every per-grain sum uses).

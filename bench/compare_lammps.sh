@@ -9,7 +9,10 @@
 #   bench/compare_lammps.sh            # 3D rows N = 400, 4000, 40000
 #   ROWS="400 4000" bench/compare_lammps.sh
 #
-# Status (issue #3): 3D fluid-off rows only; the 2D rows and the full-model rows are to come.
+# Each row also gives sedonset's full model on the same bed (S-1-quick conditions: fluid
+# on, local φ, quadratic drag) against the same LAMMPS fluid-off figure.
+# Status (issue #3): 3D rows only; the 2D rows (LAMMPS `dimension 2`, `fix enforce2d`)
+# are to come.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROWS=${ROWS:-"400 4000 40000"}
@@ -29,7 +32,7 @@ trap 'rm -rf "$work"' EXIT
 value() { grep -E "^$1 = " "$2" | head -1 | sed -E 's/^[^=]+= ([^ ]+).*/\1/'; }
 median() { tr ' ' '\n' | grep -v '^$' | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
 
-printf "%-28s %8s %16s %16s %7s\n" "scene" "N" "sedonset" "LAMMPS" "ratio"
+printf "%-26s %7s %13s %13s %7s %13s %7s\n" "scene" "N" "sedonset" "LAMMPS" "ratio" "full model" "ratio"
 for n in $ROWS; do
   sets=(--set system.n="$n" --set fluid.flow=still --set fluid.drag=linear --set fluid.theta=0.1 --set fluid.re_star=10)
   $SED config S-1 "${sets[@]}" > "$work/cfg.toml"
@@ -79,6 +82,10 @@ LMP
   lmp -in "$work/bed.in" -log none -screen "$work/lmp.out" >/dev/null 2>&1 || { tail -5 "$work/lmp.out"; exit 1; }
   lmp_rate=$(grep -E "^Loop time of" "$work/lmp.out" | tail -n "$REPEATS" |
              awk '{printf "%.6g ", $12 * $9 / $4}' | median)
+  full_rate=$($SED bench S-1-quick --set system.n="$n" --settle "$SETTLE" --seconds "$SECONDS_EACH" --repeats "$REPEATS" |
+              sed -E 's/.*"median_particle_steps_per_second":([0-9.e+]+).*/\1/')
   ratio=$(awk -v a="$sed_rate" -v b="$lmp_rate" 'BEGIN {printf "%.2f", a / b}')
-  printf "%-28s %8d %16.4g %16.4g %7s\n" "3D bed, fluid off + drag" "$n" "$sed_rate" "$lmp_rate" "$ratio"
+  full_ratio=$(awk -v a="$full_rate" -v b="$lmp_rate" 'BEGIN {printf "%.2f", a / b}')
+  printf "%-26s %7d %13.4g %13.4g %7s %13.4g %7s\n" "3D bed, fluid off + drag" "$n" "$sed_rate" "$lmp_rate" "$ratio" \
+    "$full_rate" "$full_ratio"
 done

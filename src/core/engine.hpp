@@ -92,8 +92,8 @@ class Engine {
   // Per-grain fluid constants: B1 D_i, B2 D_i², λ (B1_i v0 + B2_i v0²).
   std::vector<double> b1_, b2_, lift_force_;
   PackingScratch packing_scratch_;
-  std::vector<Vec<D>> pair_force_;  // one per contact-list slot
-  std::vector<Vec<D>> own_force_;   // per grain: the sum over its own pairs
+  std::vector<Vec<D>> pair_force_;                // one per contact-list slot
+  std::vector<Vec<D>> own_force_;                 // per grain: the sum over its own pairs
   std::vector<double> pair_inv_dij_, pair_mass_;  // one per contact pair: 1/D_ij, m_ij
   std::vector<double> layer_scratch_;
   double time_ = 0.0;

@@ -72,8 +72,7 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
     for (int k = 0; k < P; ++k) lateral *= nc[k];
     // A grain thrown far up must not create millions of empty cells: cap the layers.
     const long max_layers = std::max<long>(1, 4 * static_cast<long>(n) / lateral + 1);
-    nc[Z] = static_cast<int>(
-        std::clamp<long>(static_cast<long>(std::floor((zhi - zlo) / cell_target)), 1, max_layers));
+    nc[Z] = static_cast<int>(std::clamp<long>(static_cast<long>(std::floor((zhi - zlo) / cell_target)), 1, max_layers));
     cs[Z] = std::max(cell_target, (zhi - zlo) / nc[Z]);
     lo[Z] = zlo;
     reach[Z] = std::min(nc[Z] - 1, static_cast<int>(std::ceil(list_cut / cs[Z])));
@@ -210,7 +209,8 @@ void NeighborLists<D>::build_stencil(const int* nc, const int* reach, bool half_
     const std::uint32_t cx = col % static_cast<std::uint32_t>(nc[0]);
     const std::uint32_t cy = col / static_cast<std::uint32_t>(nc[0]);
     std::uint64_t m = 0;
-    for (int b = 0; b < 16; ++b) m |= (std::uint64_t{(cx >> b) & 1u} << (2 * b)) | (std::uint64_t{(cy >> b) & 1u} << (2 * b + 1));
+    for (int b = 0; b < 16; ++b)
+      m |= (std::uint64_t{(cx >> b) & 1u} << (2 * b)) | (std::uint64_t{(cy >> b) & 1u} << (2 * b + 1));
     return m;
   };
   std::sort(column_at_rank_.begin(), column_at_rank_.end(),

@@ -59,7 +59,7 @@ struct PairKey {
 template <int D>
 class NeighborLists {
  public:
-  static constexpr int kMaxImage = 7;  ///< |k| ≤ 7 per periodic axis: fits a uint8 code
+  static constexpr int kMaxImage = 7;     ///< |k| ≤ 7 per periodic axis: fits a uint8 code
   static constexpr int kCellsPerCut = 2;  ///< cells per list cut-off along each axis
 
   /// contact_cut, probe_cut: largest centre distance that can matter for each list

@@ -170,6 +170,30 @@ TEST(Beds, SpatialSortingLeavesTheTrajectoryUnchanged) {
   EXPECT_GT(worst, 0.0);   // the sums really were taken in another order (2e-13 when written)
 }
 
+TEST(Beds, NeighborSkinLeavesTheTrajectoryUnchanged) {
+  // The skin decides only which non-touching pairs are listed and how often lists are
+  // rebuilt; the forces and φ are the same up to the order of sums (round-off).
+  auto trajectory = [](double skin) {
+    PlanResult p = plan_from_text(kBed3, "bed.toml", {"fluid.theta=0.3", "run.skin=" + std::to_string(skin)});
+    Engine<3> e = build_engine<3>(*p.plan);
+    while (e.time() < 3.0) e.step();
+    std::vector<Vec<3>> x(e.grains().size());
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      Vec<3> pos = e.grains().x[k];
+      pos[0] += e.grains().image[k][0] * e.box().length[0];
+      pos[1] += e.grains().image[k][1] * e.box().length[1];
+      x[e.grains().id[k]] = pos;
+    }
+    return std::make_pair(x, e.lists().builds());
+  };
+  const auto [thin, builds_thin] = trajectory(0.15);
+  const auto [thick, builds_thick] = trajectory(0.6);
+  EXPECT_GT(builds_thin, 2 * builds_thick);  // the skins really differ in effect
+  double worst = 0.0;
+  for (std::size_t k = 0; k < thin.size(); ++k) worst = std::max(worst, norm(thin[k] - thick[k]));
+  EXPECT_LT(worst, 1e-9);
+}
+
 TEST(Beds, ThreadCountDoesNotChangeABit) {
   // Every parallel loop writes only its own grain or its own pair slots, and each grain
   // sums its slots in one fixed order: 1 and 2 threads give the same bits, list builds,

@@ -6,16 +6,17 @@
 # skin, box and N. Each code settles its bed from a loose start, then runs REPEATS timed
 # stretches of at least SECONDS; the table gives medians in particle-steps/s.
 #
-#   bench/compare_lammps.sh            # 3D rows N = 400, 4000, 40000
-#   ROWS="400 4000" bench/compare_lammps.sh
+#   bench/compare_lammps.sh                  # 3D N = 400, 4000, 40000; 2D N = 200, 2000
+#   ROWS="3:400 2:200" bench/compare_lammps.sh
+#
+# 3D beds: size ratio 1.2, 5 D deep; 2D beds (disks in the x-z plane; LAMMPS x-y with
+# `fix enforce2d`, disc masses): size ratio 1.4, 10 D deep.
 #
 # Each row also gives sedonset's full model on the same bed (S-1-quick conditions: fluid
 # on, local φ, quadratic drag) against the same LAMMPS fluid-off figure.
-# Status (issue #3): 3D rows only; the 2D rows (LAMMPS `dimension 2`, `fix enforce2d`)
-# are to come.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-ROWS=${ROWS:-"400 4000 40000"}
+ROWS=${ROWS:-"3:400 3:4000 3:40000 2:200 2:2000"}
 SECONDS_EACH=${SECONDS_EACH:-5}
 REPEATS=${REPEATS:-3}
 SETTLE=${SETTLE:-20}  # t0
@@ -29,14 +30,23 @@ SED=build/sedonset
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-value() { grep -E "^$1 = " "$2" | head -1 | sed -E 's/^[^=]+= ([^ ]+).*/\1/'; }
+value() { { grep -E "^$1 = " "$2" || true; } | head -1 | sed -E 's/^[^=]+= ([^ ]+).*/\1/'; }
 median() { tr ' ' '\n' | grep -v '^$' | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
 
 printf "%-26s %7s %13s %13s %7s %13s %7s\n" "scene" "N" "sedonset" "LAMMPS" "ratio" "full model" "ratio"
-for n in $ROWS; do
-  sets=(--set system.n="$n" --set fluid.flow=still --set fluid.drag=linear --set fluid.theta=0.1 --set fluid.re_star=10)
+for row in $ROWS; do
+  dim=3; n=$row
+  case $row in *:*) dim=${row%%:*}; n=${row#*:} ;; esac
+  if [ "$dim" = 3 ]; then
+    shape=(--set system.dim=3)
+  else
+    shape=(--set system.dim=2 --set system.size_ratio=1.4 --set system.fill_height=10)
+  fi
+  sets=("${shape[@]}" --set system.n="$n" --set fluid.flow=still --set fluid.drag=linear --set fluid.theta=0.1
+        --set fluid.re_star=10)
   $SED config S-1 "${sets[@]}" > "$work/cfg.toml"
-  lx=$(value lx "$work/cfg.toml"); ly=$(value ly "$work/cfg.toml")
+  lx=$(value lx "$work/cfg.toml")
+  ly=$(value ly "$work/cfg.toml"); [ -n "$ly" ] || ly=1
   dt=$(value dt "$work/cfg.toml"); gamma=$(value gamma "$work/cfg.toml")
   K=$(value stiffness "$work/cfg.toml"); B1=$(value B1 "$work/cfg.toml")
   ds=$(value d_small "$work/cfg.toml"); dl=$(value d_large "$work/cfg.toml")
@@ -44,33 +54,56 @@ for n in $ROWS; do
 
   sed_rate=$($SED bench S-1 "${sets[@]}" --settle "$SETTLE" --seconds "$SECONDS_EACH" --repeats "$REPEATS" |
              sed -E 's/.*"median_particle_steps_per_second":([0-9.e+]+).*/\1/')
+  full_rate=$($SED bench S-1-quick "${shape[@]}" --set system.n="$n" --settle "$SETTLE" --seconds "$SECONDS_EACH" \
+                --repeats "$REPEATS" | sed -E 's/.*"median_particle_steps_per_second":([0-9.e+]+).*/\1/')
 
-  # LAMMPS: mass = (D_i/D)^3 needs density 6/π; kn δ equals K(1 − r/D_ij) for mean grains.
+  # LAMMPS: mass = (D_i/D)^d needs density 6/π (spheres) or 4/π (discs); kn δ equals
+  # K(1 − r/D_ij) for mean grains. 2D runs in LAMMPS's x-y plane, gravity along −y.
   settle_steps=$(awk -v t="$SETTLE" -v dt="$dt" 'BEGIN {printf "%d", t / dt}')
   timed_steps=$(awk -v n="$n" -v s="$SECONDS_EACH" 'BEGIN {x = s * 1.2e7 / n; printf "%d", x < 1000 ? 1000 : x}')
+  area=$(awk -v a="$lx" -v b="$ly" 'BEGIN {print a * b}')
+  top=$(awk -v n="$n" -v A="$area" 'BEGIN {print 4 * n / A + 10}')
+  fill=$(awk -v n="$n" -v A="$area" 'BEGIN {print 3 * n / A + 3}')
+  if [ "$dim" = 3 ]; then
+    geometry="dimension 3
+boundary p p fm
+region box block 0 $lx 0 $ly 0 $top units box
+create_box 2 box
+lattice sc $(awk -v d="$dl" 'BEGIN {print 1 / (1.01 * d) ^ 3}')
+region fill block 0 $lx 0 $ly 0.6 $fill units box"
+    mass="set group all density 1.9098593171"
+    motion="fix 1 all nve/sphere
+fix 2 all gravity 1.0 vector 0 0 -1
+fix 3 all wall/gran hooke $K 0.0 $gamma 0.0 0.0 0 zplane 0.0 NULL"
+  else
+    geometry="dimension 2
+boundary p fm p
+region box block 0 $lx 0 $top -0.5 0.5 units box
+create_box 2 box
+lattice sq $(awk -v d="$dl" 'BEGIN {print 1 / (1.01 * d) ^ 2}')
+region fill block 0 $lx 0.6 $fill -0.5 0.5 units box"
+    mass="set group all density/disc 1.2732395447"
+    motion="fix 1 all nve/sphere disc
+fix 2 all gravity 1.0 vector 0 -1 0
+fix 3 all wall/gran hooke $K 0.0 $gamma 0.0 0.0 0 yplane 0.0 NULL
+fix 5 all enforce2d"
+  fi
   cat > "$work/bed.in" <<LMP
 units lj
 atom_style sphere
-dimension 3
-boundary p p fm
 newton off
 comm_modify vel yes
-region box block 0 $lx 0 $ly 0 $(awk -v n="$n" -v a="$lx" -v b="$ly" 'BEGIN {print 4 * n / (a * b) + 10}') units box
-create_box 2 box
-lattice sc $(awk -v d="$dl" 'BEGIN {print 1 / (1.01 * d) ^ 3}')
-region fill block 0 $lx 0 $ly 0.6 $(awk -v n="$n" -v a="$lx" -v b="$ly" 'BEGIN {print 3 * n / (a * b) + 3}') units box
+$geometry
 create_atoms 1 region fill
 group extra id > $n
 delete_atoms group extra
 set type 1 type/fraction 2 0.5 1234
 set type 1 diameter $ds
 set type 2 diameter $dl
-set group all density 1.9098593171
+$mass
 pair_style gran/hooke $K 0.0 $gamma 0.0 0.0 0
 pair_coeff * *
-fix 1 all nve/sphere
-fix 2 all gravity 1.0 vector 0 0 -1
-fix 3 all wall/gran hooke $K 0.0 $gamma 0.0 0.0 0 zplane 0.0 NULL
+$motion
 fix 4 all viscous $B1
 neighbor $skin bin
 neigh_modify delay 0 every 1 check yes
@@ -82,10 +115,8 @@ LMP
   lmp -in "$work/bed.in" -log none -screen "$work/lmp.out" >/dev/null 2>&1 || { tail -5 "$work/lmp.out"; exit 1; }
   lmp_rate=$(grep -E "^Loop time of" "$work/lmp.out" | tail -n "$REPEATS" |
              awk '{printf "%.6g ", $12 * $9 / $4}' | median)
-  full_rate=$($SED bench S-1-quick --set system.n="$n" --settle "$SETTLE" --seconds "$SECONDS_EACH" --repeats "$REPEATS" |
-              sed -E 's/.*"median_particle_steps_per_second":([0-9.e+]+).*/\1/')
   ratio=$(awk -v a="$sed_rate" -v b="$lmp_rate" 'BEGIN {printf "%.2f", a / b}')
   full_ratio=$(awk -v a="$full_rate" -v b="$lmp_rate" 'BEGIN {printf "%.2f", a / b}')
-  printf "%-26s %7d %13.4g %13.4g %7s %13.4g %7s\n" "3D bed, fluid off + drag" "$n" "$sed_rate" "$lmp_rate" "$ratio" \
-    "$full_rate" "$full_ratio"
+  printf "%-26s %7d %13.4g %13.4g %7s %13.4g %7s\n" "${dim}D bed, fluid off + drag" "$n" "$sed_rate" "$lmp_rate" \
+    "$ratio" "$full_rate" "$full_ratio"
 done

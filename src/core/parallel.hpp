@@ -21,7 +21,7 @@ inline int team_size(int threads, std::size_t n) {
   return most < 1 ? 1 : (threads < most ? threads : most);
 }
 
-/// [begin, end) of block t of T equal blocks of n items.
+/// First item of block t of T equal blocks of n items (block t ends where t + 1 begins).
 inline std::size_t block_begin(std::size_t n, int t, int T) {
   return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(T);
 }

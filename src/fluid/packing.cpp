@@ -61,7 +61,11 @@ void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, boo
           cov[sj] = d2 <= in_j ? g.volume[i] : geometry::disk_lens(pj, ri, dist);
         }
       }
-      if (lift) {
+      // Lift probes sit R_i below/above their grain: they reach one radius further.
+      const double lift_reach = pi + rj + std::max(ri, rj);
+      if (lift && d2 >= lift_reach * lift_reach) {
+        lo[sj] = hi[sj] = 0.0;
+      } else if (lift) {
         using geometry::overlap;
         Vec<D> dlo = d, dhi = d;  // probe centre minus the other grain's centre
         dlo[Z] -= ri;

@@ -161,6 +161,23 @@ TEST(Lift, PointsUpAtTheSurfaceVanishesDeepAndAbove) {
   EXPECT_EQ(g.lift.back(), 0.0);
 }
 
+TEST(Lift, ExactForAPairThatOnlyTheShiftedProbesReach) {
+  // Grain j straight above grain i, beyond i's own probe (d > P_i + R_j) but within its
+  // upper lift probe (centre R_i higher): Δφ_i = −lens(P_i, R_j, d − R_i)/|P_i|, and
+  // symmetrically j's lower probe sees i. Both grains far above the floor.
+  const double ri = 0.5, rj = 0.6, Pi = ri + kDl, Pj = rj + kDl;
+  for (double d : {Pi + rj + 0.1, Pi + rj + 0.45}) {
+    Grains<3> g;
+    g.add({5, 5, 20}, 2 * ri, Species::kSmall);
+    g.add({5, 5, 20 + d}, 2 * rj, Species::kLarge);
+    compute(g, testkit::cube<3>(12.0), true);
+    EXPECT_NEAR(g.phi[0], measure<3>(ri) / measure<3>(Pi), 1e-15) << d;  // own probe: alone
+    EXPECT_NEAR(g.lift[0], -lens3(Pi, rj, d - ri) / measure<3>(Pi) / 0.3, 1e-13) << d;
+    EXPECT_NEAR(g.lift[1], lens3(Pj, ri, d - rj) / measure<3>(Pj) / 0.3, 1e-13) << d;
+    EXPECT_LT(g.lift[0], -1e-4);  // the case really is reached
+  }
+}
+
 TEST(LayerPacking, ProfileHoldsAllTheSolid) {
   Grains<3> g;
   Rng rng(5);

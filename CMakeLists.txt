@@ -67,12 +67,6 @@ sedonset_library(sedonset_io src/io/config.cpp src/io/config_schema.cpp src/io/r
                  ${SEDONSET_PRESETS_CPP})
 target_link_libraries(sedonset_io PUBLIC sedonset_protocol tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
 
-sedonset_library(sedonset_cli apps/cli.cpp)
-target_link_libraries(sedonset_cli PUBLIC sedonset_io CLI11::CLI11)
-add_executable(sedonset apps/main.cpp)
-target_link_libraries(sedonset PRIVATE sedonset_cli)
-target_compile_options(sedonset PRIVATE ${SEDONSET_WARNINGS})
-
 # An interpreter that has numpy and matplotlib (Debian python3-* packages live in
 # /usr/bin/python3, which need not be the first python3 on PATH).
 execute_process(COMMAND ${PROJECT_SOURCE_DIR}/scripts/find-python.sh OUTPUT_VARIABLE SEDONSET_PYTHON
@@ -80,6 +74,44 @@ execute_process(COMMAND ${PROJECT_SOURCE_DIR}/scripts/find-python.sh OUTPUT_VARI
 if(NOT SEDONSET_PYTHON_RC EQUAL 0)
   set(SEDONSET_PYTHON "")
 endif()
+
+# Threshold search, fits of Θc, published Shields curves: pure functions of numbers.
+sedonset_library(sedonset_analysis src/analysis/shields_fits.cpp src/analysis/threshold_search.cpp
+                 src/analysis/power_fits.cpp)
+target_link_libraries(sedonset_analysis PUBLIC sedonset_core fmt::fmt)
+
+# Studies: ensembles of runs on worker threads, or on MPI ranks (Open MPI from Debian).
+find_package(MPI COMPONENTS CXX)
+option(SEDONSET_MPI "Build the MPI executor for studies under mpirun" ${MPI_CXX_FOUND})
+set(SEDONSET_PLOTS_CPP ${PROJECT_BINARY_DIR}/generated/plot_script.cpp)
+add_custom_command(
+  OUTPUT ${SEDONSET_PLOTS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${SEDONSET_PLOTS_CPP} -DFILE=${PROJECT_SOURCE_DIR}/python/sedonset_plots.py
+          -DNAME=kPlotScript -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${PROJECT_SOURCE_DIR}/python/sedonset_plots.py ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMENT "Embedding the plot script")
+set(SEDONSET_STUDY_SOURCES src/study/run_task.cpp src/study/executor.cpp src/study/study_runner.cpp
+    src/study/levels.cpp src/study/plots.cpp src/study/threshold_study.cpp ${SEDONSET_PLOTS_CPP})
+if(SEDONSET_MPI)
+  if(NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR "SEDONSET_MPI=ON but no MPI found: apt-get install libopenmpi-dev openmpi-bin")
+  endif()
+  list(APPEND SEDONSET_STUDY_SOURCES src/study/mpi_executor.cpp)
+else()
+  list(APPEND SEDONSET_STUDY_SOURCES src/study/no_mpi.cpp)
+endif()
+sedonset_library(sedonset_study ${SEDONSET_STUDY_SOURCES})
+target_link_libraries(sedonset_study PUBLIC sedonset_io sedonset_analysis)
+target_compile_definitions(sedonset_study PRIVATE SEDONSET_BUILD_PYTHON="${SEDONSET_PYTHON}")
+if(SEDONSET_MPI)
+  target_link_libraries(sedonset_study PUBLIC MPI::MPI_CXX)
+endif()
+
+sedonset_library(sedonset_cli apps/cli.cpp)
+target_link_libraries(sedonset_cli PUBLIC sedonset_study CLI11::CLI11)
+add_executable(sedonset apps/main.cpp)
+target_link_libraries(sedonset PRIVATE sedonset_cli)
+target_compile_options(sedonset PRIVATE ${SEDONSET_WARNINGS})
 
 include(CTest)
 if(BUILD_TESTING)

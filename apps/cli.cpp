@@ -7,17 +7,22 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <thread>
 
 #include "io/config.hpp"
 #include "io/files.hpp"
 #include "io/presets.hpp"
 #include "io/run_output.hpp"
 #include "io/run_plan.hpp"
+#include "study/executor.hpp"
+#include "study/plots.hpp"
+#include "study/threshold_study.hpp"
 
 namespace sedonset {
 
@@ -196,6 +201,150 @@ int cmd_params(const ParamsArgs& a, std::ostream& out) {
   return 0;
 }
 
+struct StudyArgs {
+  std::string config;
+  std::vector<std::string> set;
+  std::vector<double> re_star, theta;
+  int members = 0;     // 0: study.members
+  double tol = 0;      // 0: study.tol
+  int fit_levels = -1;  // < 0: study.fit_levels
+  int jobs = 0;        // 0: every core (one per MPI rank under mpirun)
+  std::string out;
+  std::int64_t seed = -1;
+  bool quiet = false, no_plot = false;
+  long stop_after = -1;
+};
+
+/// Restores the previous SIGINT/SIGTERM handlers and shuts MPI down on every path out.
+struct StudyScope {
+  using Handler = void (*)(int);
+  Handler old_int, old_term;
+  StudyScope() : old_int(std::signal(SIGINT, on_sigint)), old_term(std::signal(SIGTERM, on_sigint)) {
+    g_interrupted.store(false);
+  }
+  ~StudyScope() {
+    std::signal(SIGINT, old_int);
+    std::signal(SIGTERM, old_term);
+  }
+};
+
+std::vector<double> default_re_stars(const Config& c) {
+  const double lo = c.real("study.re_star_min"), hi = c.real("study.re_star_max");
+  const auto n = c.integer("study.re_star_points");
+  std::vector<double> out;
+  for (std::int64_t k = 0; k < n; ++k) {
+    const double v = n == 1 ? lo : lo * std::pow(hi / lo, static_cast<double>(k) / static_cast<double>(n - 1));
+    out.push_back(std::stod(fmt::format("{:.2g}", v)));  // two digits: readable folder names
+  }
+  return out;
+}
+
+/// threshold and sweep: parse → validate → (MPI) executor → study.
+int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostream& err) {
+  StudyScope scope;
+  int jobs = a.jobs;
+  if (jobs <= 0) jobs = launched_under_mpi() ? 1 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  ExecutorChoice ec;
+  try {
+    ec = make_executor(jobs, &g_interrupted);
+  } catch (const std::exception& e) {
+    err << "sedonset: " << e.what() << "\n";
+    return 2;
+  }
+  struct MpiGuard {
+    ExecutorChoice& ec;
+    ~MpiGuard() {
+      ec.executor.reset();  // tells the other ranks to stop
+      finish_mpi();
+    }
+  } guard{ec};
+  if (!ec.is_root) return 0;  // an MPI worker rank: it ran what rank 0 sent
+
+  if (a.members > 0) a.set.push_back(fmt::format("study.members={}", a.members));
+  if (a.tol > 0) a.set.push_back(fmt::format("study.tol={:.17g}", a.tol));
+  if (a.fit_levels >= 0) a.set.push_back(fmt::format("study.fit_levels={}", a.fit_levels));
+  if (a.seed >= 0) a.set.push_back(fmt::format("run.seed={}", a.seed));
+  std::string text, stem;
+  if (!read_config_source(a.config, text, stem, err)) return 2;
+  PlanResult pr = plan_from_text(text, a.config, a.set);
+  if (!pr.plan) {
+    print_errors(a.config, pr.errors, err);
+    return 2;
+  }
+  const Config& c = pr.plan->config;
+  std::vector<std::string> errors;
+  for (double v : a.re_star)
+    if (!(v > 0.0 && v <= 1e7)) errors.push_back(fmt::format("--re-star {:g}: every Re* must be in (0, 1e7]", v));
+  for (double v : a.theta)
+    if (!(v > 0.0 && v <= 100.0)) errors.push_back(fmt::format("--theta {:g}: every Θ must be in (0, 100]", v));
+  SearchSettings ss;
+  ss.theta_lo = c.real("study.theta_lo");
+  ss.theta_hi = c.real("study.theta_hi");
+  ss.theta_min = c.real("study.theta_min");
+  ss.theta_max = c.real("study.theta_max");
+  ss.tol = c.real("study.tol");
+  ss.fit_levels = static_cast<int>(c.integer("study.fit_levels"));
+  if (kind == "threshold")
+    for (const std::string& e : validate(ss)) errors.push_back(e);
+  if (kind == "sweep" && a.theta.empty()) errors.push_back("--theta: the sweep needs a list of Θ values");
+  if (!errors.empty()) {
+    print_errors(a.config, errors, err);
+    return 2;
+  }
+  std::vector<double> re = a.re_star.empty() ? default_re_stars(c) : a.re_star;
+  std::sort(re.begin(), re.end());
+  re.erase(std::unique(re.begin(), re.end()), re.end());
+
+  StudyInput in;
+  in.config_text = text;
+  in.source = a.config;
+  in.overrides = a.set;
+  in.out = a.out.empty() ? std::filesystem::path("runs") / (stem + "-" + kind) : std::filesystem::path(a.out);
+  in.quiet = a.quiet;
+  in.progress = !a.quiet && isatty(STDERR_FILENO);
+  in.plot = !a.no_plot;
+  in.stop_after = a.stop_after;
+  if (!a.quiet)
+    err << fmt::format("sedonset {}: {} Re* value{}, {} members per level, {} → {}\n", kind, re.size(),
+                       re.size() == 1 ? "" : "s", c.integer("study.members"), ec.executor->describe(),
+                       in.out.string());
+  const auto base_seed = static_cast<std::uint64_t>(c.integer("run.seed"));
+  if (kind == "threshold") {
+    ThresholdOptions o{re, static_cast<int>(c.integer("study.members")), ss, base_seed};
+    return run_threshold(*ec.executor, in, o, &g_interrupted, out, err);
+  }
+  std::vector<double> th = a.theta;
+  std::sort(th.begin(), th.end());
+  th.erase(std::unique(th.begin(), th.end()), th.end());
+  SweepOptions o{re, th, static_cast<int>(c.integer("study.members")), base_seed};
+  return run_sweep(*ec.executor, in, o, &g_interrupted, out, err);
+}
+
+void add_study_options(CLI::App* cmd, StudyArgs& a, bool sweep) {
+  cmd->add_option("config", a.config, "TOML file or preset name (e.g. S-1-quick)")->required();
+  cmd->add_option("--re-star", a.re_star, "Re* values, comma-separated (default: study.re_star_min … max)")
+      ->delimiter(',')
+      ->allow_extra_args(false);
+  if (sweep)
+    cmd->add_option("--theta", a.theta, "Θ values, comma-separated")->delimiter(',')->allow_extra_args(false)->required();
+  cmd->add_option("--members", a.members, "runs per level (default study.members)")->check(CLI::Range(1, 10000));
+  if (!sweep) {
+    cmd->add_option("--tol", a.tol, "relative bracket width to stop at (default study.tol)")
+        ->check(CLI::Range(1e-3, 1.0));
+    cmd->add_option("--fit-levels", a.fit_levels, "extra levels each side of the bracket for the fits of Θc")
+        ->check(CLI::Range(0, 20));
+  }
+  cmd->add_option("--jobs", a.jobs, "runs at once (default: every core; 1 per rank under mpirun)")
+      ->check(CLI::Range(1, 4096));
+  cmd->add_option("--out", a.out, "study folder (default runs/NAME-threshold or -sweep); reused runs are kept");
+  cmd->add_option("--set", a.set, "override a key: section.key=value (repeatable)")->allow_extra_args(false);
+  cmd->add_option("--seed", a.seed, "base seed (member k runs with seed + k)")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--quiet", a.quiet, "no progress and no level lines");
+  cmd->add_flag("--no-plot", a.no_plot, "write the CSV files only");
+  cmd->add_option("--stop-after", a.stop_after, "testing: stop as if interrupted after this many new runs")
+      ->group("");  // hidden
+}
+
 }  // namespace
 
 int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
@@ -248,6 +397,23 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
   config->add_option("--set", ca.set, "override a key: section.key=value (repeatable)")->allow_extra_args(false);
 
   auto* keys = app.add_subcommand("keys", "print the configuration reference (Markdown)");
+  StudyArgs ta;
+  auto* threshold = app.add_subcommand(
+      "threshold", "map Θc(Re*): bracket and bisect on the ensemble majority at each Re* (SPEC §8)");
+  add_study_options(threshold, ta, false);
+  StudyArgs sa;
+  auto* sweep = app.add_subcommand("sweep", "grid of (Θ, Re*): fraction moving, mean t_s, mean q (SPEC §8)");
+  add_study_options(sweep, sa, true);
+
+  std::string plot_kind, plot_dir, plot_convention = "study";
+  auto* plot = app.add_subcommand("plot", "redraw a study's plot from its CSV files");
+  plot->add_option("kind", plot_kind, "shields (threshold folder) or sweep")
+      ->required()
+      ->check(CLI::IsMember({"shields", "sweep"}));
+  plot->add_option("dir", plot_dir, "the study folder")->required()->check(CLI::ExistingDirectory);
+  plot->add_option("--convention", plot_convention, "Re* axis: study or stokes")
+      ->check(CLI::IsMember({"study", "stokes"}));
+
 
   try {
     app.parse(argc, argv);
@@ -261,6 +427,11 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
   try {
     if (run->parsed()) return cmd_run(ra, out, err);
     if (params->parsed()) return cmd_params(pa, out);
+    if (threshold->parsed()) return cmd_study("threshold", ta, out, err);
+    if (sweep->parsed()) return cmd_study("sweep", sa, out, err);
+    if (plot->parsed())
+      return draw_plot(plot_kind, plot_dir, plot_kind == "shields" ? "--convention " + plot_convention : "", err) ? 0
+                                                                                                                    : 1;
     if (bench->parsed()) {
       const std::optional<RunPlan> plan = load_plan(ba.config, ba.set, err);
       if (!plan) return 2;

@@ -128,6 +128,20 @@ const std::vector<KeySpec>& schema() {
       real1("output.profile_dz", 0.25, 0.01, 10.0, false, false, "D", "bin height of profiles.csv"),
       special("output.profile_height", Kind::kReal, Missing::kDerived, 0.0, 1e6, true, false, "D",
               "top of profiles.csv (derived: 2 fill_height + 2 when not given)"),
+
+      // Study settings (SPEC §8): read by `sedonset threshold` and `sweep`, ignored by `run`.
+      integer("study.members", 10, 1, 10000, "", "runs per (Θ, Re*) level; seeds run.seed + 0 … members − 1"),
+      real1("study.tol", 0.05, 1e-3, 1.0, false, false, "", "relative bracket width Θ_hi/Θ_lo − 1 at which bisection stops"),
+      real1("study.theta_lo", 0.05, 0.0, 100.0, true, false, "", "first guess of a static Θ (bracket start)"),
+      real1("study.theta_hi", 0.5, 0.0, 100.0, true, false, "", "first guess of a mobile Θ (bracket start)"),
+      real1("study.theta_min", 1e-3, 0.0, 100.0, true, false, "", "the bracket is not extended below this Θ"),
+      real1("study.theta_max", 10.0, 0.0, 100.0, true, false, "", "the bracket is not extended above this Θ"),
+      integer("study.fit_levels", 0, 0, 20, "",
+              "extra Θ levels on each side of the final bracket, for the power-law fits of Θc"),
+      real1("study.re_star_min", 0.05, 0.0, 1e7, true, false, "", "smallest Re* of the default Re* list"),
+      real1("study.re_star_max", 1000.0, 0.0, 1e7, true, false, "", "largest Re* of the default Re* list"),
+      integer("study.re_star_points", 8, 1, 1000, "",
+              "Re* values of the default list, log-spaced from re_star_min to re_star_max"),
   };
   return keys;
 }

@@ -61,7 +61,7 @@ RunOutcome run_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& log
   namespace fs = std::filesystem;
   const fs::path dir = opt.out_dir;
   fs::create_directories(dir);
-  write_file_atomic(dir / "config.toml", resolved_toml(plan));
+  write_file_atomic(dir / "config.toml", resolved_toml(plan, false));
 
   Engine<D> engine = build_engine<D>(plan, opt.threads);
   StreamingFile ts(dir / "timeseries.csv");

@@ -132,7 +132,7 @@ PlanResult plan_from_text(std::string_view toml_text, std::string_view source,
   return make_plan(std::move(*c.config));
 }
 
-std::string resolved_toml(const RunPlan& p) {
+std::string resolved_toml(const RunPlan& p, bool with_study) {
   std::string out = fmt::format(
       "# Resolved configuration of a sedonset run: every key, defaults and derived values\n"
       "# included. `sedonset run` on this file reproduces the run.\n");
@@ -142,6 +142,7 @@ std::string resolved_toml(const RunPlan& p) {
     if (it == p.config.values.end()) continue;
     const auto dot = k.key.find('.');
     const std::string sec = k.key.substr(0, dot);
+    if (!with_study && sec == "study") continue;
     if (sec != section) {
       out += "\n[" + sec + "]\n";
       section = sec;

@@ -38,8 +38,10 @@ struct PlanResult {
 
 PlanResult make_plan(Config cfg);
 
-/// The resolved config.toml: every key with its value, then a [derived] table.
-std::string resolved_toml(const RunPlan& plan);
+/// The resolved config.toml: every key with its value, then a [derived] table. A run's
+/// own folder leaves out the [study] table (`with_study = false`): it does not change the
+/// run, so a study member stays reusable when only the study settings change.
+std::string resolved_toml(const RunPlan& plan, bool with_study = true);
 
 /// Box, lattice start and engine for the plan's seed, stepping with `threads` OpenMP
 /// threads (the trajectory is the same for any number).

@@ -1,0 +1,125 @@
+#!/usr/bin/env python3
+"""Plots of sedonset's study outputs (matplotlib, numpy; Debian python3-matplotlib).
+
+    sedonset_plots.py shields DIR [--convention study|stokes]
+        DIR/threshold.csv + DIR/shields_fits.csv -> DIR/shields.png, DIR/shields.svg
+    sedonset_plots.py sweep DIR
+        DIR/sweep.csv -> DIR/sweep.png, DIR/sweep.svg
+
+`sedonset threshold` and `sedonset sweep` call this themselves (the binary carries a
+copy); `sedonset plot shields|sweep DIR` redraws from the CSV files.
+"""
+import argparse
+import csv
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def num(row, key):
+    v = row.get(key, "")
+    return float(v) if v not in ("", None) else float("nan")
+
+
+def save(fig, out_dir, stem):
+    for ext in ("png", "svg"):
+        path = os.path.join(out_dir, f"{stem}.{ext}")
+        tmp = path + ".part"
+        fig.savefig(tmp, format=ext, dpi=150, bbox_inches="tight")
+        os.replace(tmp, path)  # never a half-written plot
+
+
+def plot_shields(out_dir, convention):
+    rows = read_csv(os.path.join(out_dir, "threshold.csv"))
+    fits = read_csv(os.path.join(out_dir, "shields_fits.csv"))
+    fig, ax = plt.subplots(figsize=(7, 4.8))
+    styles = ["-", "--", "-.", ":", (0, (5, 1)), (0, (3, 1, 1, 1))]
+    by_fit = {}
+    for r in fits:
+        by_fit.setdefault((r["fit"], r["label"]), []).append((float(r["re_star"]), float(r["theta_c"])))
+    for k, ((fit, label), pts) in enumerate(by_fit.items()):
+        pts = np.array(pts)
+        ax.plot(pts[:, 0], pts[:, 1], linestyle=styles[k % len(styles)], color=plt.cm.Dark2(k % 8), lw=1.1,
+                alpha=0.8, label=label)
+    col = "re_star_" + convention
+    re = np.array([num(r, col) for r in rows])
+    tc = np.array([num(r, "theta_c") for r in rows])
+    lo = np.array([num(r, "theta_lo") for r in rows])
+    hi = np.array([num(r, "theta_hi") for r in rows])
+    state = [r["state"] for r in rows]
+    ok = np.array([s == "bracketed" for s in state])
+    if ok.any():
+        ax.errorbar(re[ok], tc[ok], yerr=[tc[ok] - lo[ok], hi[ok] - tc[ok]], fmt="o", color="C3", ms=6, capsize=3,
+                    label="sedonset: Θc (bracket)", zorder=5)
+    for flag, marker, text in (("below_range", "v", "Θc below search range"), ("above_range", "^", "Θc above search range")):
+        sel = np.array([s == flag for s in state])
+        if sel.any():
+            ax.plot(re[sel], tc[sel], marker, color="C3", ms=7, ls="none", label=text)
+    for key, err, marker, text in (("theta_c_flux", "theta_c_flux_err", "s", "fit of q → 0"),
+                                   ("theta_c_tstop", "theta_c_tstop_err", "D", "fit of t_s divergence")):
+        v = np.array([num(r, key) for r in rows])
+        e = np.array([num(r, err) for r in rows])
+        sel = np.isfinite(v)
+        if sel.any():
+            ax.errorbar(re[sel] * (1.06 if marker == "s" else 0.94), v[sel], yerr=e[sel], fmt=marker, mfc="none",
+                        color="C0" if marker == "s" else "C2", ms=5, capsize=2, label=f"sedonset: {text}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    name = {"study": "study convention, √3 τ_ν/τ_Θ", "stokes": "u*D/ν for the grain's Stokes drag"}[convention]
+    ax.set_xlabel(f"Re* ({name})")
+    ax.set_ylabel("Θc")
+    ax.set_title("Critical Shields number: cessation threshold of the model")
+    ax.grid(True, which="both", alpha=0.25)
+    ax.legend(fontsize=7, loc="best")
+    save(fig, out_dir, "shields")
+
+
+def plot_sweep(out_dir):
+    rows = read_csv(os.path.join(out_dir, "sweep.csv"))
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    res = sorted({float(r["re_star"]) for r in rows})
+    for k, re in enumerate(res):
+        sel = sorted((r for r in rows if float(r["re_star"]) == re), key=lambda r: float(r["theta"]))
+        th = np.array([float(r["theta"]) for r in sel])
+        q, dq = np.array([num(r, "mean_q_moving") for r in sel]), np.array([num(r, "sem_q_moving") for r in sel])
+        ts, dts = np.array([num(r, "mean_t_stop") for r in sel]), np.array([num(r, "sem_t_stop") for r in sel])
+        a1.errorbar(th, q, yerr=np.nan_to_num(dq), fmt="o-", color=f"C{k}", ms=4, capsize=2, label=f"Re* = {re:g}")
+        a2.errorbar(th, ts, yerr=np.nan_to_num(dts), fmt="o-", color=f"C{k}", ms=4, capsize=2, label=f"Re* = {re:g}")
+    a1.set_xlabel("Θ")
+    a1.set_ylabel("mean q / sqrt(g'D³) of moving runs")
+    a1.set_yscale("log")
+    a2.set_xlabel("Θ")
+    a2.set_ylabel("mean stopping time t_s of stopped runs (t0)")
+    a2.set_yscale("log")
+    for a in (a1, a2):
+        a.grid(True, which="both", alpha=0.25)
+        a.legend(fontsize=7)
+    fig.tight_layout()
+    save(fig, out_dir, "sweep")
+
+
+def main(argv):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("kind", choices=["shields", "sweep"])
+    p.add_argument("dir")
+    p.add_argument("--convention", choices=["study", "stokes"], default="study")
+    a = p.parse_args(argv)
+    if a.kind == "shields":
+        plot_shields(a.dir, a.convention)
+    else:
+        plot_sweep(a.dir)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

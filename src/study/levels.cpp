@@ -1,0 +1,53 @@
+#include "study/levels.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace sedonset {
+
+namespace {
+void mean_sem(const std::vector<double>& v, double& mean, double& sem) {
+  if (v.empty()) return;
+  double s = 0;
+  for (double x : v) s += x;
+  mean = s / static_cast<double>(v.size());
+  if (v.size() < 2) return;
+  double ss = 0;
+  for (double x : v) ss += (x - mean) * (x - mean);
+  sem = std::sqrt(ss / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()));
+}
+std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : ""; }
+}  // namespace
+
+LevelSummary summarise_level(const std::vector<MemberResult>& members) {
+  LevelSummary s;
+  std::vector<double> ts, q;
+  for (const MemberResult& m : members) {
+    s.re_star = m.key.re_star;
+    s.theta = m.key.theta;
+    ++s.members;
+    if (m.record.status == "moving") ++s.moving, q.push_back(m.record.q_star);
+    if (m.record.status == "stopped") ++s.stopped, ts.push_back(m.record.t_stop);
+    if (m.record.status == "failed") ++s.failed;
+  }
+  const int valid = s.moving + s.stopped;
+  s.fraction_moving = valid > 0 ? static_cast<double>(s.moving) / valid : NAN;
+  s.mobile = valid > 0 && 2 * s.moving >= valid;
+  mean_sem(ts, s.mean_t_stop, s.sem_t_stop);
+  mean_sem(q, s.mean_q, s.sem_q);
+  return s;
+}
+
+std::string level_csv_header() {
+  return "re_star,theta,members,moving,stopped,failed,fraction_moving,mobile,mean_t_stop,sem_t_stop,mean_q_moving,"
+         "sem_q_moving\n";
+}
+
+std::string level_csv_row(const LevelSummary& s) {
+  return fmt::format("{:.10g},{:.10g},{},{},{},{},{},{},{},{},{},{}\n", s.re_star, s.theta, s.members, s.moving,
+                     s.stopped, s.failed, num(s.fraction_moving), s.mobile ? "true" : "false", num(s.mean_t_stop),
+                     num(s.sem_t_stop), num(s.mean_q), num(s.sem_q));
+}
+
+}  // namespace sedonset

@@ -1,0 +1,27 @@
+// One Θ level of an ensemble (SPEC §8): its members' outcomes and the verdict. Shared by
+// threshold (levels.csv) and sweep (sweep.csv), so both report the same columns.
+#pragma once
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "study/study_runner.hpp"
+
+namespace sedonset {
+
+struct LevelSummary {
+  double re_star = 0.0, theta = 0.0;
+  int members = 0, moving = 0, stopped = 0, failed = 0;
+  double fraction_moving = 0.0;  ///< of the members that did not fail
+  bool mobile = false;           ///< at least half of them still moving at t_max
+  double mean_t_stop = NAN, sem_t_stop = NAN;  ///< stopped members
+  double mean_q = NAN, sem_q = NAN;            ///< q* of the moving members
+};
+
+LevelSummary summarise_level(const std::vector<MemberResult>& members);
+
+std::string level_csv_header();
+std::string level_csv_row(const LevelSummary& s);
+
+}  // namespace sedonset

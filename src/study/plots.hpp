@@ -1,0 +1,18 @@
+// The study plots, drawn by python/sedonset_plots.py (compiled into the binary) with an
+// interpreter that imports matplotlib and numpy: $SEDONSET_PYTHON, then the one CMake
+// found, then /usr/bin/python3 (where Debian's python3-* packages live), then python3.
+#pragma once
+
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+
+namespace sedonset {
+
+/// The interpreter, or "" if none imports matplotlib and numpy.
+std::string find_plot_python();
+
+/// Runs `sedonset_plots.py kind dir [extra]`; on failure says why on `log` and returns false.
+bool draw_plot(const std::string& kind, const std::filesystem::path& dir, const std::string& extra, std::ostream& log);
+
+}  // namespace sedonset

@@ -1,0 +1,137 @@
+#include "study/study_runner.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <ostream>
+
+#include "io/files.hpp"
+
+namespace sedonset {
+
+namespace {
+double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+std::string format_duration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "--:--";
+  const long s = std::lround(seconds);
+  return s >= 3600 ? fmt::format("{}:{:02}:{:02}", s / 3600, (s / 60) % 60, s % 60)
+                   : fmt::format("{}:{:02}", s / 60, s % 60);
+}
+
+StudyRunner::StudyRunner(Executor& executor, const StudyInput& input, std::atomic<bool>* interrupt, std::ostream& log)
+    : executor_(executor), input_(input), interrupt_(interrupt), log_(log), started_(now_seconds()) {}
+
+std::filesystem::path StudyRunner::run_dir(const MemberKey& k) const {
+  return input_.out / "runs" / fmt::format("re_{:.6g}", k.re_star) / fmt::format("theta_{:.7g}", k.theta) /
+         fmt::format("m{:02}", k.member);
+}
+
+void StudyRunner::submit(const MemberKey& key) {
+  RunSpec spec;
+  spec.id = next_id_++;
+  spec.config_text = input_.config_text;
+  spec.source = input_.source;
+  spec.overrides = input_.overrides;
+  // {:.17g}: the run sees exactly the Θ and Re* the study chose.
+  spec.overrides.push_back(fmt::format("fluid.re_star={:.17g}", key.re_star));
+  spec.overrides.push_back(fmt::format("fluid.theta={:.17g}", key.theta));
+  spec.overrides.push_back(fmt::format("run.seed={}", key.seed));
+  spec.dir = run_dir(key).string();
+  keys_[spec.id] = key;
+  if (std::optional<RunRecord> r = reuse_run(spec)) {
+    ready_.push_back(std::move(*r));
+    return;
+  }
+  executor_.submit(std::move(spec));
+}
+
+std::vector<MemberResult> StudyRunner::wait() {
+  std::vector<RunRecord> got;
+  got.swap(ready_);
+  while (got.empty() && executor_.in_flight() > 0) {
+    got = executor_.collect(0.25);
+    if (input_.progress) draw_progress();
+  }
+  std::vector<MemberResult> out;
+  for (RunRecord& r : got) {
+    auto it = keys_.find(r.id);
+    if (it == keys_.end()) continue;
+    MemberResult m{it->second, std::move(r)};
+    keys_.erase(it);
+    if (!finished(m.record)) {
+      if (m.record.status == "error") {
+        interrupt_->store(true);  // a run that cannot run stops the study; the caller reports it
+        out.push_back(std::move(m));
+      }
+      continue;  // interrupted: not a result; resumed next time
+    }
+    if (m.record.reused) {
+      ++reused_;
+    } else {
+      ++fresh_;
+      fresh_wall_ += m.record.wall_seconds;
+      if (input_.stop_after >= 0 && static_cast<long>(fresh_) >= input_.stop_after) interrupt_->store(true);
+    }
+    done_[{m.key.group, m.key.sequence, m.key.member}] = m;
+    out.push_back(std::move(m));
+  }
+  if (input_.progress) draw_progress();
+  return out;
+}
+
+void StudyRunner::note(const std::string& line) {
+  if (input_.quiet) return;
+  if (drawn_) log_ << "\r\033[K";
+  log_ << line << "\n";
+  drawn_ = false;
+  if (input_.progress) draw_progress();
+}
+
+void StudyRunner::draw_progress() {
+  const std::size_t done = done_.size(), running = executor_.in_flight();
+  const std::size_t left = remaining_ ? remaining_() : 0;
+  const std::size_t total = done + running + left;
+  const double frac = total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 0.0;
+  // ETA from this session's own runs: mean wall time of a new run, over the slots.
+  const double per_run = fresh_ > 0 ? fresh_wall_ / static_cast<double>(fresh_) : NAN;
+  const double eta = per_run * static_cast<double>(running + left) / std::max(1, executor_.slots());
+  constexpr int kWidth = 24;
+  const int filled = static_cast<int>(std::lround(frac * kWidth));
+  log_ << fmt::format("\r\033[K[{}{}] {}/~{} runs ({} reused) · {} running · {} elapsed · ETA {}",
+                      std::string(static_cast<std::size_t>(filled), '#'),
+                      std::string(static_cast<std::size_t>(kWidth - filled), '.'), done, total, reused_, running,
+                      format_duration(now_seconds() - started_), format_duration(eta))
+       << std::flush;
+  drawn_ = true;
+}
+
+void StudyRunner::finish_progress() {
+  if (drawn_) log_ << "\n";
+  drawn_ = false;
+}
+
+std::vector<MemberResult> StudyRunner::results() const {
+  std::vector<MemberResult> out;
+  for (const auto& [k, m] : done_) out.push_back(m);
+  return out;
+}
+
+void StudyRunner::write_runs_csv() const {
+  std::string csv = "re_star,theta,member,seed,status,stopped,t_stop,t_end,q_star,wall_seconds,dir\n";
+  for (const auto& [k, m] : done_) {
+    const RunRecord& r = m.record;
+    const std::string t_stop = r.t_stop >= 0 ? fmt::format("{:.10g}", r.t_stop) : "";
+    csv += fmt::format("{:.10g},{:.10g},{},{},{},{},{},{:.10g},{:.10g},{:.3f},{}\n", m.key.re_star, m.key.theta,
+                       m.key.member, m.key.seed, r.status, r.status == "stopped" ? "true" : "false", t_stop, r.t_end,
+                       r.q_star, r.wall_seconds,
+                       std::filesystem::relative(run_dir(m.key), input_.out).string());
+  }
+  write_file_atomic(input_.out / "runs.csv", csv);
+}
+
+}  // namespace sedonset

@@ -1,0 +1,101 @@
+// The machinery every study command shares (threshold, sweep; onset later): member runs
+// keyed by (Re*, Θ, member), their folders under OUT/runs/, reuse of finished folders
+// on resume, the executor, the progress bar, interruption, and runs.csv.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <iosfwd>
+#include <map>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "study/executor.hpp"
+
+namespace sedonset {
+
+struct StudyInput {
+  std::string config_text;             ///< the base TOML (file or preset)
+  std::string source;                  ///< its name
+  std::vector<std::string> overrides;  ///< the user's --set, applied before each run's own keys
+  std::filesystem::path out;
+  bool progress = false;  ///< progress bar on the log stream (a terminal)
+  bool quiet = false;     ///< no level lines either
+  bool plot = true;
+  long stop_after = -1;  ///< testing: behave as if interrupted once this many new runs finished
+};
+
+/// A member run's place in the study. Rows of runs.csv are sorted by (group, sequence,
+/// member): group = Re* index, sequence = the order in which that Re*'s levels were
+/// chosen (threshold) or the Θ index (sweep). Both are fixed by the inputs and the
+/// verdicts, never by the order runs finish.
+struct MemberKey {
+  std::size_t group = 0;
+  std::size_t sequence = 0;
+  int member = 0;
+  double re_star = 0.0;
+  double theta = 0.0;
+  std::uint64_t seed = 0;
+};
+
+struct MemberResult {
+  MemberKey key;
+  RunRecord record;
+};
+
+class StudyRunner {
+ public:
+  StudyRunner(Executor& executor, const StudyInput& input, std::atomic<bool>* interrupt, std::ostream& log);
+
+  /// Submits one member (or takes its finished folder, if the same run is already there).
+  void submit(const MemberKey& key);
+  /// Waits until at least one run has finished, or the study is interrupted.
+  std::vector<MemberResult> wait();
+  bool interrupted() const { return interrupt_->load(); }
+  std::size_t in_flight() const { return executor_.in_flight() + ready_.size(); }
+  /// Estimated runs still to be submitted, for the ETA.
+  void set_remaining_estimate(std::function<std::size_t()> f) { remaining_ = std::move(f); }
+  /// A line above the progress bar (a level's verdict, say).
+  void note(const std::string& line);
+  void finish_progress();
+
+  /// Every finished run so far, sorted by key.
+  std::vector<MemberResult> results() const;
+  /// runs.csv of results(), written atomically.
+  void write_runs_csv() const;
+  std::size_t reused() const { return reused_; }
+  std::size_t fresh() const { return fresh_; }
+
+  std::filesystem::path run_dir(const MemberKey& key) const;
+
+ private:
+  void draw_progress();
+
+  Executor& executor_;
+  const StudyInput& input_;
+  std::atomic<bool>* interrupt_;
+  std::ostream& log_;
+  std::size_t next_id_ = 0;
+  std::map<std::size_t, MemberKey> keys_;  ///< id → key, for runs not yet finished
+  std::vector<RunRecord> ready_;           ///< reused records not yet handed out
+  std::map<std::tuple<std::size_t, std::size_t, int>, MemberResult> done_;
+  std::size_t reused_ = 0, fresh_ = 0;
+  double fresh_wall_ = 0.0;
+  std::function<std::size_t()> remaining_;
+  double started_ = 0.0;
+  bool drawn_ = false;
+};
+
+/// The member's seed: the study's base seed + member index (run.seed of SPEC's "one base
+/// seed and their index"; Rng seeds through splitmix64, so neighbouring seeds give
+/// unrelated beds). The same seeds at every Θ and Re*: common random numbers make
+/// neighbouring levels comparable.
+inline std::uint64_t member_seed(std::uint64_t base, int member) { return base + static_cast<std::uint64_t>(member); }
+
+/// "0:12", "1:02:03": for progress lines.
+std::string format_duration(double seconds);
+
+}  // namespace sedonset

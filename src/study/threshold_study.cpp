@@ -1,0 +1,279 @@
+#include "study/threshold_study.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "analysis/power_fits.hpp"
+#include "analysis/shields_fits.hpp"
+#include "io/files.hpp"
+#include "io/run_plan.hpp"
+#include "study/levels.hpp"
+#include "study/plots.hpp"
+
+namespace sedonset {
+
+namespace {
+
+struct Level {
+  double theta = 0.0;
+  std::vector<MemberResult> members;
+  bool decided = false;
+  LevelSummary summary;
+};
+
+/// Folder, resolved config.toml and study.json, before any run starts.
+void write_study_header(const StudyInput& in, const nlohmann::ordered_json& settings) {
+  std::filesystem::create_directories(in.out);
+  PlanResult pr = plan_from_text(in.config_text, in.source, in.overrides);
+  if (pr.plan) write_file_atomic(in.out / "config.toml", resolved_toml(*pr.plan, true));
+  write_file_atomic(in.out / "study.json", settings.dump(2) + "\n");
+}
+
+/// Drains the runs in flight after an interruption (finished ones are kept).
+void drain(StudyRunner& runner) {
+  while (runner.in_flight() > 0) runner.wait();
+}
+
+std::string error_of(const std::vector<MemberResult>& got) {
+  for (const MemberResult& m : got)
+    if (m.record.status == "error")
+      return fmt::format("run at Re* = {:g}, Θ = {:g}, seed {} could not run: {}", m.key.re_star, m.key.theta,
+                         m.key.seed, m.record.message);
+  return "";
+}
+
+int interrupted_exit(StudyRunner& runner, const StudyInput& in, std::ostream& log) {
+  drain(runner);
+  runner.write_runs_csv();
+  runner.finish_progress();
+  log << fmt::format(
+      "sedonset: interrupted; {} finished runs are kept in {}. Run the same command again to resume.\n",
+      runner.results().size(), in.out.string());
+  return 130;
+}
+
+std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : ""; }
+
+}  // namespace
+
+int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& opt, std::atomic<bool>* interrupt,
+                  std::ostream& out, std::ostream& log) {
+  const SearchSettings& ss = opt.search;
+  write_study_header(in, {{"study", "threshold"},
+                          {"source", in.source},
+                          {"overrides", in.overrides},
+                          {"re_star", opt.re_stars},
+                          {"members", opt.members},
+                          {"base_seed", opt.base_seed},
+                          {"tol", ss.tol},
+                          {"theta_lo", ss.theta_lo},
+                          {"theta_hi", ss.theta_hi},
+                          {"theta_min", ss.theta_min},
+                          {"theta_max", ss.theta_max},
+                          {"fit_levels", ss.fit_levels},
+                          {"rule", "Θ is mobile if at least half of the members still move at t_max"}});
+
+  struct Group {
+    double re_star;
+    ThresholdSearch search;
+    std::vector<Level> levels;  // in the order the search chose them
+  };
+  std::vector<Group> groups;
+  for (double re : opt.re_stars) groups.push_back({re, ThresholdSearch(ss), {}});
+
+  StudyRunner runner(ex, in, interrupt, log);
+  runner.set_remaining_estimate([&] {
+    std::size_t n = 0;
+    for (const Group& g : groups) n += static_cast<std::size_t>(g.search.levels_left()) * opt.members;
+    return n;
+  });
+  auto launch = [&](std::size_t gi) {
+    Group& g = groups[gi];
+    for (double theta : g.search.next()) {
+      g.levels.push_back({theta, {}, false, {}});
+      for (int m = 0; m < opt.members; ++m)
+        runner.submit({gi, g.levels.size() - 1, m, g.re_star, theta, member_seed(opt.base_seed, m)});
+    }
+  };
+  for (std::size_t gi = 0; gi < groups.size(); ++gi) launch(gi);
+
+  auto all_done = [&] {
+    return std::all_of(groups.begin(), groups.end(), [](const Group& g) { return g.search.done(); });
+  };
+  while (!all_done()) {
+    if (runner.interrupted()) return interrupted_exit(runner, in, log);
+    const std::vector<MemberResult> got = runner.wait();
+    if (const std::string e = error_of(got); !e.empty()) {
+      drain(runner);
+      runner.write_runs_csv();
+      runner.finish_progress();
+      log << "sedonset: " << e << "\n";
+      return 2;
+    }
+    for (const MemberResult& m : got) {
+      Group& g = groups[m.key.group];
+      Level& l = g.levels[m.key.sequence];
+      l.members.push_back(m);
+      if (static_cast<int>(l.members.size()) < opt.members) continue;
+      l.decided = true;
+      l.summary = summarise_level(l.members);
+      if (l.summary.moving + l.summary.stopped == 0) {
+        interrupt->store(true);
+        drain(runner);
+        runner.write_runs_csv();
+        runner.finish_progress();
+        log << fmt::format(
+            "sedonset: every run at Re* = {:g}, Θ = {:g} blew up (status failed); a smaller time step "
+            "(run.steps_per_collision) or a smaller Θ range (study.theta_max) is needed\n",
+            g.re_star, l.theta);
+        return 2;
+      }
+      const LevelSummary s = l.summary;  // launch() may grow g.levels and move l
+      g.search.report(s.theta, s.mobile);
+      launch(m.key.group);
+      runner.note(fmt::format("Re* = {:<8g} Θ = {:<10.5g} {} ({}/{} moving{})  bracket [{}, {}]{}", g.re_star, s.theta,
+                              s.mobile ? "mobile" : "static", s.moving, s.moving + s.stopped,
+                              s.failed ? fmt::format(", {} failed", s.failed) : "",
+                              g.search.theta_lo() > 0 ? fmt::format("{:.5g}", g.search.theta_lo()) : "–",
+                              g.search.theta_hi() > 0 ? fmt::format("{:.5g}", g.search.theta_hi()) : "–",
+                              g.search.done() ? fmt::format("  → Θc = {:.4g}", g.search.theta_c()) : ""));
+    }
+    runner.write_runs_csv();
+    if (runner.in_flight() == 0 && !all_done() && !runner.interrupted()) {
+      log << "sedonset: internal error: the search is waiting for no run\n";
+      return 2;
+    }
+  }
+  runner.write_runs_csv();
+  runner.finish_progress();
+
+  // levels.csv: every level, per Re* in the order the search chose them.
+  std::string levels_csv = level_csv_header();
+  for (const Group& g : groups)
+    for (const Level& l : g.levels) levels_csv += level_csv_row(l.summary);
+  write_file_atomic(in.out / "levels.csv", levels_csv);
+
+  std::string csv =
+      "re_star,re_star_study,re_star_stokes,theta_c,theta_lo,theta_hi,state,members,levels,runs,"
+      "theta_c_flux,theta_c_flux_err,beta_flux,theta_c_tstop,theta_c_tstop_err,gamma_tstop,t_stop0\n";
+  out << fmt::format("{:>9} {:>9} {:>21} {:>11} {:>5} {:>18} {:>18}\n", "Re*", "Θc", "bracket", "state", "runs",
+                     "Θc (q → 0 fit)", "Θc (t_s fit)");
+  for (std::size_t gi = 0; gi < groups.size(); ++gi) {
+    const Group& g = groups[gi];
+    std::vector<LevelValue> flux, tstop;
+    std::size_t runs = 0;
+    for (const Level& l : g.levels) {
+      runs += l.members.size();
+      for (const MemberResult& m : l.members) {
+        if (l.summary.mobile && m.record.status == "moving") flux.push_back({l.theta, m.record.q_star});
+        if (!l.summary.mobile && m.record.status == "stopped") tstop.push_back({l.theta, m.record.t_stop});
+      }
+    }
+    const PowerFit fq = fit_flux_vanishing(flux, 200, opt.base_seed + 1000 * gi);
+    const PowerFit ft = fit_stopping_divergence(tstop, 200, opt.base_seed + 1000 * gi + 1);
+    // Both Re* conventions of SPEC §4 at this Re* (their ratio does not depend on Θ).
+    double re_study = NAN, re_stokes = NAN;
+    PlanResult pr = plan_from_text(in.config_text, in.source,
+                                   [&] {
+                                     std::vector<std::string> o = in.overrides;
+                                     o.push_back(fmt::format("fluid.re_star={:.17g}", g.re_star));
+                                     return o;
+                                   }());
+    if (pr.plan) re_study = pr.plan->coeffs.re_star_study, re_stokes = pr.plan->coeffs.re_star_stokes;
+    const double lo = g.search.theta_lo(), hi = g.search.theta_hi();
+    csv += fmt::format("{:.10g},{},{},{:.10g},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", g.re_star, num(re_study),
+                       num(re_stokes), g.search.theta_c(), lo > 0 ? num(lo) : "", hi > 0 ? num(hi) : "",
+                       to_string(g.search.state()), opt.members, g.levels.size(), runs,
+                       fq.ok ? num(fq.theta_c) : "", fq.ok ? num(fq.theta_c_err) : "", fq.ok ? num(fq.exponent) : "",
+                       ft.ok ? num(ft.theta_c) : "", ft.ok ? num(ft.theta_c_err) : "", ft.ok ? num(ft.exponent) : "",
+                       ft.ok ? num(ft.offset) : "");
+    auto fit_text = [](const PowerFit& f) {
+      return f.ok ? fmt::format("{:.4g} ± {:.2g}", f.theta_c, f.theta_c_err) : std::string("–");
+    };
+    out << fmt::format("{:>9.4g} {:>9.4g} {:>21} {:>11} {:>5} {:>18} {:>18}\n", g.re_star, g.search.theta_c(),
+                       fmt::format("[{}, {}]", lo > 0 ? fmt::format("{:.4g}", lo) : "–",
+                                   hi > 0 ? fmt::format("{:.4g}", hi) : "–"),
+                       to_string(g.search.state()), runs, fit_text(fq), fit_text(ft));
+  }
+  write_file_atomic(in.out / "threshold.csv", csv);
+
+  // Comparison curves over the plot's Re* range (at least a decade either side of the data).
+  double re_lo = 1e300, re_hi = 0;
+  for (const Group& g : groups) re_lo = std::min(re_lo, g.re_star), re_hi = std::max(re_hi, g.re_star);
+  write_file_atomic(in.out / "shields_fits.csv",
+                    shields_fits_csv(std::max(0.01, re_lo / 3.0), std::min(1e4, std::max(re_hi * 3.0, 10.0))));
+  out << fmt::format("{} runs ({} reused); outputs in {}\n", runner.results().size(), runner.reused(),
+                     in.out.string());
+  if (in.plot) {
+    const std::string conv = [&] {
+      PlanResult pr = plan_from_text(in.config_text, in.source, in.overrides);
+      return pr.plan && pr.plan->fluid_inputs.convention == ReStarConvention::kStokes ? "stokes" : "study";
+    }();
+    if (draw_plot("shields", in.out, "--convention " + conv, log))
+      out << fmt::format("plot: {}\n", (in.out / "shields.png").string());
+  }
+  return 0;
+}
+
+int run_sweep(Executor& ex, const StudyInput& in, const SweepOptions& opt, std::atomic<bool>* interrupt,
+              std::ostream& out, std::ostream& log) {
+  write_study_header(in, {{"study", "sweep"},
+                          {"source", in.source},
+                          {"overrides", in.overrides},
+                          {"re_star", opt.re_stars},
+                          {"theta", opt.thetas},
+                          {"members", opt.members},
+                          {"base_seed", opt.base_seed}});
+  StudyRunner runner(ex, in, interrupt, log);
+  std::map<std::pair<std::size_t, std::size_t>, std::vector<MemberResult>> cells;
+  for (std::size_t gi = 0; gi < opt.re_stars.size(); ++gi)
+    for (std::size_t ti = 0; ti < opt.thetas.size(); ++ti)
+      for (int m = 0; m < opt.members; ++m)
+        runner.submit({gi, ti, m, opt.re_stars[gi], opt.thetas[ti], member_seed(opt.base_seed, m)});
+  runner.set_remaining_estimate([] { return std::size_t{0}; });
+  while (runner.in_flight() > 0) {
+    if (runner.interrupted()) return interrupted_exit(runner, in, log);
+    const std::vector<MemberResult> got = runner.wait();
+    if (const std::string e = error_of(got); !e.empty()) {
+      drain(runner);
+      runner.write_runs_csv();
+      runner.finish_progress();
+      log << "sedonset: " << e << "\n";
+      return 2;
+    }
+    for (const MemberResult& m : got) {
+      auto& c = cells[{m.key.group, m.key.sequence}];
+      c.push_back(m);
+      if (static_cast<int>(c.size()) == opt.members) {
+        const LevelSummary s = summarise_level(c);
+        runner.note(fmt::format("Re* = {:<8g} Θ = {:<10.5g} {}/{} moving", s.re_star, s.theta, s.moving,
+                                s.moving + s.stopped));
+      }
+    }
+    runner.write_runs_csv();
+  }
+  if (runner.interrupted()) return interrupted_exit(runner, in, log);
+  runner.finish_progress();
+  std::string csv = level_csv_header();
+  out << fmt::format("{:>9} {:>9} {:>8} {:>12} {:>12}\n", "Re*", "Θ", "moving", "mean t_s", "mean q*");
+  for (const auto& [k, c] : cells) {
+    const LevelSummary s = summarise_level(c);
+    csv += level_csv_row(s);
+    out << fmt::format("{:>9.4g} {:>9.4g} {:>8} {:>12} {:>12}\n", s.re_star, s.theta,
+                       fmt::format("{}/{}", s.moving, s.moving + s.stopped),
+                       std::isfinite(s.mean_t_stop) ? fmt::format("{:.4g}", s.mean_t_stop) : "–",
+                       std::isfinite(s.mean_q) ? fmt::format("{:.4g}", s.mean_q) : "–");
+  }
+  write_file_atomic(in.out / "sweep.csv", csv);
+  out << fmt::format("{} runs ({} reused); outputs in {}\n", runner.results().size(), runner.reused(),
+                     in.out.string());
+  if (in.plot && draw_plot("sweep", in.out, "", log)) out << fmt::format("plot: {}\n", (in.out / "sweep.png").string());
+  return 0;
+}
+
+}  // namespace sedonset

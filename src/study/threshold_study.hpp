@@ -1,0 +1,39 @@
+// `sedonset threshold` (SPEC §8): at each Re*, bracket Θc and bisect on the ensemble
+// majority; `sedonset sweep`: the grid form. Both write into one folder (README "Study
+// outputs"): runs.csv, levels.csv or sweep.csv, threshold.csv, shields_fits.csv,
+// study.json, config.toml, the plots, and every run's folder under runs/.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <iosfwd>
+#include <vector>
+
+#include "analysis/threshold_search.hpp"
+#include "study/executor.hpp"
+#include "study/study_runner.hpp"
+
+namespace sedonset {
+
+struct ThresholdOptions {
+  std::vector<double> re_stars;
+  int members = 10;
+  SearchSettings search;
+  std::uint64_t base_seed = 1;
+};
+
+struct SweepOptions {
+  std::vector<double> re_stars;
+  std::vector<double> thetas;
+  int members = 10;
+  std::uint64_t base_seed = 1;
+};
+
+/// Exit codes: 0 done, 2 a run could not run (bad input found late), 130 interrupted
+/// (every finished run is kept; the same command resumes).
+int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& opt, std::atomic<bool>* interrupt,
+                  std::ostream& out, std::ostream& log);
+int run_sweep(Executor& ex, const StudyInput& in, const SweepOptions& opt, std::atomic<bool>* interrupt,
+              std::ostream& out, std::ostream& log);
+
+}  // namespace sedonset

@@ -1,5 +1,6 @@
 # sedonset: the two entry points of the README, and a few helpers.
-#   make demo   runs the S-1-quick cessation run and prints its summary
+#   make demo   maps Θc(Re*) with the S-1-quick study (7 Re* from 0.05 to 1000, every core),
+#               prints the table and writes runs/S-1-quick-threshold/shields.png
 #   make test   builds and runs every test (release build, then an ASan/UBSan build)
 # Both install the Debian packages they need first (scripts/install-deps.sh).
 
@@ -17,9 +18,9 @@ build: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DSEDONSET_WERROR=ON $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(BUILD) -j $(JOBS)
 
+# Finished runs in the folder are reused, so an interrupted demo resumes where it stopped.
 demo: build
-	$(BUILD)/sedonset run S-1-quick --out runs/S-1-quick --force
-	@cat runs/S-1-quick/summary.json
+	$(BUILD)/sedonset threshold S-1-quick --out runs/S-1-quick-threshold
 
 test: test-release test-asan
 

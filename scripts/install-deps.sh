@@ -12,6 +12,7 @@ packages=(
   libfmt-dev                      # formatting
   libgtest-dev                    # tests
   libbenchmark-dev                # benchmarks
+  libopenmpi-dev openmpi-bin      # studies on a cluster (mpirun)
   python3-numpy python3-matplotlib python3-ase   # plots, and the extended-XYZ reader test
 )
 

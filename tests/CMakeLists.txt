@@ -16,10 +16,20 @@ sedonset_test(test_unit unit
   core/test_contact_law.cpp core/test_neighbor_list.cpp core/test_rng.cpp core/test_contact_history.cpp
   fluid/test_geometry.cpp fluid/test_packing.cpp fluid/test_fluid_params.cpp
   protocol/test_lattice.cpp protocol/test_observables.cpp
-  io/test_config.cpp io/test_files.cpp)
+  io/test_config.cpp io/test_files.cpp
+  analysis/test_shields_fits.cpp analysis/test_threshold_search.cpp analysis/test_power_fits.cpp)
 sedonset_test(test_physics physics
   physics/test_collisions.cpp physics/test_drag.cpp physics/test_invariants.cpp physics/test_beds.cpp
-  io/test_cli.cpp)
+  io/test_cli.cpp study/test_study.cpp)
 target_compile_definitions(test_physics PRIVATE SEDONSET_PYTHON="${SEDONSET_PYTHON}")
 target_compile_definitions(test_unit PRIVATE SEDONSET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sedonset_test(test_validation validation physics/test_validation.cpp)
+
+# A small threshold study under `mpirun -np 2` must equal the local one.
+if(SEDONSET_MPI AND MPIEXEC_EXECUTABLE)
+  add_test(NAME Study.MpiEqualsLocal
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study/mpi_equals_local.sh $<TARGET_FILE:sedonset>
+                   ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/mpi_study)
+  # Open MPI's own allocations at exit are not ours to fix: no leak report under ASan.
+  set_tests_properties(Study.MpiEqualsLocal PROPERTIES LABELS physics ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()

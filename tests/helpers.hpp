@@ -2,7 +2,11 @@
 #pragma once
 
 #include <filesystem>
+#include <sstream>
 #include <string>
+#include <vector>
+
+#include "cli.hpp"
 
 #include "core/engine.hpp"
 #include "core/rng.hpp"
@@ -34,6 +38,21 @@ inline std::filesystem::path temp_dir(const std::string& name) {
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p;
+}
+
+struct CliResult {
+  int code;
+  std::string out, err;
+};
+
+/// `sedonset ARGS...` in this process, with its output captured.
+inline CliResult cli(std::vector<std::string> args) {
+  args.insert(args.begin(), "sedonset");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::ostringstream out, err;
+  const int code = cli_main(static_cast<int>(argv.size()), argv.data(), out, err);
+  return {code, out.str(), err.str()};
 }
 
 }  // namespace sedonset::testkit

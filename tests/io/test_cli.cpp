@@ -13,18 +13,8 @@
 using namespace sedonset;
 
 namespace {
-struct Result {
-  int code;
-  std::string out, err;
-};
-Result cli(std::vector<std::string> args) {
-  args.insert(args.begin(), "sedonset");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  const int code = cli_main(static_cast<int>(argv.size()), argv.data(), out, err);
-  return {code, out.str(), err.str()};
-}
+using testkit::cli;
+using Result = testkit::CliResult;
 std::filesystem::path write(const std::filesystem::path& dir, const std::string& name, const std::string& text) {
   std::ofstream(dir / name) << text;
   return dir / name;

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# The same small threshold study under `mpirun -np 2` and locally: every output but the
+# wall-clock column must be identical (issue: "CI runs a small study under mpirun -np 2
+# and checks it equals the local one"). Usage: mpi_equals_local.sh SEDONSET MPIRUN WORKDIR
+set -euo pipefail
+bin=$1 mpirun=$2 work=$3
+rm -rf "$work" && mkdir -p "$work"
+cat >"$work/tiny.toml" <<'TOML'
+[system]
+dim = 2
+n = 24
+fill_height = 3.0
+[contact]
+restitution = 0.5
+[fluid]
+theta = 0.1
+re_star = 10.0
+drag = "linear"
+[run]
+t_max = 40.0
+[study]
+members = 3
+tol = 0.3
+theta_lo = 0.06
+theta_hi = 0.3
+TOML
+args=(threshold "$work/tiny.toml" --re-star 3,10 --quiet --no-plot)
+"$bin" "${args[@]}" --jobs 2 --out "$work/local" >/dev/null
+# Root in CI containers; no shared-memory single-copy there; two slots on any machine.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
+"$mpirun" -np 2 --oversubscribe "$bin" "${args[@]}" --jobs 1 --out "$work/mpi" >"$work/mpi.out"
+strip() { cut -d, -f1-9,11- "$1"; }  # runs.csv without wall_seconds (column 10)
+status=0
+for f in threshold.csv levels.csv shields_fits.csv study.json config.toml; do
+  cmp -s "$work/local/$f" "$work/mpi/$f" || { echo "differs: $f"; diff "$work/local/$f" "$work/mpi/$f" | head; status=1; }
+done
+diff <(strip "$work/local/runs.csv") <(strip "$work/mpi/runs.csv") >/dev/null || { echo "differs: runs.csv"; status=1; }
+[ -s "$work/mpi/threshold.csv" ] || { echo "no threshold.csv from the MPI run"; status=1; }
+[ $status -eq 0 ] && echo "MPI study equals the local one ($(($(wc -l <"$work/mpi/runs.csv") - 1)) runs)"
+exit $status

@@ -1,0 +1,154 @@
+// Study commands end to end on a tiny 2D bed (a run takes ~0.1 s): the same outputs for
+// any number of worker threads, resume after an interruption equal to an uninterrupted
+// study, reuse of finished runs, clear errors, and the plot files.
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "helpers.hpp"
+#include "io/files.hpp"
+
+using namespace sedonset;
+using testkit::cli;
+
+namespace {
+
+// 2D, 24 grains, linear drag: Θc ≈ 0.22 at Re* = 10 with t_max = 40 (measured), inside [0.06, 0.3].
+const char* kTiny =
+    "[system]\ndim = 2\nn = 24\nfill_height = 3.0\n"
+    "[contact]\nrestitution = 0.5\n"
+    "[fluid]\ntheta = 0.1\nre_star = 10.0\ndrag = \"linear\"\n"
+    "[run]\nt_max = 40.0\n"
+    "[study]\nmembers = 3\ntol = 0.3\ntheta_lo = 0.06\ntheta_hi = 0.3\n";
+
+std::filesystem::path tiny_config(const std::filesystem::path& dir) {
+  std::ofstream(dir / "tiny.toml") << kTiny;
+  return dir / "tiny.toml";
+}
+
+/// A CSV without one column (wall_seconds differs between runs of the same study).
+std::string without_column(const std::string& csv, const std::string& column) {
+  std::istringstream in(csv);
+  std::string line, out;
+  int drop = -1;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    if (drop < 0)
+      for (std::size_t k = 0; k < cells.size(); ++k)
+        if (cells[k] == column) drop = static_cast<int>(k);
+    for (std::size_t k = 0; k < cells.size(); ++k)
+      if (static_cast<int>(k) != drop) out += cells[k] + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+void expect_same_study(const std::filesystem::path& a, const std::filesystem::path& b) {
+  for (const char* f : {"threshold.csv", "levels.csv", "shields_fits.csv", "study.json", "config.toml"})
+    EXPECT_EQ(read_file(a / f), read_file(b / f)) << f;
+  EXPECT_EQ(without_column(read_file(a / "runs.csv"), "wall_seconds"),
+            without_column(read_file(b / "runs.csv"), "wall_seconds"));
+}
+
+}  // namespace
+
+TEST(Study, ThresholdIsTheSameForOneAndTwoJobs) {
+  const auto dir = testkit::temp_dir("study_jobs");
+  const auto cfg = tiny_config(dir).string();
+  const auto r1 = cli({"threshold", cfg, "--re-star", "10", "--jobs", "1", "--out", (dir / "j1").string(), "--quiet",
+                       "--no-plot"});
+  ASSERT_EQ(r1.code, 0) << r1.err;
+  const auto r2 = cli({"threshold", cfg, "--re-star", "10", "--jobs", "2", "--out", (dir / "j2").string(), "--quiet",
+                       "--no-plot"});
+  ASSERT_EQ(r2.code, 0) << r2.err;
+  expect_same_study(dir / "j1", dir / "j2");
+  // A real bracket: the tiny bed is static at 0.06 and mobile at 0.3, so Θc lies between.
+  const std::string t = read_file(dir / "j1" / "threshold.csv");
+  EXPECT_NE(t.find(",bracketed,3,"), std::string::npos) << t;
+}
+
+TEST(Study, ResumeAfterAnInterruptionEqualsAnUninterruptedStudy) {
+  const auto dir = testkit::temp_dir("study_resume");
+  const auto cfg = tiny_config(dir).string();
+  const std::vector<std::string> args{"threshold", cfg, "--re-star", "10", "--jobs", "2", "--quiet", "--no-plot"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = args;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return cli(a);
+  };
+  ASSERT_EQ(with({"--out", (dir / "full").string()}).code, 0);
+  // Interrupted after 4 new runs (as if by Ctrl-C): exit 130, the finished runs kept.
+  const auto cut = with({"--out", (dir / "cut").string(), "--stop-after", "4"});
+  ASSERT_EQ(cut.code, 130) << cut.err;
+  EXPECT_NE(cut.err.find("Run the same command again to resume"), std::string::npos) << cut.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "cut" / "threshold.csv"));
+  // A run folder left half-written by a killed process (config, no summary) is redone.
+  std::filesystem::create_directories(dir / "cut" / "runs" / "re_10" / "theta_0.3" / "m02");
+  std::ofstream(dir / "cut" / "runs" / "re_10" / "theta_0.3" / "m02" / "config.toml") << "# half-written\n";
+  const auto resumed = with({"--out", (dir / "cut").string()});
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  expect_same_study(dir / "full", dir / "cut");
+  // The second start reused what the first had finished.
+  const auto again = cli({"threshold", cfg, "--re-star", "10", "--out", (dir / "cut").string(), "--no-plot"});
+  ASSERT_EQ(again.code, 0);
+  EXPECT_NE(again.out.find("(" ), std::string::npos);
+  const std::string runs = read_file(dir / "cut" / "runs.csv");
+  const auto n_runs = std::count(runs.begin(), runs.end(), '\n') - 1;
+  EXPECT_NE(again.out.find(fmt::format("{} runs ({} reused)", n_runs, n_runs)), std::string::npos) << again.out;
+}
+
+TEST(Study, SweepWritesTheGridAndItsPlot) {
+  const auto dir = testkit::temp_dir("study_sweep");
+  const auto cfg = tiny_config(dir).string();
+  const auto r = cli({"sweep", cfg, "--theta", "0.05,0.4", "--re-star", "10", "--members", "2", "--out",
+                      (dir / "s").string(), "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string csv = read_file(dir / "s" / "sweep.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;  // header + 2 levels
+  EXPECT_NE(csv.find("10,0.05,2,0,2,0,0,false,"), std::string::npos) << csv;  // static: both stop
+  EXPECT_NE(csv.find("10,0.4,2,2,0,0,1,true,"), std::string::npos) << csv;    // mobile: both move
+#ifdef SEDONSET_PYTHON
+  if (std::string(SEDONSET_PYTHON).empty()) GTEST_SKIP() << "no python3 with matplotlib";
+  for (const char* f : {"sweep.png", "sweep.svg"}) EXPECT_GT(std::filesystem::file_size(dir / "s" / f), 1000u) << f;
+#endif
+}
+
+TEST(Study, ThresholdPlotFilesAreProduced) {
+#ifdef SEDONSET_PYTHON
+  if (std::string(SEDONSET_PYTHON).empty()) GTEST_SKIP() << "no python3 with matplotlib";
+#endif
+  const auto dir = testkit::temp_dir("study_plot");
+  const auto cfg = tiny_config(dir).string();
+  const auto r = cli({"threshold", cfg, "--re-star", "10", "--tol", "0.6", "--out", (dir / "t").string(), "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"shields.png", "shields.svg"}) EXPECT_GT(std::filesystem::file_size(dir / "t" / f), 1000u) << f;
+  // Redrawing from the CSV files alone works too.
+  std::filesystem::remove(dir / "t" / "shields.png");
+  EXPECT_EQ(cli({"plot", "shields", (dir / "t").string()}).code, 0);
+  EXPECT_GT(std::filesystem::file_size(dir / "t" / "shields.png"), 1000u);
+}
+
+TEST(Study, BadStudyInputIsAClearError) {
+  const auto dir = testkit::temp_dir("study_bad");
+  const auto cfg = tiny_config(dir).string();
+  auto r = cli({"threshold", cfg, "--re-star", "10,-1", "--out", (dir / "x").string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--re-star -1: every Re* must be in (0, 1e7]"), std::string::npos) << r.err;
+  r = cli({"threshold", cfg, "--set", "study.theta_lo=0.5", "--set", "study.theta_hi=0.2", "--out",
+           (dir / "x").string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("study.theta_lo = 0.5: must be below study.theta_hi = 0.2"), std::string::npos) << r.err;
+  r = cli({"threshold", cfg, "--set", "study.members=0", "--out", (dir / "x").string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("study.members = 0"), std::string::npos) << r.err;
+  r = cli({"sweep", cfg, "--out", (dir / "x").string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--theta"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x" / "runs.csv"));  // nothing started
+}

@@ -75,6 +75,10 @@ def plot_shields(out_dir, convention):
                         color="C0" if marker == "s" else "C2", ms=5, capsize=2, label=f"sedonset: {text}")
     ax.set_xscale("log")
     ax.set_yscale("log")
+    # The model's points set the range; steep fits (van Rijn's 0.24/D*) must not squash it.
+    vals = np.concatenate([tc[np.isfinite(tc)], lo[np.isfinite(lo) & (lo > 0)], hi[np.isfinite(hi) & (hi > 0)]])
+    if vals.size:
+        ax.set_ylim(min(0.02, vals.min() / 1.5), max(0.4, vals.max() * 1.5))
     name = {"study": "study convention, √3 τ_ν/τ_Θ", "stokes": "u*D/ν for the grain's Stokes drag"}[convention]
     ax.set_xlabel(f"Re* ({name})")
     ax.set_ylabel("Θc")

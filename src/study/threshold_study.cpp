@@ -57,6 +57,16 @@ int interrupted_exit(StudyRunner& runner, const StudyInput& in, std::ostream& lo
   return 130;
 }
 
+/// A run that could not run (or a level where all blew up) ends the study: exit 2, the
+/// finished runs kept.
+int error_exit(StudyRunner& runner, const std::string& message, std::ostream& log) {
+  drain(runner);
+  runner.write_runs_csv();
+  runner.finish_progress();
+  log << "sedonset: " << message << "\n";
+  return 2;
+}
+
 std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : ""; }
 
 }  // namespace
@@ -108,13 +118,7 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
   while (!all_done()) {
     if (runner.interrupted()) return interrupted_exit(runner, in, log);
     const std::vector<MemberResult> got = runner.wait();
-    if (const std::string e = error_of(got); !e.empty()) {
-      drain(runner);
-      runner.write_runs_csv();
-      runner.finish_progress();
-      log << "sedonset: " << e << "\n";
-      return 2;
-    }
+    if (const std::string e = error_of(got); !e.empty()) return error_exit(runner, e, log);
     for (const MemberResult& m : got) {
       Group& g = groups[m.key.group];
       Level& l = g.levels[m.key.sequence];
@@ -124,14 +128,11 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
       l.summary = summarise_level(l.members);
       if (l.summary.moving + l.summary.stopped == 0) {
         interrupt->store(true);
-        drain(runner);
-        runner.write_runs_csv();
-        runner.finish_progress();
-        log << fmt::format(
-            "sedonset: every run at Re* = {:g}, Θ = {:g} blew up (status failed); a smaller time step "
-            "(run.steps_per_collision) or a smaller Θ range (study.theta_max) is needed\n",
-            g.re_star, l.theta);
-        return 2;
+        return error_exit(runner,
+                          fmt::format("every run at Re* = {:g}, Θ = {:g} blew up (status failed); a smaller time "
+                                      "step (run.steps_per_collision) or a smaller Θ range (study.theta_max) is needed",
+                                      g.re_star, l.theta),
+                          log);
       }
       const LevelSummary s = l.summary;  // launch() may grow g.levels and move l
       g.search.report(s.theta, s.mobile);
@@ -239,13 +240,7 @@ int run_sweep(Executor& ex, const StudyInput& in, const SweepOptions& opt, std::
   while (runner.in_flight() > 0) {
     if (runner.interrupted()) return interrupted_exit(runner, in, log);
     const std::vector<MemberResult> got = runner.wait();
-    if (const std::string e = error_of(got); !e.empty()) {
-      drain(runner);
-      runner.write_runs_csv();
-      runner.finish_progress();
-      log << "sedonset: " << e << "\n";
-      return 2;
-    }
+    if (const std::string e = error_of(got); !e.empty()) return error_exit(runner, e, log);
     for (const MemberResult& m : got) {
       auto& c = cells[{m.key.group, m.key.sequence}];
       c.push_back(m);

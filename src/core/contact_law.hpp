@@ -53,3 +53,40 @@ struct NormalLaw {
 };
 
 }  // namespace sedonset
+
+namespace sedonset {
+
+enum class Friction { kNone, kCundallStrack };
+
+/// Cundall–Strack friction (SPEC §3): a tangential spring k_t = K/(3 D_ij) on the
+/// accumulated tangential displacement u_t of the contact point, F^t = −k_t u_t, capped
+/// by Coulomb, |F^t| ≤ μ |F^r| with F^r = K ξ the elastic normal force. Past the cap,
+/// u_t is rescaled to length μ|F^r|/k_t (sliding).
+struct TangentialLaw {
+  double mu = 0.5;  ///< Coulomb friction coefficient μ
+
+  /// k_t = K/(3 D_ij).
+  static double stiffness(double normal_stiffness, double inv_dij) { return normal_stiffness * inv_dij / 3.0; }
+
+  /// One step of the spring: u_t is first turned into the current tangent plane
+  /// (projected, then rescaled to keep its length, so a rotating contact does not lose
+  /// stored displacement), advanced by the tangential velocity of the contact point,
+  /// v_t dt, and capped. Returns F^t on grain i; updates u_t. `n` is the unit normal
+  /// from j to i, `f_elastic` = K ξ ≥ 0.
+  template <class V>
+  V update(V& u_t, const V& n, const V& v_t, double dt, double k_t, double f_elastic) const {
+    const double len2 = norm2(u_t);
+    if (len2 > 0.0) {
+      V turned = u_t - n * dot(u_t, n);
+      const double t2 = norm2(turned);
+      u_t = t2 > 0.0 ? turned * std::sqrt(len2 / t2) : V{};
+    }
+    u_t += v_t * dt;
+    const double cap = mu * f_elastic;
+    const double f2 = k_t * k_t * norm2(u_t);
+    if (f2 > cap * cap) u_t *= cap / std::sqrt(f2);  // sliding: |F^t| = μ F^r exactly
+    return u_t * (-k_t);
+  }
+};
+
+}  // namespace sedonset

@@ -30,6 +30,8 @@ Engine<D>::Engine(Grains<D> grains, const Box<D>& box, const EngineParams& param
     lift_force_[i] = p_.fluid.lambda * (b1_[i] * p_.fluid.v0 + b2_[i] * p_.fluid.v0 * p_.fluid.v0);
   }
   rebuild_lists();
+  history_.reset(lists_);
+  wp_ = g_.omega;
   if (p_.floor)
     for (std::size_t i = 0; i < n; ++i)
       if (on_floor(i))
@@ -57,13 +59,18 @@ void Engine<D>::step() {
   const double dt = p_.dt;
   const double h = 0.5 * dt;
   // Half kick and drift: v(t + dt/2) = v + a dt/2, x(t + dt) = x + v(t + dt/2) dt.
+  const bool spin = p_.friction != Friction::kNone;
   parallel_for(team_, n, [&](std::size_t i) {
     g_.v[i] += g_.f[i] * (h * g_.inv_mass[i]);
     g_.x[i] += g_.v[i] * dt;
+    if (spin) g_.omega[i] += g_.torque[i] * (h / g_.inertia[i]);
   });
   if (lists_.needs_rebuild(g_)) rebuild();
-  // Predicted velocity v(t) + a(t) dt for the dissipative and fluid forces.
-  parallel_for(team_, n, [&](std::size_t i) { g_.vp[i] = g_.v[i] + g_.f[i] * (h * g_.inv_mass[i]); });
+  // Predicted velocity v(t) + a(t) dt for the dissipative, frictional and fluid forces.
+  parallel_for(team_, n, [&](std::size_t i) {
+    g_.vp[i] = g_.v[i] + g_.f[i] * (h * g_.inv_mass[i]);
+    if (spin) wp_[i] = g_.omega[i] + g_.torque[i] * (h / g_.inertia[i]);
+  });
   ++steps_;
   time_ += dt;
   if (steps_ % p_.fluid.phi_interval == 0) refresh_fluid();
@@ -73,6 +80,7 @@ void Engine<D>::step() {
   // horizontal force was zeroed in compute_forces).
   parallel_for(team_, n, [&](std::size_t i) {
     g_.v[i] += g_.f[i] * (h * g_.inv_mass[i]);
+    if (spin) g_.omega[i] += g_.torque[i] * (h / g_.inertia[i]);
     if (p_.floor && on_floor(i)) {
       for (int k = 0; k < kZ<D>; ++k) g_.v[i][k] = 0.0;
       g_.omega[i] = Spin<D>{};
@@ -82,6 +90,22 @@ void Engine<D>::step() {
 
 template <int D>
 void Engine<D>::rebuild() {
+  const bool history = p_.friction != Friction::kNone;
+  // u_t is the displacement of the pair's first grain relative to its second, and a new
+  // list may name the pair the other way round (after a re-sort): store it oriented
+  // from the lower grain id to the higher while the lists change.
+  auto orient = [&] {
+    const PairList& list = lists_.contact();
+    std::vector<Vec<D>>& u = history_.values();
+    parallel_for(team_, g_.size(), [&](std::size_t i) {
+      for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q)
+        if (g_.id[i] > g_.id[list.j[q]]) u[q] = -u[q];
+    });
+  };
+  if (history) {
+    orient();
+    history_.capture(lists_, g_);  // keyed by grain ids: survives the re-sort
+  }
   if (p_.sort_interval > 0 && (lists_.builds() + 1) % p_.sort_interval == 0) {
     // Grains that are near in space become near in memory, so the pair loops stream
     // through cache lines instead of jumping across them. The previous build's cell order
@@ -94,9 +118,19 @@ void Engine<D>::rebuild() {
       const std::vector<double> copy = *a;
       for (std::size_t k = 0; k < order.size(); ++k) (*a)[k] = copy[order[k]];
     }
+    const std::vector<Spin<D>> w = wp_;
+    for (std::size_t k = 0; k < order.size(); ++k) wp_[k] = w[order[k]];
+    if (!external_.empty()) {
+      const std::vector<Vec<D>> copy = external_;
+      for (std::size_t k = 0; k < order.size(); ++k) external_[k] = copy[order[k]];
+    }
     ++sorts_;
   }
   rebuild_lists();
+  if (history) {
+    history_.restore(lists_, g_);
+    orient();
+  }
 }
 
 template <int D>
@@ -118,6 +152,15 @@ void Engine<D>::rebuild_lists() {
 
 template <int D>
 void Engine<D>::compute_forces() {
+  if (p_.friction == Friction::kCundallStrack)
+    compute_forces_with<true>();
+  else
+    compute_forces_with<false>();
+}
+
+template <int D>
+template <bool kFriction>
+void Engine<D>::compute_forces_with() {
   constexpr int Z = kZ<D>;
   const std::size_t n = g_.size();
   const double K = p_.normal.stiffness;
@@ -128,31 +171,60 @@ void Engine<D>::compute_forces() {
   // Normal contacts, F = [K ξ − γ m_ij (v_i − v_j)·n] n  (SPEC §3). Pass 1 over the
   // pairs of each grain i sums F on i and writes −F to j's slot; pass 2 adds the slots.
   own_force_.resize(n);
+  if constexpr (kFriction) {
+    pair_torque_.resize(list.slots());
+    own_torque_.resize(n);
+  }
+  std::vector<Vec<D>>& springs = history_.values();
   const double max_pair = parallel_max(team_, n, [&](std::size_t i) {
     const Vec<D> xi_pos = g_.x[i];
     const double ri = 0.5 * g_.diameter[i];
     double max_xi = 0.0;
     Vec<D> fi{};
+    Spin<D> ti{};
     for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
       const std::uint32_t j = list.j[q];
       Vec<D>& Fj = pair_force_[list.mirror[q]];
       const Vec<D> d = xi_pos - (g_.x[j] + lists_.shift(list.image[q]));
-      const double dij = ri + 0.5 * g_.diameter[j];
+      const double rj = 0.5 * g_.diameter[j];
+      const double dij = ri + rj;
       const double r2 = norm2(d);
       if (r2 >= dij * dij) {
         Fj = Vec<D>{};
+        if constexpr (kFriction) {
+          pair_torque_[list.mirror[q]] = Spin<D>{};
+          springs[q] = Vec<D>{};  // the history lives as long as the contact
+        }
         continue;
       }
       const double r = std::sqrt(r2);
       const Vec<D> nrm = d * (1.0 / r);
       const double xi = 1.0 - r * pair_inv_dij_[q];
       max_xi = std::max(max_xi, xi);
-      const double vn = dot(g_.vp[i] - g_.vp[j], nrm);
-      const Vec<D> F = nrm * p_.normal.force(xi, pair_mass_[q], vn);
+      const Vec<D> dv = g_.vp[i] - g_.vp[j];
+      const double vn = dot(dv, nrm);
+      Vec<D> F = nrm * p_.normal.force(xi, pair_mass_[q], vn);
+      if constexpr (kFriction) {
+        // Contact point at arms a_i = R_i (1 − ξ), a_j = R_j (1 − ξ) from the centres
+        // (SPEC's R_i to first order in ξ; a_i + a_j = r exactly, so the pair's torques
+        // conserve angular momentum to round-off). Its relative velocity is
+        // v_c = v_i − v_j − (a_i ω_i + a_j ω_j) × n, and v_t its tangential part.
+        const double ai = ri * (1.0 - xi), aj = rj * (1.0 - xi);
+        const Vec<D> vc = dv - spin_cross(wp_[i] * ai + wp_[j] * aj, nrm);
+        const Vec<D> vt = vc - nrm * dot(vc, nrm);
+        const double k_t = TangentialLaw::stiffness(K, pair_inv_dij_[q]);
+        const Vec<D> Ft = p_.tangential.update(springs[q], nrm, vt, p_.dt, k_t, K * std::max(xi, 0.0));
+        F += Ft;
+        // Torques (−a_i n) × F^t on i and (a_j n) × (−F^t) = −a_j n × F^t on j.
+        const Spin<D> nxf = cross(nrm, Ft);
+        ti += nxf * (-ai);
+        pair_torque_[list.mirror[q]] = nxf * (-aj);
+      }
       fi += F;
       Fj = -F;
     }
     own_force_[i] = fi;
+    if constexpr (kFriction) own_torque_[i] = ti;
     return max_xi;
   });
 
@@ -166,7 +238,13 @@ void Engine<D>::compute_forces() {
     double max_xi = 0.0;
     Vec<D> f = own_force_[i];
     f[Z] -= g_.mass[i] * p_.gravity;
+    if (!external_.empty()) f += external_[i];
     for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) f += pair_force_[k];
+    if constexpr (kFriction) {
+      Spin<D> t = own_torque_[i];
+      for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) t += pair_torque_[k];
+      g_.torque[i] = t;
+    }
     if (fluid) {
       Vec<D> w = -g_.vp[i];
       w[0] += g_.u_fluid[i];
@@ -213,6 +291,8 @@ double Engine<D>::elastic_energy() const {
       const double dij = 0.5 * (g_.diameter[i] + g_.diameter[j]);
       const double r = norm(g_.x[i] - (g_.x[j] + lists_.shift(list.image[q])));
       if (r < dij) e += p_.normal.energy(1.0 - r / dij, dij);
+      if (p_.friction != Friction::kNone && q < history_.values().size())
+        e += 0.5 * TangentialLaw::stiffness(p_.normal.stiffness, 1.0 / dij) * norm2(history_.values()[q]);
     }
     if (p_.floor && g_.x[i][kZ<D>] < 0.5 * g_.diameter[i])
       // Mirror contact: U = ∫ K (1 − z/R) dz = K R ξ²/2, i.e. energy(ξ, D_i/2).
@@ -226,6 +306,16 @@ Vec<D> Engine<D>::momentum() const {
   Vec<D> p{};
   for (std::size_t i = 0; i < g_.size(); ++i) p += g_.v[i] * g_.mass[i];
   return p;
+}
+
+template <int D>
+Spin<D> Engine<D>::angular_momentum() const {
+  Spin<D> l{};
+  for (std::size_t i = 0; i < g_.size(); ++i) {
+    l += cross(g_.x[i], g_.v[i] * g_.mass[i]);
+    l += g_.omega[i] * g_.inertia[i];
+  }
+  return l;
 }
 
 template class Engine<2>;

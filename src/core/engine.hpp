@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/box.hpp"
+#include "core/contact_history.hpp"
 #include "core/contact_law.hpp"
 #include "core/grains.hpp"
 #include "core/neighbor_list.hpp"
@@ -33,6 +34,8 @@ struct FluidModel {
 
 struct EngineParams {
   NormalLaw normal{5000.0, 0.0};
+  Friction friction = Friction::kNone;
+  TangentialLaw tangential;  ///< μ of Cundall–Strack friction
   double dt = 1e-3;      ///< t0
   double gravity = 1.0;  ///< g' (0 only for verification)
   bool floor = true;
@@ -53,6 +56,10 @@ class Engine {
   /// Advances one time step dt.
   void step();
 
+  /// A constant force on each grain (in the grains' current order; re-sorts carry it),
+  /// for verification set-ups: a grain pressed and pushed by a known load. Empty: none.
+  void set_external_force(std::vector<Vec<D>> f) { external_ = std::move(f); }
+
   /// Recomputes φ_i, l_i and u_i now (also done on the φ schedule inside step()).
   void refresh_fluid();
 
@@ -72,13 +79,20 @@ class Engine {
 
   // Diagnostics, O(N) or O(pairs), not used in the step.
   double kinetic_energy() const;  ///< translational + rotational
-  double elastic_energy() const;  ///< Σ K D_ij ξ²/2 over contacts and the floor
+  double elastic_energy() const;  ///< Σ K D_ij ξ²/2 over contacts and the floor, + Σ k_t |u_t|²/2
   Vec<D> momentum() const;
+  /// Σ (x_i × m_i v_i + I_i ω_i), about the origin, with x unwrapped (no periodic wrap
+  /// between list builds); exact only while no grain is wrapped.
+  Spin<D> angular_momentum() const;
+  /// Tangential spring u_t of each contact-list pair (Cundall–Strack), in list order.
+  const std::vector<Vec<D>>& tangential_springs() const { return history_.values(); }
   /// Whether grain i touches the floor (z_i < R_i).
   bool on_floor(std::size_t i) const { return p_.floor && g_.x[i][kZ<D>] < 0.5 * g_.diameter[i]; }
 
  private:
   void compute_forces();
+  template <bool kFriction>
+  void compute_forces_with();
   /// Rebuilds the lists, first re-sorting the grains into the last build's cell order
   /// when it is due.
   void rebuild();
@@ -92,6 +106,10 @@ class Engine {
   // Per-grain fluid constants: B1 D_i, B2 D_i², λ (B1_i v0 + B2_i v0²).
   std::vector<double> b1_, b2_, lift_force_;
   PackingScratch packing_scratch_;
+  ContactHistory<D, Vec<D>> history_;             // Cundall–Strack u_t, one per contact pair
+  std::vector<Spin<D>> wp_;                       // predicted spin ω + τ/I dt/2 (friction)
+  std::vector<Spin<D>> pair_torque_, own_torque_;  // as pair_force_, own_force_ (friction)
+  std::vector<Vec<D>> external_;                  // set_external_force (verification)
   std::vector<Vec<D>> pair_force_;                // one per contact-list slot
   std::vector<Vec<D>> own_force_;                 // per grain: the sum over its own pairs
   std::vector<double> pair_inv_dij_, pair_mass_;  // one per contact pair: 1/D_ij, m_ij

@@ -75,4 +75,15 @@ struct SpinType<3> {
 template <int D>
 using Spin = typename SpinType<D>::type;
 
+/// a × b: a vector for spheres; for disks the out-of-plane component a0 b1 − a1 b0 of
+/// the (x, z) plane taken as right-handed (so a spin ω > 0 turns x̂ towards ẑ).
+inline constexpr Vec<3> cross(const Vec<3>& a, const Vec<3>& b) {
+  return {{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
+}
+inline constexpr double cross(const Vec<2>& a, const Vec<2>& b) { return a[0] * b[1] - a[1] * b[0]; }
+
+/// ω × r, the velocity of a body point at r from the centre.
+inline constexpr Vec<3> spin_cross(const Vec<3>& w, const Vec<3>& r) { return cross(w, r); }
+inline constexpr Vec<2> spin_cross(double w, const Vec<2>& r) { return {{-w * r[1], w * r[0]}}; }
+
 }  // namespace sedonset

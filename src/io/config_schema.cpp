@@ -75,6 +75,10 @@ const std::vector<KeySpec>& schema() {
             "normal stiffness K (results must not depend on it; paper: > 3000)"),
       real1("contact.restitution", 0.9, 0.0, 1.0, true, false, "",
             "normal restitution e_n of a head-on collision of mean grains"),
+      choice("contact.friction", "none", {"none", "cundall-strack"},
+             "tangential force: none, or Cundall–Strack friction (spring k_t = K/(3 D_ij), Coulomb cap μ K ξ)"),
+      real1("contact.mu", 0.5, 0.0, 100.0, false, false, "",
+            "Coulomb friction coefficient μ of contact.friction = \"cundall-strack\""),
 
       flag("fluid.enabled", true, "apply the model fluid (false: gravity and contacts only)"),
       choice("fluid.flow", "model", {"model", "still"},

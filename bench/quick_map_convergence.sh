@@ -16,16 +16,14 @@ rows=(
   "N×2|--set system.n=400"
   "members×2|--members 10"
 )
-echo "| variant | Re* | Θc | bracket | runs | wall (2 cores) |"
-echo "|---|---|---|---|---|---|"
+echo "| variant | Re* | Θc | bracket | runs |"
+echo "|---|---|---|---|---|"
 for row in "${rows[@]}"; do
   name=${row%%|*} extra=${row#*|}
   dir="$out/$(echo "$name" | tr -c 'a-zA-Z0-9_\n' '_')"
-  start=$(date +%s)
   # shellcheck disable=SC2086
   "$bin" threshold S-1-quick --re-star "$re" --out "$dir" --quiet --no-plot $extra >/dev/null
-  wall=$(( $(date +%s) - start ))
   tail -n +2 "$dir/threshold.csv" | while IFS=, read -r r _ _ tc lo hi _ _ _ runs _; do
-    printf "| %s | %s | %.4f | [%.4f, %.4f] | %s | %d s |\n" "$name" "$r" "$tc" "$lo" "$hi" "$runs" "$wall"
+    printf "| %s | %s | %.4f | [%.4f, %.4f] | %s |\n" "$name" "$r" "$tc" "$lo" "$hi" "$runs"
   done
 done

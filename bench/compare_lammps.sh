@@ -8,6 +8,12 @@
 #
 #   bench/compare_lammps.sh                  # 3D N = 400, 4000, 40000; 2D N = 200, 2000
 #   ROWS="3:400 2:200" bench/compare_lammps.sh
+#   ROWS="3:400:cs 3:4000:cs 2:200:cs" bench/compare_lammps.sh   # Cundall–Strack friction
+#
+# A row DIM:N:cs adds Cundall–Strack friction, μ = 0.5, to both codes: sedonset
+# `contact.friction = "cundall-strack"` (k_t = K/(3 D_ij), no tangential damping) and
+# LAMMPS `gran/hooke/history` with Kt = K/3 (the same k_t for mean grains; LAMMPS's Kt
+# does not depend on the pair's size), gamma_t = 0, xmu = 0.5, dampflag 0.
 #
 # 3D beds: size ratio 1.2, 5 D deep; 2D beds (disks in the x-z plane; LAMMPS x-y with
 # `fix enforce2d`, disc masses): size ratio 1.4, 10 D deep.
@@ -35,12 +41,16 @@ median() { tr ' ' '\n' | grep -v '^$' | sort -g | awk '{a[NR]=$1} END {print a[i
 
 printf "%-26s %7s %13s %13s %7s %13s %7s\n" "scene" "N" "sedonset" "LAMMPS" "ratio" "full model" "ratio"
 for row in $ROWS; do
-  dim=3; n=$row
+  dim=3; n=$row; friction=""
+  case $row in *:cs) friction=cs; row=${row%:cs} ;; esac
   case $row in *:*) dim=${row%%:*}; n=${row#*:} ;; esac
   if [ "$dim" = 3 ]; then
     shape=(--set system.dim=3)
   else
     shape=(--set system.dim=2 --set system.size_ratio=1.4 --set system.fill_height=10)
+  fi
+  if [ -n "$friction" ]; then
+    shape+=(--set contact.friction=cundall-strack --set contact.mu=0.5)
   fi
   sets=("${shape[@]}" --set system.n="$n" --set fluid.flow=still --set fluid.drag=linear --set fluid.theta=0.1
         --set fluid.re_star=10)
@@ -88,6 +98,12 @@ fix 2 all gravity 1.0 vector 0 -1 0
 fix 3 all wall/gran hooke $K 0.0 $gamma 0.0 0.0 0 yplane 0.0 NULL
 fix 5 all enforce2d"
   fi
+  pair="pair_style gran/hooke $K 0.0 $gamma 0.0 0.0 0"
+  scene="${dim}D bed, fluid off + drag"
+  if [ -n "$friction" ]; then
+    pair="pair_style gran/hooke/history $K $(awk -v k="$K" 'BEGIN {print k / 3}') $gamma 0.0 0.5 0"
+    scene="${dim}D Cundall-Strack, fluid off"
+  fi
   cat > "$work/bed.in" <<LMP
 units lj
 atom_style sphere
@@ -101,7 +117,7 @@ set type 1 type/fraction 2 0.5 1234
 set type 1 diameter $ds
 set type 2 diameter $dl
 $mass
-pair_style gran/hooke $K 0.0 $gamma 0.0 0.0 0
+$pair
 pair_coeff * *
 $motion
 fix 4 all viscous $B1
@@ -117,6 +133,6 @@ LMP
              awk '{printf "%.6g ", $12 * $9 / $4}' | median)
   ratio=$(awk -v a="$sed_rate" -v b="$lmp_rate" 'BEGIN {printf "%.2f", a / b}')
   full_ratio=$(awk -v a="$full_rate" -v b="$lmp_rate" 'BEGIN {printf "%.2f", a / b}')
-  printf "%-26s %7d %13.4g %13.4g %7s %13.4g %7s\n" "${dim}D bed, fluid off + drag" "$n" "$sed_rate" "$lmp_rate" \
+  printf "%-26s %7d %13.4g %13.4g %7s %13.4g %7s\n" "$scene" "$n" "$sed_rate" "$lmp_rate" \
     "$ratio" "$full_rate" "$full_ratio"
 done

@@ -55,6 +55,90 @@ void Engine<D>::refresh_fluid() {
 
 template <int D>
 void Engine<D>::step() {
+  if (p_.integrator == Integrator::kGear6)
+    step_gear6();
+  else
+    step_verlet();
+}
+
+template <int D>
+void Engine<D>::step_gear6() {
+  // Gear's 6-value predictor–corrector for x'' = F(x, x')/m (Allen & Tildesley §3.2;
+  // Gear 1966). Scaled derivatives r_k = x^(k) dt^k/k!; the predictor is the Taylor step
+  // (Pascal's triangle), the force is evaluated once at the predicted state, and the
+  // mismatch Δ = a dt²/2 − r2 corrects every r_k by c_k Δ, with the coefficients for
+  // velocity-dependent forces, c = (3/16, 251/360, 1, 11/18, 1/6, 1/60).
+  constexpr double c0 = 3.0 / 16.0, c1 = 251.0 / 360.0, c3 = 11.0 / 18.0, c4 = 1.0 / 6.0, c5 = 1.0 / 60.0;
+  const std::size_t n = g_.size();
+  const double dt = p_.dt, inv_dt = 1.0 / dt, half_dt2 = 0.5 * dt * dt;
+  const bool spin = p_.friction != Friction::kNone;
+  auto& [r2, r3, r4, r5] = gear_;
+  auto& [s2, s3, s4, s5] = gear_spin_;
+  if (!gear_started_) {
+    // Start from the forces of the initial state; higher derivatives zero.
+    for (auto* a : {&r2, &r3, &r4, &r5}) a->assign(n, Vec<D>{});
+    for (auto* a : {&s2, &s3, &s4, &s5}) a->assign(n, Spin<D>{});
+    angle_.assign(n, Spin<D>{});
+    if constexpr (D == 2)
+      for (std::size_t i = 0; i < n; ++i) angle_[i] = g_.orientation[i];
+    for (std::size_t i = 0; i < n; ++i) {
+      r2[i] = g_.f[i] * (half_dt2 * g_.inv_mass[i]);
+      if (spin) s2[i] = g_.torque[i] * (half_dt2 / g_.inertia[i]);
+    }
+    gear_started_ = true;
+  }
+  parallel_for(team_, n, [&](std::size_t i) {
+    g_.x[i] += g_.v[i] * dt + r2[i] + r3[i] + r4[i] + r5[i];
+    g_.v[i] += (r2[i] * 2.0 + r3[i] * 3.0 + r4[i] * 4.0 + r5[i] * 5.0) * inv_dt;
+    r2[i] += r3[i] * 3.0 + r4[i] * 6.0 + r5[i] * 10.0;
+    r3[i] += r4[i] * 4.0 + r5[i] * 10.0;
+    r4[i] += r5[i] * 5.0;
+    g_.vp[i] = g_.v[i];
+    if (spin) {
+      angle_[i] += g_.omega[i] * dt + s2[i] + s3[i] + s4[i] + s5[i];
+      g_.omega[i] += (s2[i] * 2.0 + s3[i] * 3.0 + s4[i] * 4.0 + s5[i] * 5.0) * inv_dt;
+      s2[i] += s3[i] * 3.0 + s4[i] * 6.0 + s5[i] * 10.0;
+      s3[i] += s4[i] * 4.0 + s5[i] * 10.0;
+      s4[i] += s5[i] * 5.0;
+      wp_[i] = g_.omega[i];
+    }
+  });
+  if (lists_.needs_rebuild(g_)) rebuild();
+  ++steps_;
+  time_ += dt;
+  if (steps_ % p_.fluid.phi_interval == 0) refresh_fluid();
+  compute_forces();
+  parallel_for(team_, n, [&](std::size_t i) {
+    const Vec<D> delta = g_.f[i] * (half_dt2 * g_.inv_mass[i]) - r2[i];
+    g_.x[i] += delta * c0;
+    g_.v[i] += delta * (c1 * inv_dt);
+    r2[i] += delta;
+    r3[i] += delta * c3;
+    r4[i] += delta * c4;
+    r5[i] += delta * c5;
+    if (spin) {
+      const Spin<D> ds = g_.torque[i] * (half_dt2 / g_.inertia[i]) - s2[i];
+      angle_[i] += ds * c0;
+      g_.omega[i] += ds * (c1 * inv_dt);
+      s2[i] += ds;
+      s3[i] += ds * c3;
+      s4[i] += ds * c4;
+      s5[i] += ds * c5;
+      if constexpr (D == 2) g_.orientation[i] = angle_[i];
+    }
+    if (p_.floor && on_floor(i)) {  // the floor's infinite friction, as in step_verlet
+      for (int k = 0; k < kZ<D>; ++k) {
+        g_.v[i][k] = 0.0;
+        r2[i][k] = r3[i][k] = r4[i][k] = r5[i][k] = 0.0;
+      }
+      g_.omega[i] = Spin<D>{};
+      s2[i] = s3[i] = s4[i] = s5[i] = Spin<D>{};
+    }
+  });
+}
+
+template <int D>
+void Engine<D>::step_verlet() {
   const std::size_t n = g_.size();
   const double dt = p_.dt;
   const double h = 0.5 * dt;
@@ -120,10 +204,15 @@ void Engine<D>::rebuild() {
     }
     const std::vector<Spin<D>> w = wp_;
     for (std::size_t k = 0; k < order.size(); ++k) wp_[k] = w[order[k]];
-    if (!external_.empty()) {
-      const std::vector<Vec<D>> copy = external_;
-      for (std::size_t k = 0; k < order.size(); ++k) external_[k] = copy[order[k]];
-    }
+    auto carry = [&](auto& a) {
+      if (a.empty()) return;
+      const auto copy = a;
+      for (std::size_t k = 0; k < order.size(); ++k) a[k] = copy[order[k]];
+    };
+    carry(external_);
+    for (auto& a : gear_) carry(a);
+    for (auto& a : gear_spin_) carry(a);
+    carry(angle_);
     ++sorts_;
   }
   rebuild_lists();

@@ -32,7 +32,12 @@ struct FluidModel {
   double layer_dz = 0.25;  ///< bin height of the `layer` φ(z), D
 };
 
+/// Velocity Verlet with a predicted velocity (default), or Gear's sixth-order
+/// predictor–corrector (SPEC §5: the paper's choice for 2D Cundall–Strack runs).
+enum class Integrator { kVerlet, kGear6 };
+
 struct EngineParams {
+  Integrator integrator = Integrator::kVerlet;
   NormalLaw normal{5000.0, 0.0};
   Friction friction = Friction::kNone;
   TangentialLaw tangential;  ///< μ of Cundall–Strack friction
@@ -91,6 +96,8 @@ class Engine {
 
  private:
   void compute_forces();
+  void step_verlet();
+  void step_gear6();
   template <bool kFriction>
   void compute_forces_with();
   /// Rebuilds the lists, first re-sorting the grains into the last build's cell order
@@ -110,6 +117,13 @@ class Engine {
   std::vector<Spin<D>> wp_;                       // predicted spin ω + τ/I dt/2 (friction)
   std::vector<Spin<D>> pair_torque_, own_torque_;  // as pair_force_, own_force_ (friction)
   std::vector<Vec<D>> external_;                  // set_external_force (verification)
+  // Gear-6: scaled derivatives r_k = x^(k) dt^k / k!, k = 2 … 5 (x and v are the grains'
+  // own), and the same for the rotation angle (ω is the grains' own; 3D spheres carry an
+  // angle only as the integral of ω).
+  std::vector<Vec<D>> gear_[4];
+  std::vector<Spin<D>> gear_spin_[4];
+  std::vector<Spin<D>> angle_;  // 2D: mirrors grains().orientation; 3D: ∫ω dt
+  bool gear_started_ = false;
   std::vector<Vec<D>> pair_force_;                // one per contact-list slot
   std::vector<Vec<D>> own_force_;                 // per grain: the sum over its own pairs
   std::vector<double> pair_inv_dij_, pair_mass_;  // one per contact pair: 1/D_ij, m_ij

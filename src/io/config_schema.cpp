@@ -116,6 +116,8 @@ const std::vector<KeySpec>& schema() {
 
       real1("run.t_max", 1000.0, 0.0, 1e9, true, false, "t0", "longest run time"),
       integer("run.seed", 1, 0, 9.2e18, "", "random seed of the lattice order and initial velocities"),
+      choice("run.integrator", "verlet", {"verlet", "gear6"},
+             "velocity Verlet with predicted velocity, or Gear's sixth-order predictor-corrector"),
       real1("run.steps_per_collision", 30.0, 5.0, 1e5, false, false, "", "dt = τ_c / steps_per_collision"),
       real1("run.a_thresh", 0.1, 0.0, 1e3, true, false, "g'", "stopped when max |a_i| is below this ..."),
       real1("run.v_thresh", 1e-3, 0.0, 1.0, true, false, "v0", "... and max |v_i| below this (units of v0)"),

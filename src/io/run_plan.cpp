@@ -63,6 +63,7 @@ PlanResult make_plan(Config cfg) {
   p.engine.normal = NormalLaw::from_restitution(K, cfg.real("contact.restitution"));
   p.engine.friction = cfg.text("contact.friction") == "cundall-strack" ? Friction::kCundallStrack : Friction::kNone;
   p.engine.tangential.mu = cfg.real("contact.mu");
+  p.engine.integrator = cfg.text("run.integrator") == "gear6" ? Integrator::kGear6 : Integrator::kVerlet;
   p.tau_c = p.engine.normal.collision_time();
   p.engine.dt = p.tau_c / cfg.real("run.steps_per_collision");
   p.engine.gravity = cfg.real("system.gravity");

@@ -75,11 +75,14 @@ struct TangentialLaw {
   /// from j to i, `f_elastic` = K ξ ≥ 0.
   template <class V>
   V update(V& u_t, const V& n, const V& v_t, double dt, double k_t, double f_elastic) const {
-    const double len2 = norm2(u_t);
-    if (len2 > 0.0) {
-      V turned = u_t - n * dot(u_t, n);
-      const double t2 = norm2(turned);
-      u_t = t2 > 0.0 ? turned * std::sqrt(len2 / t2) : V{};
+    const double un = dot(u_t, n);
+    if (un != 0.0) {
+      const double len2 = norm2(u_t), t2 = len2 - un * un;
+      u_t -= n * un;
+      // Restore the length; when the contact turned by less than 10^-6 rad since the last
+      // step (a resting bed) the length changed by under 10^-12 relative and the root and
+      // division are skipped.
+      if (un * un > 1e-12 * len2) u_t *= t2 > 0.0 ? std::sqrt(len2 / t2) : 0.0;
     }
     u_t += v_t * dt;
     const double cap = mu * f_elastic;

@@ -45,8 +45,8 @@ function(sedonset_library name)
   target_compile_options(${name} PRIVATE ${SEDONSET_WARNINGS})
 endfunction()
 
-sedonset_library(sedonset_core src/core/neighbor_list.cpp src/core/engine.cpp)
-target_link_libraries(sedonset_core PUBLIC sedonset_fluid OpenMP::OpenMP_CXX)
+sedonset_library(sedonset_core src/core/neighbor_list.cpp src/core/engine.cpp src/core/asperity.cpp)
+target_link_libraries(sedonset_core PUBLIC sedonset_fluid OpenMP::OpenMP_CXX fmt::fmt)
 sedonset_library(sedonset_fluid src/fluid/fluid_params.cpp src/fluid/packing.cpp)
 target_link_libraries(sedonset_fluid PUBLIC OpenMP::OpenMP_CXX)
 

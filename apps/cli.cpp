@@ -15,6 +15,7 @@
 #include <optional>
 #include <thread>
 
+#include "core/asperity.hpp"
 #include "io/config.hpp"
 #include "io/files.hpp"
 #include "io/presets.hpp"
@@ -345,6 +346,38 @@ void add_study_options(CLI::App* cmd, StudyArgs& a, bool sweep) {
       ->group("");  // hidden
 }
 
+struct MuEffArgs {
+  int n = 0;
+  double a_over_d = 0.0, mu_eff = 0.0;
+  bool forward = true;  ///< --a-over-d given (else --mu-eff)
+  bool json = false;
+};
+
+/// μ_eff of an asperity cluster from its geometry, or the a/d that gives a wanted μ_eff.
+int cmd_mu_eff(const MuEffArgs& a, std::ostream& out, std::ostream& err) {
+  try {
+    const bool forward = a.forward;
+    const double ad = forward ? a.a_over_d : a_over_d_for_mu_eff(a.n, a.mu_eff);
+    const double mu = forward ? mu_eff(a.n, ad) : a.mu_eff;
+    const ClusterShape c = cluster_shape(a.n, ad);
+    if (a.json) {
+      nlohmann::ordered_json j{{"n", a.n},         {"a_over_d", ad},        {"mu_eff", mu},
+                               {"d_over_D", c.d},  {"a_over_D", c.a},       {"inertia_per_mass", c.inertia_per_mass},
+                               {"max_a_over_d", max_a_over_d(a.n)}};
+      out << j.dump(2) << "\n";
+    } else {
+      out << fmt::format(
+          "n = {}, a/d = {:.6g}: μ_eff = {:.6g}\n  for effective diameter D = 1: asperity diameter d = {:.6g} D, "
+          "ring radius a = {:.6g} D, I/m = {:.6g} D² (a disk: 0.125)\n  a/d may range over (0, {:.6g})\n",
+          a.n, ad, mu, c.d, c.a, c.inertia_per_mass, max_a_over_d(a.n));
+    }
+    return 0;
+  } catch (const std::invalid_argument& e) {
+    err << "sedonset: " << e.what() << "\n";
+    return 2;
+  }
+}
+
 }  // namespace
 
 int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
@@ -397,6 +430,14 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
   config->add_option("--set", ca.set, "override a key: section.key=value (repeatable)")->allow_extra_args(false);
 
   auto* keys = app.add_subcommand("keys", "print the configuration reference (Markdown)");
+  MuEffArgs ma;
+  auto* mueff = app.add_subcommand("mu-eff", "geometric friction μ_eff of an asperity cluster (SPEC §3), or its inverse");
+  mueff->add_option("--n", ma.n, "asperities per grain, 2 … 5")->required()->check(CLI::Range(2, 5));
+  auto* ad_opt = mueff->add_option("--a-over-d", ma.a_over_d, "ring radius over asperity diameter, a/d > 0");
+  auto* mu_opt = mueff->add_option("--mu-eff", ma.mu_eff, "wanted μ_eff > 0: prints the a/d that gives it");
+  ad_opt->excludes(mu_opt);
+  mu_opt->excludes(ad_opt);
+  mueff->add_flag("--json", ma.json, "print JSON (keys n, a_over_d, mu_eff, …)");
   StudyArgs ta;
   auto* threshold = app.add_subcommand(
       "threshold", "map Θc(Re*): bracket and bisect on the ensemble majority at each Re* (SPEC §8)");
@@ -427,6 +468,14 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
   try {
     if (run->parsed()) return cmd_run(ra, out, err);
     if (params->parsed()) return cmd_params(pa, out);
+    if (mueff->parsed()) {
+      if (ad_opt->count() == 0 && mu_opt->count() == 0) {
+        err << "sedonset: mu-eff needs --a-over-d X or --mu-eff Y\n";
+        return 2;
+      }
+      ma.forward = ad_opt->count() > 0;
+      return cmd_mu_eff(ma, out, err);
+    }
     if (threshold->parsed()) return cmd_study("threshold", ta, out, err);
     if (sweep->parsed()) return cmd_study("sweep", sa, out, err);
     if (plot->parsed())

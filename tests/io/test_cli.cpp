@@ -2,7 +2,9 @@
 // final.xyz read back by ASE.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
+#include <nlohmann/json.hpp>
 #include <fstream>
 #include <sstream>
 
@@ -152,4 +154,22 @@ print("ok")
   const std::string cmd = python + " " + script.string() + " " + (dir / "out" / "final.xyz").string() + " > " +
                           (dir / "py.out").string() + " 2>&1";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << read_file(dir / "py.out");
+}
+
+TEST(Cli, MuEffForwardInverseAndErrors) {
+  const Result f = cli({"mu-eff", "--n", "2", "--a-over-d", "0.2", "--json"});
+  ASSERT_EQ(f.code, 0) << f.err;
+  const auto j = nlohmann::json::parse(f.out);
+  EXPECT_EQ(j.at("n").get<int>(), 2);
+  EXPECT_NEAR(j.at("mu_eff").get<double>(), std::tan(2 * std::asin(0.2)), 1e-12);  // n = 2 closed form
+  const Result inv = cli({"mu-eff", "--n", "2", "--mu-eff", std::to_string(j.at("mu_eff").get<double>()), "--json"});
+  ASSERT_EQ(inv.code, 0) << inv.err;
+  EXPECT_NEAR(nlohmann::json::parse(inv.out).at("a_over_d").get<double>(), 0.2, 1e-6);  // to_string: 6 decimals
+  const Result bad = cli({"mu-eff", "--n", "2", "--a-over-d", "0.9"});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--a-over-d 0.9: for n = 2 the groove holds only for a/d in (0, 0.707107)"),
+            std::string::npos)
+      << bad.err;
+  EXPECT_EQ(cli({"mu-eff", "--n", "3"}).code, 2);
+  EXPECT_EQ(cli({"mu-eff", "--n", "7", "--a-over-d", "0.2"}).code, 2);
 }

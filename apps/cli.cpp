@@ -448,10 +448,12 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
 
   std::string plot_kind, plot_dir, plot_convention = "study";
   auto* plot = app.add_subcommand("plot", "redraw a study's plot from its CSV files");
-  plot->add_option("kind", plot_kind, "shields (threshold folder) or sweep")
+  plot->add_option("kind", plot_kind, "shields (threshold folder), sweep (sweep folder) or bed (a final.xyz)")
       ->required()
-      ->check(CLI::IsMember({"shields", "sweep"}));
-  plot->add_option("dir", plot_dir, "the study folder")->required()->check(CLI::ExistingDirectory);
+      ->check(CLI::IsMember({"shields", "sweep", "bed"}));
+  plot->add_option("dir", plot_dir, "the study folder, or for bed the .xyz file (writes bed.png beside it)")
+      ->required()
+      ->check(CLI::ExistingPath);
   plot->add_option("--convention", plot_convention, "Re* axis: study or stokes")
       ->check(CLI::IsMember({"study", "stokes"}));
 
@@ -478,9 +480,11 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
     }
     if (threshold->parsed()) return cmd_study("threshold", ta, out, err);
     if (sweep->parsed()) return cmd_study("sweep", sa, out, err);
-    if (plot->parsed())
-      return draw_plot(plot_kind, plot_dir, plot_kind == "shields" ? "--convention " + plot_convention : "", err) ? 0
-                                                                                                                    : 1;
+    if (plot->parsed()) {
+      std::string extra = plot_kind == "shields" ? "--convention " + plot_convention : "";
+      if (plot_kind == "bed") extra = "'" + (std::filesystem::path(plot_dir).parent_path() / "bed").string() + "'";
+      return draw_plot(plot_kind, plot_dir, extra, err) ? 0 : 1;
+    }
     if (bench->parsed()) {
       const std::optional<RunPlan> plan = load_plan(ba.config, ba.set, err);
       if (!plan) return 2;

@@ -5,6 +5,9 @@
         DIR/threshold.csv + DIR/shields_fits.csv -> DIR/shields.png, DIR/shields.svg
     sedonset_plots.py sweep DIR
         DIR/sweep.csv -> DIR/sweep.png, DIR/sweep.svg
+    sedonset_plots.py bed FILE.xyz OUT_STEM
+        a 2D bed from a run's final.xyz (asperity clusters drawn asperity by asperity)
+        -> OUT_STEM.png, OUT_STEM.svg
 
 `sedonset threshold` and `sedonset sweep` call this themselves (the binary carries a
 copy); `sedonset plot shields|sweep DIR` redraws from the CSV files.
@@ -112,13 +115,85 @@ def plot_sweep(out_dir):
     save(fig, out_dir, "sweep")
 
 
+def read_xyz(path):
+    """The last frame of an extended XYZ file: header dict and rows as dicts."""
+    with open(path) as f:
+        lines = f.read().splitlines()
+    n = int(lines[0])
+    header = {}
+    import shlex
+    for tok in shlex.split(lines[1]):
+        if "=" in tok:
+            k, v = tok.split("=", 1)
+            header[k] = v
+    props = header["Properties"].split(":")
+    cols = []
+    for k in range(0, len(props), 3):
+        cols += [props[k]] * int(props[k + 2]) if int(props[k + 2]) > 1 else [props[k]]
+    rows = []
+    for line in lines[2:2 + n]:
+        vals = line.split()
+        rows.append(vals)
+    return header, props, rows
+
+
+def plot_bed(xyz, stem):
+    from matplotlib.collections import PatchCollection
+    from matplotlib.patches import Circle
+    header, props, rows = read_xyz(xyz)
+    names = [props[k] for k in range(0, len(props), 3)]
+    widths = [int(props[k + 2]) for k in range(0, len(props), 3)]
+    idx, at = {}, 0
+    for name, w in zip(names, widths):
+        idx[name] = at
+        at += w
+    lx = float(header["Lattice"].split()[0])
+    n_asp = int(header.get("asperities", "0"))
+    fig, ax = plt.subplots(figsize=(8, 5))
+    patches, colours = [], []
+    for r in rows:
+        x, z, d = float(r[idx["pos"]]), float(r[idx["pos"] + 2]), float(r[idx["diameter"]])
+        large = r[idx["size_class"]] == "large"
+        if n_asp:
+            th = float(r[idx["orientation"]])
+            a, da = float(header["asperity_ring"]) * d, float(header["asperity_diameter"]) * d
+            for k in range(n_asp):
+                t = th + 2 * np.pi * k / n_asp
+                for shift in (-lx, 0.0, lx):  # periodic images near the edges
+                    cx = x + shift + a * np.cos(t)
+                    if -da < cx < lx + da:
+                        patches.append(Circle((cx, z + a * np.sin(t)), da / 2))
+                        colours.append("C1" if large else "C0")
+        else:
+            patches.append(Circle((x, z), d / 2))
+            colours.append("C1" if large else "C0")
+    ax.add_collection(PatchCollection(patches, facecolor=colours, edgecolor="k", linewidth=0.3, alpha=0.85))
+    top = max(float(r[idx["pos"] + 2]) for r in rows) + 1.5
+    ax.set_xlim(0, lx)
+    ax.set_ylim(0, top)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (D)")
+    ax.set_ylabel("z (D)")
+    title = f"{len(rows)} grains, t = {float(header.get('Time', 0)):.4g} t0"
+    if n_asp:
+        title += f", asperity clusters n = {n_asp}"
+    ax.set_title(title)
+    for ext in ("png", "svg"):
+        path = f"{stem}.{ext}"
+        fig.savefig(path + ".part", format=ext, dpi=150, bbox_inches="tight")
+        os.replace(path + ".part", path)
+
+
 def main(argv):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("kind", choices=["shields", "sweep"])
+    p.add_argument("kind", choices=["shields", "sweep", "bed"])
     p.add_argument("dir")
+    p.add_argument("stem", nargs="?", default=None)
     p.add_argument("--convention", choices=["study", "stokes"], default="study")
     a = p.parse_args(argv)
-    if a.kind == "shields":
+    if a.kind == "bed":
+        plot_bed(a.dir, a.stem or os.path.splitext(a.dir)[0])
+    elif a.kind == "shields":
         plot_shields(a.dir, a.convention)
     else:
         plot_sweep(a.dir)

@@ -19,7 +19,7 @@ sedonset_test(test_unit unit
   io/test_config.cpp io/test_files.cpp
   analysis/test_shields_fits.cpp analysis/test_threshold_search.cpp analysis/test_power_fits.cpp)
 sedonset_test(test_physics physics
-  physics/test_collisions.cpp physics/test_friction.cpp physics/test_gear6.cpp physics/test_drag.cpp physics/test_invariants.cpp physics/test_beds.cpp
+  physics/test_collisions.cpp physics/test_friction.cpp physics/test_gear6.cpp physics/test_asperity_dynamics.cpp physics/test_drag.cpp physics/test_invariants.cpp physics/test_beds.cpp
   io/test_cli.cpp study/test_study.cpp)
 target_compile_definitions(test_physics PRIVATE SEDONSET_PYTHON="${SEDONSET_PYTHON}")
 target_compile_definitions(test_unit PRIVATE SEDONSET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -56,7 +56,18 @@ struct NormalLaw {
 
 namespace sedonset {
 
-enum class Friction { kNone, kCundallStrack };
+/// Tangential model: none, Cundall–Strack springs, or asperity clusters (2D: each grain
+/// is n frictionless disks on a ring, and shape supplies the tangential forces).
+enum class Friction { kNone, kCundallStrack, kAsperity };
+
+/// Asperity clusters (SPEC §3) in units of the grain's effective diameter D_i: n
+/// asperities of diameter d D_i on a ring of radius a D_i (core/asperity.hpp computes d
+/// and a from n and a/d, and the moment of inertia per mass).
+struct AsperityModel {
+  int n = 0;
+  double d = 1.0;  ///< asperity diameter / D_i
+  double a = 0.0;  ///< ring radius / D_i
+};
 
 /// Cundall–Strack friction (SPEC §3): a tangential spring k_t = K/(3 D_ij) on the
 /// accumulated tangential displacement u_t of the contact point, F^t = −k_t u_t, capped

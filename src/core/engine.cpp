@@ -2,12 +2,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/parallel.hpp"
 
 namespace sedonset {
 
 namespace {
+/// Contact reach: the largest D_ij, or for asperity clusters the largest outer diameter
+/// (2a + d) D_l.
+double contact_cut_for(const EngineParams& p) {
+  if (p.friction != Friction::kAsperity) return p.d_large;
+  return std::max(p.d_large, p.d_large * (2.0 * p.asperity.a + p.asperity.d));
+}
+
 double probe_cut_for(const EngineParams& p) {
   if (!p.fluid.enabled || p.fluid.still || p.fluid.phi_mode != PhiMode::kLocal) return 0.0;
   return probe_reach(p.d_large, p.fluid.lambda != 0.0);
@@ -16,7 +24,9 @@ double probe_cut_for(const EngineParams& p) {
 
 template <int D>
 Engine<D>::Engine(Grains<D> grains, const Box<D>& box, const EngineParams& params)
-    : g_(std::move(grains)), box_(box), p_(params), lists_(params.d_large, probe_cut_for(params), params.skin) {
+    : g_(std::move(grains)), box_(box), p_(params), lists_(contact_cut_for(params), probe_cut_for(params), params.skin) {
+  if (params.friction == Friction::kAsperity && (D != 2 || params.asperity.n < 2 || params.asperity.n > 5))
+    throw std::invalid_argument("asperity clusters need system.dim = 2 and 2 … 5 asperities");
   const std::size_t n = g_.size();
   lists_.set_threads(p_.threads);
   team_ = team_size(p_.threads, n);
@@ -32,6 +42,7 @@ Engine<D>::Engine(Grains<D> grains, const Box<D>& box, const EngineParams& param
   rebuild_lists();
   history_.reset(lists_);
   wp_ = g_.omega;
+  floor_touch_.assign(n, 0);
   if (p_.floor)
     for (std::size_t i = 0; i < n; ++i)
       if (on_floor(i))
@@ -101,6 +112,7 @@ void Engine<D>::step_gear6() {
       s3[i] += s4[i] * 4.0 + s5[i] * 10.0;
       s4[i] += s5[i] * 5.0;
       wp_[i] = g_.omega[i];
+      if constexpr (D == 2) g_.orientation[i] = angle_[i];  // the forces see the predicted shape
     }
   });
   if (lists_.needs_rebuild(g_)) rebuild();
@@ -146,8 +158,10 @@ void Engine<D>::step_verlet() {
   const bool spin = p_.friction != Friction::kNone;
   parallel_for(team_, n, [&](std::size_t i) {
     g_.v[i] += g_.f[i] * (h * g_.inv_mass[i]);
-    g_.x[i] += g_.v[i] * dt;
     if (spin) g_.omega[i] += g_.torque[i] * (h / g_.inertia[i]);
+    g_.x[i] += g_.v[i] * dt;
+    if constexpr (D == 2)
+      if (spin) g_.orientation[i] += g_.omega[i] * dt;  // θ(t + dt) = θ + ω(t + dt/2) dt
   });
   if (lists_.needs_rebuild(g_)) rebuild();
   // Predicted velocity v(t) + a(t) dt for the dissipative, frictional and fluid forces.
@@ -213,6 +227,7 @@ void Engine<D>::rebuild() {
     for (auto& a : gear_) carry(a);
     for (auto& a : gear_spin_) carry(a);
     carry(angle_);
+    carry(floor_touch_);
     ++sorts_;
   }
   rebuild_lists();
@@ -241,7 +256,9 @@ void Engine<D>::rebuild_lists() {
 
 template <int D>
 void Engine<D>::compute_forces() {
-  if (p_.friction == Friction::kCundallStrack)
+  if (p_.friction == Friction::kAsperity)
+    compute_forces_asperity();
+  else if (p_.friction == Friction::kCundallStrack)
     compute_forces_with<true>();
   else
     compute_forces_with<false>();
@@ -355,6 +372,110 @@ void Engine<D>::compute_forces_with() {
     return max_xi;
   });
   max_overlap_ = std::max(max_pair, max_floor);
+}
+
+template <int D>
+void Engine<D>::compute_forces_asperity() {
+  // Asperity clusters (SPEC §3): every asperity pair of two grains interacts by the
+  // normal law with the asperity diameter, d_ij = (d_i + d_j)/2, and the grains' reduced
+  // mass; the force acts at the asperities, so grain i gets the torque off_ik × F. The
+  // floor pushes each asperity below z = d_i/2 (mirror image). Forces are central on the
+  // asperity pair, so linear and angular momentum are conserved to round-off.
+  if constexpr (D == 2) {
+    constexpr int Z = kZ<D>;
+    const std::size_t n = g_.size();
+    const int na = p_.asperity.n;
+    const double K = p_.normal.stiffness, gamma = p_.normal.gamma;
+    const PairList& list = lists_.contact();
+    pair_force_.resize(list.slots());
+    pair_torque_.resize(list.slots());
+    own_force_.resize(n);
+    own_torque_.resize(n);
+    asp_off_.resize(n * static_cast<std::size_t>(na));
+    parallel_for(team_, n, [&](std::size_t i) {
+      const double a = p_.asperity.a * g_.diameter[i];
+      for (int k = 0; k < na; ++k) {
+        const double t = g_.orientation[i] + 2.0 * kPi * k / na;
+        asp_off_[i * na + k] = Vec<D>{{a * std::cos(t), a * std::sin(t)}};
+      }
+    });
+    const double max_pair = parallel_max(team_, n, [&](std::size_t i) {
+      double max_xi = 0.0;
+      Vec<D> fi{};
+      Spin<D> ti{};
+      const double di = p_.asperity.d * g_.diameter[i];
+      for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
+        const std::uint32_t j = list.j[q];
+        const Vec<D> d = g_.x[i] - (g_.x[j] + lists_.shift(list.image[q]));
+        const double dij = 0.5 * (di + p_.asperity.d * g_.diameter[j]);
+        Vec<D> fj{};
+        Spin<D> tj{};
+        for (int k = 0; k < na; ++k) {
+          const Vec<D>& oi = asp_off_[i * na + k];
+          const Vec<D> vi = g_.vp[i] + spin_cross(wp_[i], oi);
+          for (int l = 0; l < na; ++l) {
+            const Vec<D>& oj = asp_off_[j * na + l];
+            const Vec<D> r = d + oi - oj;
+            const double r2 = norm2(r);
+            if (r2 >= dij * dij) continue;
+            const double rr = std::sqrt(r2);
+            const Vec<D> nrm = r * (1.0 / rr);
+            const double xi = 1.0 - rr / dij;
+            max_xi = std::max(max_xi, xi);
+            const double vn = dot(vi - g_.vp[j] - spin_cross(wp_[j], oj), nrm);
+            const Vec<D> F = nrm * p_.normal.force(xi, pair_mass_[q], vn);
+            fi += F;
+            ti += cross(oi, F);
+            fj -= F;
+            tj -= cross(oj, F);
+          }
+        }
+        pair_force_[list.mirror[q]] = fj;
+        pair_torque_[list.mirror[q]] = tj;
+      }
+      own_force_[i] = fi;
+      own_torque_[i] = ti;
+      return max_xi;
+    });
+    const bool fluid = p_.fluid.enabled;
+    const double max_floor = parallel_max(team_, n, [&](std::size_t i) {
+      double max_xi = 0.0;
+      Vec<D> f = own_force_[i];
+      Spin<D> t = own_torque_[i];
+      f[Z] -= g_.mass[i] * p_.gravity;
+      if (!external_.empty()) f += external_[i];
+      for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) f += pair_force_[k], t += pair_torque_[k];
+      if (fluid) {  // drag and lift on the effective disk (SPEC §3)
+        Vec<D> w = -g_.vp[i];
+        w[0] += g_.u_fluid[i];
+        f += w * (b1_[i] + b2_[i] * norm(w));
+        f[Z] += lift_force_[i] * g_.lift[i];
+      }
+      floor_touch_[i] = 0;
+      if (p_.floor) {
+        const double ri = 0.5 * p_.asperity.d * g_.diameter[i];
+        for (int k = 0; k < na; ++k) {
+          const Vec<D>& o = asp_off_[i * na + k];
+          const double z = g_.x[i][Z] + o[Z];
+          if (z >= ri) continue;
+          const double xi = 1.0 - z / ri;
+          max_xi = std::max(max_xi, xi);
+          const double vz = g_.vp[i][Z] + spin_cross(wp_[i], o)[Z];
+          Vec<D> F{};
+          F[Z] = K * xi - gamma * g_.mass[i] * vz;
+          f += F;
+          t += cross(o, F);
+          floor_touch_[i] = 1;
+        }
+        // The floor's infinite friction, as for round grains: no sliding, no spin.
+        if (floor_touch_[i]) f[0] = 0.0, t = Spin<D>{};
+      }
+      g_.f[i] = f;
+      g_.torque[i] = t;
+      return max_xi;
+    });
+    max_overlap_ = std::max(max_pair, max_floor);
+  }
 }
 
 template <int D>

@@ -41,6 +41,7 @@ struct EngineParams {
   NormalLaw normal{5000.0, 0.0};
   Friction friction = Friction::kNone;
   TangentialLaw tangential;  ///< μ of Cundall–Strack friction
+  AsperityModel asperity;    ///< shape of Friction::kAsperity grains (2D only)
   double dt = 1e-3;      ///< t0
   double gravity = 1.0;  ///< g' (0 only for verification)
   bool floor = true;
@@ -92,7 +93,14 @@ class Engine {
   /// Tangential spring u_t of each contact-list pair (Cundall–Strack), in list order.
   const std::vector<Vec<D>>& tangential_springs() const { return history_.values(); }
   /// Whether grain i touches the floor (z_i < R_i).
-  bool on_floor(std::size_t i) const { return p_.floor && g_.x[i][kZ<D>] < 0.5 * g_.diameter[i]; }
+  /// Asperity clusters: whether any of its asperities touched the floor at the last force
+  /// evaluation.
+  bool on_floor(std::size_t i) const {
+    if (p_.friction == Friction::kAsperity) return p_.floor && floor_touch_[i] != 0;
+    return p_.floor && g_.x[i][kZ<D>] < 0.5 * g_.diameter[i];
+  }
+  /// Asperity k of grain i relative to the grain centre, at the last force evaluation.
+  Vec<D> asperity_offset(std::size_t i, int k) const { return asp_off_[i * p_.asperity.n + k]; }
 
  private:
   void compute_forces();
@@ -100,6 +108,7 @@ class Engine {
   void step_gear6();
   template <bool kFriction>
   void compute_forces_with();
+  void compute_forces_asperity();
   /// Rebuilds the lists, first re-sorting the grains into the last build's cell order
   /// when it is due.
   void rebuild();
@@ -124,6 +133,8 @@ class Engine {
   std::vector<Spin<D>> gear_spin_[4];
   std::vector<Spin<D>> angle_;  // 2D: mirrors grains().orientation; 3D: ∫ω dt
   bool gear_started_ = false;
+  std::vector<Vec<D>> asp_off_;           // asperity offsets, n per grain (Friction::kAsperity)
+  std::vector<unsigned char> floor_touch_;  // per grain: an asperity touches the floor
   std::vector<Vec<D>> pair_force_;                // one per contact-list slot
   std::vector<Vec<D>> own_force_;                 // per grain: the sum over its own pairs
   std::vector<double> pair_inv_dij_, pair_mass_;  // one per contact pair: 1/D_ij, m_ij

@@ -75,10 +75,19 @@ const std::vector<KeySpec>& schema() {
             "normal stiffness K (results must not depend on it; paper: > 3000)"),
       real1("contact.restitution", 0.9, 0.0, 1.0, true, false, "",
             "normal restitution e_n of a head-on collision of mean grains"),
-      choice("contact.friction", "none", {"none", "cundall-strack"},
-             "tangential force: none, or Cundall–Strack friction (spring k_t = K/(3 D_ij), Coulomb cap μ K ξ)"),
+      choice("contact.friction", "none", {"none", "cundall-strack", "asperity"},
+             "tangential force: none, Cundall–Strack friction (spring k_t = K/(3 D_ij), Coulomb cap μ K ξ), or "
+             "asperity clusters (2D: shape makes the tangential forces)"),
       real1("contact.mu", 0.5, 0.0, 100.0, false, false, "",
             "Coulomb friction coefficient μ of contact.friction = \"cundall-strack\""),
+
+      only(integer("grain.asperities", 3, 2, 5, "", "asperities n per grain (contact.friction = \"asperity\")"), 2),
+      only(real1("grain.a_over_d", 0.4, 0.0, 10.0, true, false, "",
+                 "ring radius a over asperity diameter d (sets μ_eff; `sedonset mu-eff`)"),
+           2),
+      only(special("grain.mu_eff", Kind::kReal, Missing::kOptional, 0.0, 1e6, true, false, "",
+                   "wanted geometric friction μ_eff: replaces grain.a_over_d (solved for a/d)"),
+           2),
 
       flag("fluid.enabled", true, "apply the model fluid (false: gravity and contacts only)"),
       choice("fluid.flow", "model", {"model", "still"},

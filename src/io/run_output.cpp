@@ -18,11 +18,18 @@ std::string xyz_frame(const Engine<D>& e) {
   double top = 1.0;
   for (std::size_t i = 0; i < g.size(); ++i) top = std::max(top, g.x[i][kZ<D>] + g.diameter[i]);
   const double ly = D == 3 ? box.length[D == 3 ? 1 : 0] : 1.0;
+  // Asperity clusters: the shape in the header (units of each grain's D_i) and each
+  // grain's orientation, so that a viewer can draw the asperities at
+  // x + a D_i (cos(θ + 2πk/n), 0, sin(θ + 2πk/n)).
+  const AsperityModel& am = e.params().asperity;
+  const bool clusters = e.params().friction == Friction::kAsperity;
+  const std::string shape =
+      clusters ? fmt::format(" asperities={} asperity_diameter={:.10g} asperity_ring={:.10g}", am.n, am.d, am.a) : "";
   std::string out = fmt::format(
       "{}\nLattice=\"{:.10g} 0 0 0 {:.10g} 0 0 0 {:.10g}\" "
-      "Properties=species:S:1:pos:R:3:velo:R:3:diameter:R:1:radius:R:1:size_class:S:1:id:I:1 "
-      "pbc=\"T {} F\" Time={:.10g} dim={}\n",
-      g.size(), box.length[0], ly, top, D == 3 ? "T" : "F", e.time(), D);
+      "Properties=species:S:1:pos:R:3:velo:R:3:diameter:R:1:radius:R:1:size_class:S:1:id:I:1{} "
+      "pbc=\"T {} F\" Time={:.10g} dim={}{}\n",
+      g.size(), box.length[0], ly, top, clusters ? ":orientation:R:1" : "", D == 3 ? "T" : "F", e.time(), D, shape);
   // Rows in id order, whatever the current (spatially sorted) memory order.
   std::vector<std::size_t> by_id(g.size());
   for (std::size_t k = 0; k < g.size(); ++k) by_id[g.id[k]] = k;
@@ -32,9 +39,10 @@ std::string xyz_frame(const Engine<D>& e) {
     const double y = D == 3 ? x[1] : 0.0;
     const double vy = D == 3 ? g.v[i][1] : 0.0;
     const bool small = g.species[i] == Species::kSmall;
-    out += fmt::format("{} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {} {}\n", small ? "H" : "He",
+    out += fmt::format("{} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {} {}", small ? "H" : "He",
                        x[0], y, x[kZ<D>], g.v[i][0], vy, g.v[i][kZ<D>], g.diameter[i], 0.5 * g.diameter[i],
                        small ? "small" : "large", g.id[i]);
+    out += clusters ? fmt::format(" {:.10g}\n", g.orientation[i]) : std::string("\n");
   }
   return out;
 }

@@ -1,9 +1,12 @@
 #include "io/run_plan.hpp"
 
+#include "core/asperity.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
 
+#include "core/asperity.hpp"
 #include "core/rng.hpp"
 #include "protocol/lattice.hpp"
 
@@ -61,7 +64,32 @@ PlanResult make_plan(Config cfg) {
   // Contacts and time step.
   const double K = cfg.real("contact.stiffness");
   p.engine.normal = NormalLaw::from_restitution(K, cfg.real("contact.restitution"));
-  p.engine.friction = cfg.text("contact.friction") == "cundall-strack" ? Friction::kCundallStrack : Friction::kNone;
+  const std::string& friction = cfg.text("contact.friction");
+  p.engine.friction = friction == "cundall-strack" ? Friction::kCundallStrack
+                      : friction == "asperity"     ? Friction::kAsperity
+                                                   : Friction::kNone;
+  if (p.engine.friction == Friction::kAsperity) {
+    if (p.dim != 2) {
+      err.push_back("contact.friction = \"asperity\": asperity clusters are 2D only (system.dim = 2)");
+    } else {
+      const int na = static_cast<int>(cfg.integer("grain.asperities"));
+      double ad = cfg.real("grain.a_over_d");
+      try {
+        if (cfg.has("grain.mu_eff")) {
+          ad = a_over_d_for_mu_eff(na, cfg.real("grain.mu_eff"));
+          cfg.values["grain.a_over_d"] = ad;
+        } else if (!(ad < max_a_over_d(na))) {
+          err.push_back(fmt::format("grain.a_over_d = {:g}: must be in (0, {:.6g}) for grain.asperities = {}", ad,
+                                    max_a_over_d(na), na));
+        }
+        const ClusterShape c = cluster_shape(na, ad);
+        p.engine.asperity = {na, c.d, c.a};
+        p.asperity_inertia_per_mass = c.inertia_per_mass;
+      } catch (const std::invalid_argument& e) {
+        err.push_back(fmt::format("grain.mu_eff = {:g}: {}", cfg.real("grain.mu_eff"), e.what()));
+      }
+    }
+  }
   p.engine.tangential.mu = cfg.real("contact.mu");
   p.engine.integrator = cfg.text("run.integrator") == "gear6" ? Integrator::kGear6 : Integrator::kVerlet;
   p.tau_c = p.engine.normal.collision_time();
@@ -174,7 +202,15 @@ Engine<D> build_engine(const RunPlan& plan, int threads) {
   box.length[0] = plan.lx;
   if constexpr (D == 3) box.length[1] = plan.ly;
   Rng rng(plan.seed);
-  Grains<D> g = lattice_start<D>(plan.n, plan.sizes, box, rng, plan.v_init);
+  const AsperityModel& am = plan.engine.asperity;
+  const bool clusters = plan.engine.friction == Friction::kAsperity;
+  Grains<D> g = lattice_start<D>(plan.n, plan.sizes, box, rng, plan.v_init,
+                                 clusters ? plan.sizes.large * (2.0 * am.a + am.d) * 1.01 : 0.0);
+  if (clusters)
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      g.inertia[i] = g.mass[i] * plan.asperity_inertia_per_mass * g.diameter[i] * g.diameter[i];
+      g.orientation[i] = 2.0 * kPi * rng.uniform();  // drawn after the velocities
+    }
   EngineParams params = plan.engine;
   params.threads = threads;
   return Engine<D>(std::move(g), box, params);

@@ -27,6 +27,7 @@ struct RunPlan {
   FluidInputs fluid_inputs;
   FluidCoefficients coeffs{};
   double tau_c = 0.0;   ///< collision time, t0
+  double asperity_inertia_per_mass = 0.0;  ///< D_i² units; asperity clusters only
   double v_init = 0.0;  ///< sqrt(g'D)
   std::uint64_t seed = 1;
 };

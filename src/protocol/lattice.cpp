@@ -33,13 +33,15 @@ Box<D> box_for_bed(std::size_t n, Bidisperse sizes, double fill_height, double p
 }
 
 template <int D>
-Grains<D> lattice_start(std::size_t n, Bidisperse sizes, const Box<D>& box, Rng& rng, double v_init) {
+Grains<D> lattice_start(std::size_t n, Bidisperse sizes, const Box<D>& box, Rng& rng, double v_init,
+                        double spacing_diameter) {
   constexpr int P = Box<D>::kPeriodic;
   int per_axis[2] = {1, 1};
   double spacing[2] = {0.0, 0.0};
-  double az = sizes.large;
+  const double reach = std::max(sizes.large, spacing_diameter);
+  double az = reach;
   for (int k = 0; k < P; ++k) {
-    per_axis[k] = std::max(1, static_cast<int>(std::floor(box.length[k] / sizes.large)));
+    per_axis[k] = std::max(1, static_cast<int>(std::floor(box.length[k] / reach)));
     spacing[k] = box.length[k] / per_axis[k];
     az = std::max(az, spacing[k]);  // square lattice: vertical spacing = the widest horizontal one
   }
@@ -67,7 +69,7 @@ Grains<D> lattice_start(std::size_t n, Bidisperse sizes, const Box<D>& box, Rng&
 
 template Box<2> box_for_bed<2>(std::size_t, Bidisperse, double, double, double, double);
 template Box<3> box_for_bed<3>(std::size_t, Bidisperse, double, double, double, double);
-template Grains<2> lattice_start<2>(std::size_t, Bidisperse, const Box<2>&, Rng&, double);
-template Grains<3> lattice_start<3>(std::size_t, Bidisperse, const Box<3>&, Rng&, double);
+template Grains<2> lattice_start<2>(std::size_t, Bidisperse, const Box<2>&, Rng&, double, double);
+template Grains<3> lattice_start<3>(std::size_t, Bidisperse, const Box<3>&, Rng&, double, double);
 
 }  // namespace sedonset

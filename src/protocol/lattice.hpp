@@ -18,8 +18,10 @@ template <int D>
 Box<D> box_for_bed(std::size_t n, Bidisperse sizes, double fill_height, double phi_bed, double lx, double ly);
 
 /// N/2 small and N/2 large grains (the odd one large) in shuffled order on the lattice;
-/// each velocity component v_init × a standard normal draw.
+/// each velocity component v_init × a standard normal draw. The lattice spacing is at
+/// least max(D_l, spacing_diameter): asperity clusters reach beyond their effective disk.
 template <int D>
-Grains<D> lattice_start(std::size_t n, Bidisperse sizes, const Box<D>& box, Rng& rng, double v_init);
+Grains<D> lattice_start(std::size_t n, Bidisperse sizes, const Box<D>& box, Rng& rng, double v_init,
+                        double spacing_diameter = 0.0);
 
 }  // namespace sedonset

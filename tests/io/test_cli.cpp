@@ -173,3 +173,29 @@ TEST(Cli, MuEffForwardInverseAndErrors) {
   EXPECT_EQ(cli({"mu-eff", "--n", "3"}).code, 2);
   EXPECT_EQ(cli({"mu-eff", "--n", "7", "--a-over-d", "0.2"}).code, 2);
 }
+
+TEST(Cli, AsperityRunWritesItsShapeAndDrawsTheBed) {
+  const auto dir = testkit::temp_dir("cli_asperity");
+  const Result r = cli({"run", "S-6-quick", "--set", "system.n=40", "--set", "run.t_max=5", "--set",
+                        "grain.mu_eff=0.6", "--out", (dir / "a").string(), "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string xyz = read_file(dir / "a" / "final.xyz");
+  EXPECT_NE(xyz.find(":orientation:R:1"), std::string::npos);
+  EXPECT_NE(xyz.find(" asperities=3 asperity_diameter="), std::string::npos);
+  // μ_eff = 0.6 was solved for a/d and written back.
+  const std::string cfg = read_file(dir / "a" / "config.toml");
+  EXPECT_NE(cfg.find("a_over_d = 0.35275"), std::string::npos) << cfg;
+  // Clear errors: 3D clusters, a/d past the groove limit.
+  Result bad = cli({"config", "S-1-quick", "--set", "contact.friction=\"asperity\""});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("asperity clusters are 2D only"), std::string::npos) << bad.err;
+  bad = cli({"config", "S-6-quick", "--set", "grain.a_over_d=1.5"});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("grain.a_over_d = 1.5: must be in (0, 1) for grain.asperities = 3"), std::string::npos)
+      << bad.err;
+#ifdef SEDONSET_PYTHON
+  if (std::string(SEDONSET_PYTHON).empty()) GTEST_SKIP() << "no python3 with matplotlib";
+  ASSERT_EQ(cli({"plot", "bed", (dir / "a" / "final.xyz").string()}).code, 0);
+  EXPECT_GT(std::filesystem::file_size(dir / "a" / "bed.png"), 1000u);
+#endif
+}

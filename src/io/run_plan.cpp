@@ -94,6 +94,16 @@ PlanResult make_plan(Config cfg) {
   p.engine.integrator = cfg.text("run.integrator") == "gear6" ? Integrator::kGear6 : Integrator::kVerlet;
   p.tau_c = p.engine.normal.collision_time();
   p.engine.dt = p.tau_c / cfg.real("run.steps_per_collision");
+  if (p.engine.friction == Friction::kAsperity && p.asperity_inertia_per_mass > 0.0) {
+    // An asperity contact is stiffer than a grain contact (K/d over a smaller diameter)
+    // and lighter (the grains turn as well as recoil): for two mean clusters
+    // ω² = (2K/(m d))(1 + m a²/I). dt resolves that collision with the same number of
+    // steps; τ_c itself stays the grains' unit of time.
+    const AsperityModel& am = p.engine.asperity;
+    const double faster = std::sqrt((1.0 + am.a * am.a / p.asperity_inertia_per_mass) / am.d);
+    p.tau_c_asperity = p.tau_c / faster;
+    p.engine.dt = p.tau_c_asperity / cfg.real("run.steps_per_collision");
+  }
   p.engine.gravity = cfg.real("system.gravity");
   p.engine.floor = cfg.flag("system.floor");
   p.engine.skin = cfg.real("run.skin");
@@ -190,6 +200,7 @@ std::string resolved_toml(const RunPlan& p, bool with_study) {
   row("d_large", p.sizes.large, "D_l, D");
   row("gamma", p.engine.normal.gamma, "normal damping γ, 1/t0");
   row("tau_c", p.tau_c, "collision time, t0");
+  if (p.tau_c_asperity > 0.0) row("tau_c_asperity", p.tau_c_asperity, "collision time of two asperities, t0 (sets dt)");
   row("dt", p.engine.dt, "time step, t0");
   for (const NamedValue& nv : named_values(c)) row(nv.name, nv.value, nv.meaning);
   row("v_thresh_abs", p.cessation.v_thresh, "stop threshold on |v|, sqrt(g'D)");

@@ -1,6 +1,7 @@
 // Asperity clusters as rigid grains (SPEC §3, 2D): elastic collisions conserve energy,
 // linear and angular momentum; a cluster resting in another's groove starts to move at
-// the load ratio that μ_eff predicts; a bed of clusters settles on the floor.
+// the load ratio that μ_eff predicts; a bed of clusters settles on the floor with both
+// integrators.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -103,10 +104,11 @@ TEST(AsperityDynamics, GrooveHoldsUpToTheLoadRatioOfMuEff) {
   }
 }
 
-TEST(AsperityDynamics, BedOfClustersSettles) {
-  // Verlet only: with Gear-6 this bed keeps a small oscillation (max |v| ≈ 4·10^-3 after
-  // 160 t0, not decaying), an open problem of issue #5.
-  for (Integrator integ : {Integrator::kVerlet}) {
+TEST(AsperityDynamics, BedOfClustersSettlesWithBothIntegrators) {
+  // dt resolves the asperity collision (30 steps of τ_c / sqrt((1 + m a²/I)/d), as
+  // make_plan sets it). At the grains' τ_c/30, 20 steps per asperity collision, Gear-6
+  // does not settle: max |v| stays at 4·10^-3 after 160 t0 (Verlet: 2·10^-10).
+  for (Integrator integ : {Integrator::kVerlet, Integrator::kGear6}) {
     Grains<2> g;
     Rng rng(3);
     for (int row = 0; row < 4; ++row)
@@ -115,6 +117,8 @@ TEST(AsperityDynamics, BedOfClustersSettles) {
               Species::kSmall);
     for (std::size_t i = 0; i < g.size(); ++i) g.orientation[i] = 2.0 * kPi * rng.uniform();
     EngineParams p = cluster_params(3, 0.4, 0.5, g);
+    const ClusterShape c = cluster_shape(3, 0.4);
+    p.dt = p.normal.collision_time() / std::sqrt((1.0 + c.a * c.a / c.inertia_per_mass) / c.d) / 30.0;
     p.gravity = 1.0;
     p.floor = true;
     p.d_large = 1.1;
@@ -127,7 +131,7 @@ TEST(AsperityDynamics, BedOfClustersSettles) {
     double vmax = 0.0, zmax = 0.0;
     for (std::size_t i = 0; i < e.grains().size(); ++i)
       vmax = std::max(vmax, norm(e.grains().v[i])), zmax = std::max(zmax, e.grains().x[i][1]);
-    EXPECT_LT(vmax, 1e-4);             // at rest: 2·10^-6 measured, decaying (2·10^-10 at 160 t0)
+    EXPECT_LT(vmax, 1e-4) << int(integ);  // at rest, decaying
     EXPECT_LT(e.max_overlap(), 0.01);  // resting contacts: ξ ≈ m g'/K per layer
     EXPECT_LT(zmax, 4.5);              // 32 grains, 8 per row over 12.8 D: four rows high
   }

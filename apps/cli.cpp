@@ -13,6 +13,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include "core/asperity.hpp"
@@ -205,7 +206,8 @@ int cmd_params(const ParamsArgs& a, std::ostream& out) {
 struct StudyArgs {
   std::string config;
   std::vector<std::string> set;
-  std::vector<double> re_star, theta;
+  std::vector<double> re_star, theta, mu;
+  std::vector<std::string> materials;
   int members = 0;     // 0: study.members
   double tol = 0;      // 0: study.tol
   int fit_levels = -1;  // < 0: study.fit_levels
@@ -238,6 +240,79 @@ std::vector<double> default_re_stars(const Config& c) {
     out.push_back(std::stod(fmt::format("{:.2g}", v)));  // two digits: readable folder names
   }
   return out;
+}
+
+/// One friction setting of the plateau study (SPEC §8): Cundall–Strack at μ, or an
+/// asperity material (n, a/d).
+struct PlateauSetting {
+  std::string label, friction;
+  double mu = 0.0;
+  int asperities = 0;
+  double a_over_d = 0.0, mu_eff = 0.0;
+  std::vector<std::string> overrides;
+};
+
+std::vector<PlateauSetting> plateau_settings(std::vector<double> mu, std::vector<std::string> materials, int dim,
+                                             std::vector<std::string>& errors) {
+  if (mu.empty() && materials.empty()) {
+    mu = {1e-4, 1e-2, 0.1, 0.3, 1.0, 5.0};  // SPEC §9: μ from 1e-4 to 5
+    if (dim == 2)  // SPEC §9's asperity materials
+      materials = {"2:0.1", "2:0.2", "2:0.4", "3:0.2", "3:0.4", "3:0.5",  "3:0.75",
+                   "4:0.5", "4:0.75", "4:1",  "5:0.1", "5:0.4", "5:0.6"};
+  }
+  std::vector<PlateauSetting> out;
+  for (double m : mu) {
+    if (!(m >= 0.0 && m <= 100.0)) {
+      errors.push_back(fmt::format("--mu {:g}: every μ must be in [0, 100]", m));
+      continue;
+    }
+    PlateauSetting p;
+    p.label = fmt::format("cs_mu{:g}", m);
+    p.friction = "cundall-strack";
+    p.mu = m;
+    p.overrides = {"contact.friction=\"cundall-strack\"", fmt::format("contact.mu={:.17g}", m)};
+    out.push_back(p);
+  }
+  for (const std::string& mat : materials) {
+    const auto colon = mat.find(':');
+    try {
+      if (colon == std::string::npos) throw std::invalid_argument("expected N:A_OVER_D, e.g. 3:0.4");
+      PlateauSetting p;
+      p.asperities = std::stoi(mat.substr(0, colon));
+      p.a_over_d = std::stod(mat.substr(colon + 1));
+      if (dim != 2) throw std::invalid_argument("asperity clusters are 2D only (system.dim = 2)");
+      p.mu_eff = mu_eff(p.asperities, p.a_over_d);
+      p.label = fmt::format("asp_n{}_ad{:g}", p.asperities, p.a_over_d);
+      p.friction = "asperity";
+      p.overrides = {"contact.friction=\"asperity\"", fmt::format("grain.asperities={}", p.asperities),
+                     fmt::format("grain.a_over_d={:.17g}", p.a_over_d)};
+      out.push_back(p);
+    } catch (const std::exception& e) {
+      errors.push_back(fmt::format("--materials {}: {}", mat, e.what()));
+    }
+  }
+  return out;
+}
+
+/// plateaus.csv: threshold.csv's rows joined with their friction settings.
+void write_plateaus_csv(const std::filesystem::path& dir, const std::vector<PlateauSetting>& settings) {
+  std::istringstream in(read_file(dir / "threshold.csv"));
+  std::string line, csv = "group,friction,mu,asperities,a_over_d,mu_eff,re_star,theta_c,theta_lo,theta_hi,state,runs\n";
+  std::getline(in, line);  // header: group,re_star,re_star_study,re_star_stokes,theta_c,theta_lo,theta_hi,state,members,levels,runs,...
+  while (std::getline(in, line)) {
+    std::vector<std::string> c;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) c.push_back(x);
+    if (c.size() < 11) continue;
+    for (const PlateauSetting& s : settings)
+      if (s.label == c[0]) {
+        const bool cs = s.friction == "cundall-strack";
+        csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", s.label, s.friction, cs ? fmt::format("{:g}", s.mu) : "",
+                           cs ? "" : std::to_string(s.asperities), cs ? "" : fmt::format("{:g}", s.a_over_d),
+                           cs ? "" : fmt::format("{:.10g}", s.mu_eff), c[1], c[4], c[5], c[6], c[7], c[10]);
+      }
+  }
+  write_file_atomic(dir / "plateaus.csv", csv);
 }
 
 /// threshold and sweep: parse → validate → (MPI) executor → study.
@@ -285,14 +360,15 @@ int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostr
   ss.theta_max = c.real("study.theta_max");
   ss.tol = c.real("study.tol");
   ss.fit_levels = static_cast<int>(c.integer("study.fit_levels"));
-  if (kind == "threshold")
+  if (kind != "sweep")
     for (const std::string& e : validate(ss)) errors.push_back(e);
   if (kind == "sweep" && a.theta.empty()) errors.push_back("--theta: the sweep needs a list of Θ values");
   if (!errors.empty()) {
     print_errors(a.config, errors, err);
     return 2;
   }
-  std::vector<double> re = a.re_star.empty() ? default_re_stars(c) : a.re_star;
+  std::vector<double> re = a.re_star.empty() ? (kind == "plateaus" ? std::vector<double>{0.1, 100.0} : default_re_stars(c))
+                                             : a.re_star;
   std::sort(re.begin(), re.end());
   re.erase(std::unique(re.begin(), re.end()), re.end());
 
@@ -310,8 +386,33 @@ int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostr
                        re.size() == 1 ? "" : "s", c.integer("study.members"), ec.executor->describe(),
                        in.out.string());
   const auto base_seed = static_cast<std::uint64_t>(c.integer("run.seed"));
-  if (kind == "threshold") {
-    ThresholdOptions o{re, static_cast<int>(c.integer("study.members")), ss, base_seed};
+  if (kind == "threshold" || kind == "plateaus") {
+    ThresholdOptions o;
+    o.members = static_cast<int>(c.integer("study.members"));
+    o.search = ss;
+    o.base_seed = base_seed;
+    if (kind == "plateaus") {
+      // One search per (friction setting, Re*); SPEC §8's low and high Re* plateaus.
+      std::vector<PlateauSetting> settings = plateau_settings(a.mu, a.materials, pr.plan->dim, errors);
+      if (!errors.empty()) {
+        print_errors(a.config, errors, err);
+        return 2;
+      }
+      for (const PlateauSetting& st : settings)
+        for (double r : re) {
+          o.re_stars.push_back(r);
+          o.labels.push_back(st.label);
+          o.overrides.push_back(st.overrides);
+        }
+      in.plot = false;  // the plateau plot replaces the Shields plot
+      const int rc = run_threshold(*ec.executor, in, o, &g_interrupted, out, err);
+      if (rc != 0) return rc;
+      write_plateaus_csv(in.out, settings);
+      if (!a.no_plot && draw_plot("plateaus", in.out, "", err))
+        out << fmt::format("plot: {}\n", (in.out / "plateaus.png").string());
+      return 0;
+    }
+    o.re_stars = re;
     return run_threshold(*ec.executor, in, o, &g_interrupted, out, err);
   }
   std::vector<double> th = a.theta;
@@ -321,7 +422,15 @@ int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostr
   return run_sweep(*ec.executor, in, o, &g_interrupted, out, err);
 }
 
-void add_study_options(CLI::App* cmd, StudyArgs& a, bool sweep) {
+void add_study_options(CLI::App* cmd, StudyArgs& a, bool sweep, bool plateaus = false) {
+  if (plateaus) {
+    cmd->add_option("--mu", a.mu, "Cundall–Strack μ values, comma-separated (default 1e-4 … 5)")
+        ->delimiter(',')
+        ->allow_extra_args(false);
+    cmd->add_option("--materials", a.materials, "asperity materials N:A_OVER_D, comma-separated (2D; default SPEC §9's)")
+        ->delimiter(',')
+        ->allow_extra_args(false);
+  }
   cmd->add_option("config", a.config, "TOML file or preset name (e.g. S-1-quick)")->required();
   cmd->add_option("--re-star", a.re_star, "Re* values, comma-separated (default: study.re_star_min … max)")
       ->delimiter(',')
@@ -442,6 +551,10 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
   auto* threshold = app.add_subcommand(
       "threshold", "map Θc(Re*): bracket and bisect on the ensemble majority at each Re* (SPEC §8)");
   add_study_options(threshold, ta, false);
+  StudyArgs pl;
+  auto* plateaus = app.add_subcommand(
+      "plateaus", "Θc at a low and a high Re* for each friction setting: μ (Cundall–Strack) and μ_eff (asperities)");
+  add_study_options(plateaus, pl, false, true);
   StudyArgs sa;
   auto* sweep = app.add_subcommand("sweep", "grid of (Θ, Re*): fraction moving, mean t_s, mean q (SPEC §8)");
   add_study_options(sweep, sa, true);
@@ -450,7 +563,7 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
   auto* plot = app.add_subcommand("plot", "redraw a study's plot from its CSV files");
   plot->add_option("kind", plot_kind, "shields (threshold folder), sweep (sweep folder) or bed (a final.xyz)")
       ->required()
-      ->check(CLI::IsMember({"shields", "sweep", "bed"}));
+      ->check(CLI::IsMember({"shields", "sweep", "bed", "plateaus"}));
   plot->add_option("dir", plot_dir, "the study folder, or for bed the .xyz file (writes bed.png beside it)")
       ->required()
       ->check(CLI::ExistingPath);
@@ -480,6 +593,7 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
     }
     if (threshold->parsed()) return cmd_study("threshold", ta, out, err);
     if (sweep->parsed()) return cmd_study("sweep", sa, out, err);
+    if (plateaus->parsed()) return cmd_study("plateaus", pl, out, err);
     if (plot->parsed()) {
       std::string extra = plot_kind == "shields" ? "--convention " + plot_convention : "";
       if (plot_kind == "bed") extra = "'" + (std::filesystem::path(plot_dir).parent_path() / "bed").string() + "'";

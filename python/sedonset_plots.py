@@ -5,6 +5,8 @@
         DIR/threshold.csv + DIR/shields_fits.csv -> DIR/shields.png, DIR/shields.svg
     sedonset_plots.py sweep DIR
         DIR/sweep.csv -> DIR/sweep.png, DIR/sweep.svg
+    sedonset_plots.py plateaus DIR
+        DIR/plateaus.csv -> DIR/plateaus.png, .svg: Θc at each Re* against μ and μ_eff
     sedonset_plots.py bed FILE.xyz OUT_STEM
         a 2D bed from a run's final.xyz (asperity clusters drawn asperity by asperity)
         -> OUT_STEM.png, OUT_STEM.svg
@@ -115,6 +117,40 @@ def plot_sweep(out_dir):
     save(fig, out_dir, "sweep")
 
 
+def plot_plateaus(out_dir):
+    rows = read_csv(os.path.join(out_dir, "plateaus.csv"))
+    res = sorted({float(r["re_star"]) for r in rows})
+    fig, axes = plt.subplots(1, len(res), figsize=(5 * len(res), 4), squeeze=False)
+    markers = {2: "s", 3: "^", 4: "D", 5: "p"}
+    for ax, re in zip(axes[0], res):
+        sel = [r for r in rows if float(r["re_star"]) == re]
+        for kind, xkey, label in (("cundall-strack", "mu", "Cundall–Strack: Θc against μ"),):
+            pts = sorted((float(r[xkey]), num(r, "theta_c"), num(r, "theta_lo"), num(r, "theta_hi"))
+                         for r in sel if r["friction"] == kind)
+            if pts:
+                x, tc, lo, hi = (np.array(v) for v in zip(*pts))
+                lo = np.where(np.isfinite(lo), lo, tc)
+                hi = np.where(np.isfinite(hi), hi, tc)
+                ax.errorbar(np.maximum(x, 1e-5), tc, yerr=[tc - lo, hi - tc], fmt="o-", color="C0", capsize=3,
+                            label=label)
+        for n in sorted({int(r["asperities"]) for r in sel if r["friction"] == "asperity"}):
+            pts = sorted((float(r["mu_eff"]), num(r, "theta_c"), num(r, "theta_lo"), num(r, "theta_hi"))
+                         for r in sel if r["friction"] == "asperity" and int(r["asperities"]) == n)
+            x, tc, lo, hi = (np.array(v) for v in zip(*pts))
+            lo = np.where(np.isfinite(lo), lo, tc)
+            hi = np.where(np.isfinite(hi), hi, tc)
+            ax.errorbar(x, tc, yerr=[tc - lo, hi - tc], fmt=markers.get(n, "o"), color=f"C{n}", capsize=3, ms=6,
+                        label=f"asperities n = {n}: against μ_eff")
+        ax.set_xscale("log")
+        ax.set_xlabel("μ (Cundall–Strack) or μ_eff (asperity clusters)")
+        ax.set_ylabel("Θc")
+        ax.set_title(f"Re* = {re:g}")
+        ax.grid(True, which="both", alpha=0.25)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    save(fig, out_dir, "plateaus")
+
+
 def read_xyz(path):
     """The last frame of an extended XYZ file: header dict and rows as dicts."""
     with open(path) as f:
@@ -186,13 +222,15 @@ def plot_bed(xyz, stem):
 
 def main(argv):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("kind", choices=["shields", "sweep", "bed"])
+    p.add_argument("kind", choices=["shields", "sweep", "bed", "plateaus"])
     p.add_argument("dir")
     p.add_argument("stem", nargs="?", default=None)
     p.add_argument("--convention", choices=["study", "stokes"], default="study")
     a = p.parse_args(argv)
     if a.kind == "bed":
         plot_bed(a.dir, a.stem or os.path.splitext(a.dir)[0])
+    elif a.kind == "plateaus":
+        plot_plateaus(a.dir)
     elif a.kind == "shields":
         plot_shields(a.dir, a.convention)
     else:

@@ -27,7 +27,9 @@ StudyRunner::StudyRunner(Executor& executor, const StudyInput& input, std::atomi
     : executor_(executor), input_(input), interrupt_(interrupt), log_(log), started_(now_seconds()) {}
 
 std::filesystem::path StudyRunner::run_dir(const MemberKey& k) const {
-  return input_.out / "runs" / fmt::format("re_{:.6g}", k.re_star) / fmt::format("theta_{:.7g}", k.theta) /
+  std::filesystem::path base = input_.out / "runs";
+  if (k.group < labels_.size()) base /= labels_[k.group];
+  return base / fmt::format("re_{:.6g}", k.re_star) / fmt::format("theta_{:.7g}", k.theta) /
          fmt::format("m{:02}", k.member);
 }
 
@@ -37,6 +39,8 @@ void StudyRunner::submit(const MemberKey& key) {
   spec.config_text = input_.config_text;
   spec.source = input_.source;
   spec.overrides = input_.overrides;
+  if (key.group < group_overrides_.size())
+    spec.overrides.insert(spec.overrides.end(), group_overrides_[key.group].begin(), group_overrides_[key.group].end());
   // {:.17g}: the run sees exactly the Θ and Re* the study chose.
   spec.overrides.push_back(fmt::format("fluid.re_star={:.17g}", key.re_star));
   spec.overrides.push_back(fmt::format("fluid.theta={:.17g}", key.theta));
@@ -122,9 +126,12 @@ std::vector<MemberResult> StudyRunner::results() const {
 }
 
 void StudyRunner::write_runs_csv() const {
-  std::string csv = "re_star,theta,member,seed,status,stopped,t_stop,t_end,q_star,wall_seconds,dir\n";
+  const bool grouped = !labels_.empty();
+  std::string csv = std::string(grouped ? "group," : "") +
+                    "re_star,theta,member,seed,status,stopped,t_stop,t_end,q_star,wall_seconds,dir\n";
   for (const auto& [k, m] : done_) {
     const RunRecord& r = m.record;
+    if (grouped) csv += labels_[m.key.group] + ",";
     const std::string t_stop = r.t_stop >= 0 ? fmt::format("{:.10g}", r.t_stop) : "";
     csv += fmt::format("{:.10g},{:.10g},{},{},{},{},{},{:.10g},{:.10g},{:.3f},{}\n", m.key.re_star, m.key.theta,
                        m.key.member, m.key.seed, r.status, r.status == "stopped" ? "true" : "false", t_stop, r.t_end,

@@ -71,6 +71,13 @@ class StudyRunner {
 
   std::filesystem::path run_dir(const MemberKey& key) const;
 
+  /// Named groups (e.g. friction settings of the plateau study): group g's runs get
+  /// overrides[g] after the study's own and live under runs/labels[g]/.
+  void set_groups(std::vector<std::string> labels, std::vector<std::vector<std::string>> overrides) {
+    labels_ = std::move(labels);
+    group_overrides_ = std::move(overrides);
+  }
+
  private:
   void draw_progress();
 
@@ -85,6 +92,8 @@ class StudyRunner {
   std::size_t reused_ = 0, fresh_ = 0;
   double fresh_wall_ = 0.0;
   std::function<std::size_t()> remaining_;
+  std::vector<std::string> labels_;
+  std::vector<std::vector<std::string>> group_overrides_;
   double started_ = 0.0;
   bool drawn_ = false;
 };

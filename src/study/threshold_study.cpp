@@ -97,6 +97,8 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
   for (double re : opt.re_stars) groups.push_back({re, ThresholdSearch(ss), {}});
 
   StudyRunner runner(ex, in, interrupt, log);
+  const bool grouped = !opt.labels.empty();
+  if (grouped) runner.set_groups(opt.labels, opt.overrides);
   runner.set_remaining_estimate([&] {
     std::size_t n = 0;
     for (const Group& g : groups) n += static_cast<std::size_t>(g.search.levels_left()) * opt.members;
@@ -129,15 +131,17 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
       if (l.summary.moving + l.summary.stopped == 0) {
         interrupt->store(true);
         return error_exit(runner,
-                          fmt::format("every run at Re* = {:g}, Θ = {:g} blew up (status failed); a smaller time "
-                                      "step (run.steps_per_collision) or a smaller Θ range (study.theta_max) is needed",
-                                      g.re_star, l.theta),
+                          fmt::format("every run at {}Re* = {:g}, Θ = {:g} blew up (status failed); a smaller time "
+                                      "step (run.steps_per_collision), stiffer contacts (contact.stiffness) or a "
+                                      "smaller Θ range (study.theta_hi, study.theta_max) is needed",
+                                      grouped ? opt.labels[m.key.group] + ", " : "", g.re_star, l.theta),
                           log);
       }
       const LevelSummary s = l.summary;  // launch() may grow g.levels and move l
       g.search.report(s.theta, s.mobile);
       launch(m.key.group);
-      runner.note(fmt::format("Re* = {:<8g} Θ = {:<10.5g} {} ({}/{} moving{})  bracket [{}, {}]{}", g.re_star, s.theta,
+      runner.note(fmt::format("{}Re* = {:<8g} Θ = {:<10.5g} {} ({}/{} moving{})  bracket [{}, {}]{}",
+                              grouped ? opt.labels[m.key.group] + ": " : "", g.re_star, s.theta,
                               s.mobile ? "mobile" : "static", s.moving, s.moving + s.stopped,
                               s.failed ? fmt::format(", {} failed", s.failed) : "",
                               g.search.theta_lo() > 0 ? fmt::format("{:.5g}", g.search.theta_lo()) : "–",
@@ -154,16 +158,16 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
   runner.finish_progress();
 
   // levels.csv: every level, per Re* in the order the search chose them.
-  std::string levels_csv = level_csv_header();
-  for (const Group& g : groups)
-    for (const Level& l : g.levels) levels_csv += level_csv_row(l.summary);
+  std::string levels_csv = std::string(grouped ? "group," : "") + level_csv_header();
+  for (std::size_t gi = 0; gi < groups.size(); ++gi)
+    for (const Level& l : groups[gi].levels) levels_csv += (grouped ? opt.labels[gi] + "," : "") + level_csv_row(l.summary);
   write_file_atomic(in.out / "levels.csv", levels_csv);
 
-  std::string csv =
+  std::string csv = std::string(grouped ? "group," : "") +
       "re_star,re_star_study,re_star_stokes,theta_c,theta_lo,theta_hi,state,members,levels,runs,"
       "theta_c_flux,theta_c_flux_err,beta_flux,theta_c_tstop,theta_c_tstop_err,gamma_tstop,t_stop0\n";
-  out << fmt::format("{:>9} {:>9} {:>21} {:>11} {:>5} {:>18} {:>18}\n", "Re*", "Θc", "bracket", "state", "runs",
-                     "Θc (q → 0 fit)", "Θc (t_s fit)");
+  out << fmt::format("{}{:>9} {:>9} {:>21} {:>11} {:>5} {:>18} {:>18}\n", grouped ? fmt::format("{:<18}", "group") : "",
+                     "Re*", "Θc", "bracket", "state", "runs", "Θc (q → 0 fit)", "Θc (t_s fit)");
   for (std::size_t gi = 0; gi < groups.size(); ++gi) {
     const Group& g = groups[gi];
     std::vector<LevelValue> flux, tstop;
@@ -179,14 +183,15 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
     const PowerFit ft = fit_stopping_divergence(tstop, 200, opt.base_seed + 1000 * gi + 1);
     // Both Re* conventions of SPEC §4 at this Re* (their ratio does not depend on Θ).
     double re_study = NAN, re_stokes = NAN;
-    PlanResult pr = plan_from_text(in.config_text, in.source,
-                                   [&] {
-                                     std::vector<std::string> o = in.overrides;
-                                     o.push_back(fmt::format("fluid.re_star={:.17g}", g.re_star));
-                                     return o;
-                                   }());
+    PlanResult pr = plan_from_text(in.config_text, in.source, [&] {
+      std::vector<std::string> o = in.overrides;
+      if (grouped) o.insert(o.end(), opt.overrides[gi].begin(), opt.overrides[gi].end());
+      o.push_back(fmt::format("fluid.re_star={:.17g}", g.re_star));
+      return o;
+    }());
     if (pr.plan) re_study = pr.plan->coeffs.re_star_study, re_stokes = pr.plan->coeffs.re_star_stokes;
     const double lo = g.search.theta_lo(), hi = g.search.theta_hi();
+    if (grouped) csv += opt.labels[gi] + ",";
     csv += fmt::format("{:.10g},{},{},{:.10g},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", g.re_star, num(re_study),
                        num(re_stokes), g.search.theta_c(), lo > 0 ? num(lo) : "", hi > 0 ? num(hi) : "",
                        to_string(g.search.state()), opt.members, g.levels.size(), runs,
@@ -196,6 +201,7 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
     auto fit_text = [](const PowerFit& f) {
       return f.ok ? fmt::format("{:.4g} ± {:.2g}", f.theta_c, f.theta_c_err) : std::string("–");
     };
+    if (grouped) out << fmt::format("{:<18}", opt.labels[gi]);
     out << fmt::format("{:>9.4g} {:>9.4g} {:>21} {:>11} {:>5} {:>18} {:>18}\n", g.re_star, g.search.theta_c(),
                        fmt::format("[{}, {}]", lo > 0 ? fmt::format("{:.4g}", lo) : "–",
                                    hi > 0 ? fmt::format("{:.4g}", hi) : "–"),
@@ -210,7 +216,7 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
                     shields_fits_csv(std::max(0.01, re_lo / 3.0), std::min(1e4, std::max(re_hi * 3.0, 10.0))));
   out << fmt::format("{} runs ({} reused); outputs in {}\n", runner.results().size(), runner.reused(),
                      in.out.string());
-  if (in.plot) {
+  if (in.plot && !grouped) {
     const std::string conv = [&] {
       PlanResult pr = plan_from_text(in.config_text, in.source, in.overrides);
       return pr.plan && pr.plan->fluid_inputs.convention == ReStarConvention::kStokes ? "stokes" : "study";

@@ -16,7 +16,12 @@
 namespace sedonset {
 
 struct ThresholdOptions {
-  std::vector<double> re_stars;
+  std::vector<double> re_stars;  ///< one search per entry
+  /// Optional, parallel to re_stars: a label and extra overrides per search (the plateau
+  /// study: one friction setting and Re* per entry). threshold.csv then starts with a
+  /// `group` column.
+  std::vector<std::string> labels;
+  std::vector<std::vector<std::string>> overrides;
   int members = 10;
   SearchSettings search;
   std::uint64_t base_seed = 1;

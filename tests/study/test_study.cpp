@@ -152,3 +152,27 @@ TEST(Study, BadStudyInputIsAClearError) {
   EXPECT_NE(r.err.find("--theta"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "x" / "runs.csv"));  // nothing started
 }
+
+TEST(Study, PlateausRunOneSearchPerFrictionSettingAndReStar) {
+  const auto dir = testkit::temp_dir("study_plateaus");
+  const auto cfg = tiny_config(dir).string();
+  const auto r = cli({"plateaus", cfg, "--mu", "1", "--materials", "3:0.4", "--re-star", "10", "--tol", "0.5",
+                      "--set", "study.theta_hi=0.25", "--out", (dir / "p").string(), "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string csv = read_file(dir / "p" / "plateaus.csv");
+  EXPECT_NE(csv.find("cs_mu1,cundall-strack,1,,,,10,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("asp_n3_ad0.4,asperity,,3,0.4,0.6945595801,10,"), std::string::npos) << csv;
+  EXPECT_TRUE(std::filesystem::exists(dir / "p" / "runs" / "cs_mu1" / "re_10"));  // one folder tree per setting
+  // The runs really had friction: the resolved config of a member says so.
+  EXPECT_NE(read_file(dir / "p" / "runs" / "asp_n3_ad0.4" / "re_10" / "theta_0.25" / "m00" / "config.toml")
+                .find("friction = \"asperity\""),
+            std::string::npos);
+#ifdef SEDONSET_PYTHON
+  if (!std::string(SEDONSET_PYTHON).empty()) {
+    EXPECT_GT(std::filesystem::file_size(dir / "p" / "plateaus.png"), 1000u);
+  }
+#endif
+  const auto bad = cli({"plateaus", cfg, "--materials", "3:2.5", "--out", (dir / "q").string()});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--materials 3:2.5: --a-over-d 2.5: for n = 3"), std::string::npos) << bad.err;
+}

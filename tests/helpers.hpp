@@ -40,6 +40,19 @@ inline std::filesystem::path temp_dir(const std::string& name) {
   return p;
 }
 
+/// Positions with the periodic wraps undone, indexed by stable grain id: comparable
+/// between runs whatever the re-sorts and wraps did to the memory order.
+template <int D>
+std::vector<Vec<D>> unwrapped_by_id(const Engine<D>& e) {
+  std::vector<Vec<D>> x(e.grains().size());
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    Vec<D> pos = e.grains().x[k];
+    for (int a = 0; a < kZ<D>; ++a) pos[a] += e.grains().image[k][a] * e.box().length[a];
+    x[e.grains().id[k]] = pos;
+  }
+  return x;
+}
+
 struct CliResult {
   int code;
   std::string out, err;

@@ -151,14 +151,7 @@ TEST(Beds, SpatialSortingLeavesTheTrajectoryUnchanged) {
         plan_from_text(kBed3, "bed.toml", {"fluid.theta=0.3", "run.sort_interval=" + std::to_string(sort_interval)});
     Engine<3> e = build_engine<3>(*p.plan);
     while (e.time() < T) e.step();
-    std::vector<Vec<3>> x(e.grains().size());
-    for (std::size_t k = 0; k < x.size(); ++k) {
-      Vec<3> pos = e.grains().x[k];
-      pos[0] += e.grains().image[k][0] * e.box().length[0];  // continuous positions
-      pos[1] += e.grains().image[k][1] * e.box().length[1];
-      x[e.grains().id[k]] = pos;
-    }
-    return std::make_pair(x, e.sorts());
+    return std::make_pair(testkit::unwrapped_by_id(e), e.sorts());
   };
   const auto [sorted, sorts] = trajectory(1);
   const auto [plain, sorts_plain] = trajectory(0);
@@ -177,14 +170,7 @@ TEST(Beds, NeighborSkinLeavesTheTrajectoryUnchanged) {
     PlanResult p = plan_from_text(kBed3, "bed.toml", {"fluid.theta=0.3", "run.skin=" + std::to_string(skin)});
     Engine<3> e = build_engine<3>(*p.plan);
     while (e.time() < 3.0) e.step();
-    std::vector<Vec<3>> x(e.grains().size());
-    for (std::size_t k = 0; k < x.size(); ++k) {
-      Vec<3> pos = e.grains().x[k];
-      pos[0] += e.grains().image[k][0] * e.box().length[0];
-      pos[1] += e.grains().image[k][1] * e.box().length[1];
-      x[e.grains().id[k]] = pos;
-    }
-    return std::make_pair(x, e.lists().builds());
+    return std::make_pair(testkit::unwrapped_by_id(e), e.lists().builds());
   };
   const auto [thin, builds_thin] = trajectory(0.15);
   const auto [thick, builds_thick] = trajectory(0.6);

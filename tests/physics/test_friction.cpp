@@ -191,17 +191,6 @@ re_star = 10.0
 t_max = 10.0
 )";
 
-std::vector<Vec<3>> unwrapped_by_id(const Engine<3>& e) {
-  std::vector<Vec<3>> x(e.grains().size());
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    Vec<3> pos = e.grains().x[k];
-    pos[0] += e.grains().image[k][0] * e.box().length[0];
-    pos[1] += e.grains().image[k][1] * e.box().length[1];
-    x[e.grains().id[k]] = pos;
-  }
-  return x;
-}
-
 }  // namespace
 
 TEST(Friction, HistorySurvivesRebuildsAndResorts) {
@@ -213,7 +202,7 @@ TEST(Friction, HistorySurvivesRebuildsAndResorts) {
     PlanResult p = plan_from_text(kFrictionBed, "bed.toml", {"run.skin=" + skin, "run.sort_interval=" + sort});
     Engine<3> e = build_engine<3>(*p.plan);
     while (e.time() < 3.0) e.step();
-    return std::make_tuple(unwrapped_by_id(e), e.lists().builds(), e.sorts());
+    return std::make_tuple(testkit::unwrapped_by_id(e), e.lists().builds(), e.sorts());
   };
   const auto [a, builds_a, sorts_a] = run("0.1", "1");
   const auto [b, builds_b, sorts_b] = run("0.6", "0");

@@ -76,13 +76,7 @@ TEST(Gear6, MatchesVerletOnAFrictional2DBed) {
     PlanResult p = plan_from_text(kFrictionBed2, "bed.toml", {"run.integrator=\"" + integrator + "\""});
     Engine<2> e = build_engine<2>(*p.plan);
     while (e.time() < t_end) e.step();
-    std::vector<Vec<2>> x(e.grains().size());
-    for (std::size_t k = 0; k < x.size(); ++k) {
-      Vec<2> pos = e.grains().x[k];
-      pos[0] += e.grains().image[k][0] * e.box().length[0];
-      x[e.grains().id[k]] = pos;
-    }
-    return x;
+    return testkit::unwrapped_by_id(e);
   };
   // In free fall (t = 0.2) the two agree to 1e-9. From t ≈ 0.3 the lowest rows collide,
   // and Verlet's contact error, O((ω dt)²) ≈ 1 % of each collision's deflection at

@@ -208,10 +208,10 @@ struct StudyArgs {
   std::vector<std::string> set;
   std::vector<double> re_star, theta, mu;
   std::vector<std::string> materials;
-  int members = 0;     // 0: study.members
-  double tol = 0;      // 0: study.tol
+  int members = 0;      // 0: study.members
+  double tol = 0;       // 0: study.tol
   int fit_levels = -1;  // < 0: study.fit_levels
-  int jobs = 0;        // 0: every core (one per MPI rank under mpirun)
+  int jobs = 0;         // 0: every core (one per MPI rank under mpirun)
   std::string out;
   std::int64_t seed = -1;
   bool quiet = false, no_plot = false;
@@ -256,9 +256,9 @@ std::vector<PlateauSetting> plateau_settings(std::vector<double> mu, std::vector
                                              std::vector<std::string>& errors) {
   if (mu.empty() && materials.empty()) {
     mu = {1e-4, 1e-2, 0.1, 0.3, 1.0, 5.0};  // SPEC §9: μ from 1e-4 to 5
-    if (dim == 2)  // SPEC §9's asperity materials
-      materials = {"2:0.1", "2:0.2", "2:0.4", "3:0.2", "3:0.4", "3:0.5",  "3:0.75",
-                   "4:0.5", "4:0.75", "4:1",  "5:0.1", "5:0.4", "5:0.6"};
+    if (dim == 2)                           // SPEC §9's asperity materials
+      materials = {"2:0.1", "2:0.2",  "2:0.4", "3:0.2", "3:0.4", "3:0.5", "3:0.75",
+                   "4:0.5", "4:0.75", "4:1",   "5:0.1", "5:0.4", "5:0.6"};
   }
   std::vector<PlateauSetting> out;
   for (double m : mu) {
@@ -298,7 +298,9 @@ std::vector<PlateauSetting> plateau_settings(std::vector<double> mu, std::vector
 void write_plateaus_csv(const std::filesystem::path& dir, const std::vector<PlateauSetting>& settings) {
   std::istringstream in(read_file(dir / "threshold.csv"));
   std::string line, csv = "group,friction,mu,asperities,a_over_d,mu_eff,re_star,theta_c,theta_lo,theta_hi,state,runs\n";
-  std::getline(in, line);  // header: group,re_star,re_star_study,re_star_stokes,theta_c,theta_lo,theta_hi,state,members,levels,runs,...
+  std::getline(
+      in, line);  // header:
+                  // group,re_star,re_star_study,re_star_stokes,theta_c,theta_lo,theta_hi,state,members,levels,runs,...
   while (std::getline(in, line)) {
     std::vector<std::string> c;
     std::stringstream ls(line);
@@ -307,9 +309,10 @@ void write_plateaus_csv(const std::filesystem::path& dir, const std::vector<Plat
     for (const PlateauSetting& s : settings)
       if (s.label == c[0]) {
         const bool cs = s.friction == "cundall-strack";
-        csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", s.label, s.friction, cs ? fmt::format("{:g}", s.mu) : "",
-                           cs ? "" : std::to_string(s.asperities), cs ? "" : fmt::format("{:g}", s.a_over_d),
-                           cs ? "" : fmt::format("{:.10g}", s.mu_eff), c[1], c[4], c[5], c[6], c[7], c[10]);
+        csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", s.label, s.friction,
+                           cs ? fmt::format("{:g}", s.mu) : "", cs ? "" : std::to_string(s.asperities),
+                           cs ? "" : fmt::format("{:g}", s.a_over_d), cs ? "" : fmt::format("{:.10g}", s.mu_eff), c[1],
+                           c[4], c[5], c[6], c[7], c[10]);
       }
   }
   write_file_atomic(dir / "plateaus.csv", csv);
@@ -367,8 +370,8 @@ int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostr
     print_errors(a.config, errors, err);
     return 2;
   }
-  std::vector<double> re = a.re_star.empty() ? (kind == "plateaus" ? std::vector<double>{0.1, 100.0} : default_re_stars(c))
-                                             : a.re_star;
+  std::vector<double> re =
+      a.re_star.empty() ? (kind == "plateaus" ? std::vector<double>{0.1, 100.0} : default_re_stars(c)) : a.re_star;
   std::sort(re.begin(), re.end());
   re.erase(std::unique(re.begin(), re.end()), re.end());
 
@@ -383,8 +386,7 @@ int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostr
   in.stop_after = a.stop_after;
   if (!a.quiet)
     err << fmt::format("sedonset {}: {} Re* value{}, {} members per level, {} → {}\n", kind, re.size(),
-                       re.size() == 1 ? "" : "s", c.integer("study.members"), ec.executor->describe(),
-                       in.out.string());
+                       re.size() == 1 ? "" : "s", c.integer("study.members"), ec.executor->describe(), in.out.string());
   const auto base_seed = static_cast<std::uint64_t>(c.integer("run.seed"));
   if (kind == "threshold" || kind == "plateaus") {
     ThresholdOptions o;
@@ -427,7 +429,8 @@ void add_study_options(CLI::App* cmd, StudyArgs& a, bool sweep, bool plateaus = 
     cmd->add_option("--mu", a.mu, "Cundall–Strack μ values, comma-separated (default 1e-4 … 5)")
         ->delimiter(',')
         ->allow_extra_args(false);
-    cmd->add_option("--materials", a.materials, "asperity materials N:A_OVER_D, comma-separated (2D; default SPEC §9's)")
+    cmd->add_option("--materials", a.materials,
+                    "asperity materials N:A_OVER_D, comma-separated (2D; default SPEC §9's)")
         ->delimiter(',')
         ->allow_extra_args(false);
   }
@@ -436,7 +439,10 @@ void add_study_options(CLI::App* cmd, StudyArgs& a, bool sweep, bool plateaus = 
       ->delimiter(',')
       ->allow_extra_args(false);
   if (sweep)
-    cmd->add_option("--theta", a.theta, "Θ values, comma-separated")->delimiter(',')->allow_extra_args(false)->required();
+    cmd->add_option("--theta", a.theta, "Θ values, comma-separated")
+        ->delimiter(',')
+        ->allow_extra_args(false)
+        ->required();
   cmd->add_option("--members", a.members, "runs per level (default study.members)")->check(CLI::Range(1, 10000));
   if (!sweep) {
     cmd->add_option("--tol", a.tol, "relative bracket width to stop at (default study.tol)")
@@ -470,8 +476,12 @@ int cmd_mu_eff(const MuEffArgs& a, std::ostream& out, std::ostream& err) {
     const double mu = forward ? mu_eff(a.n, ad) : a.mu_eff;
     const ClusterShape c = cluster_shape(a.n, ad);
     if (a.json) {
-      nlohmann::ordered_json j{{"n", a.n},         {"a_over_d", ad},        {"mu_eff", mu},
-                               {"d_over_D", c.d},  {"a_over_D", c.a},       {"inertia_per_mass", c.inertia_per_mass},
+      nlohmann::ordered_json j{{"n", a.n},
+                               {"a_over_d", ad},
+                               {"mu_eff", mu},
+                               {"d_over_D", c.d},
+                               {"a_over_D", c.a},
+                               {"inertia_per_mass", c.inertia_per_mass},
                                {"max_a_over_d", max_a_over_d(a.n)}};
       out << j.dump(2) << "\n";
     } else {
@@ -540,7 +550,8 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
 
   auto* keys = app.add_subcommand("keys", "print the configuration reference (Markdown)");
   MuEffArgs ma;
-  auto* mueff = app.add_subcommand("mu-eff", "geometric friction μ_eff of an asperity cluster (SPEC §3), or its inverse");
+  auto* mueff =
+      app.add_subcommand("mu-eff", "geometric friction μ_eff of an asperity cluster (SPEC §3), or its inverse");
   mueff->add_option("--n", ma.n, "asperities per grain, 2 … 5")->required()->check(CLI::Range(2, 5));
   auto* ad_opt = mueff->add_option("--a-over-d", ma.a_over_d, "ring radius over asperity diameter, a/d > 0");
   auto* mu_opt = mueff->add_option("--mu-eff", ma.mu_eff, "wanted μ_eff > 0: prints the a/d that gives it");
@@ -548,8 +559,8 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
   mu_opt->excludes(ad_opt);
   mueff->add_flag("--json", ma.json, "print JSON (keys n, a_over_d, mu_eff, …)");
   StudyArgs ta;
-  auto* threshold = app.add_subcommand(
-      "threshold", "map Θc(Re*): bracket and bisect on the ensemble majority at each Re* (SPEC §8)");
+  auto* threshold =
+      app.add_subcommand("threshold", "map Θc(Re*): bracket and bisect on the ensemble majority at each Re* (SPEC §8)");
   add_study_options(threshold, ta, false);
   StudyArgs pl;
   auto* plateaus = app.add_subcommand(
@@ -569,7 +580,6 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
       ->check(CLI::ExistingPath);
   plot->add_option("--convention", plot_convention, "Re* axis: study or stokes")
       ->check(CLI::IsMember({"study", "stokes"}));
-
 
   try {
     app.parse(argc, argv);

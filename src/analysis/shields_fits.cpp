@@ -21,7 +21,8 @@ double brownlie(double re_p) {
 
 double cao_pender_meng(double re_p) {
   if (re_p < 6.61) return 0.1414 * std::pow(re_p, -0.2306);
-  if (re_p <= 282.84) return std::pow(1.0 + std::pow(0.0223 * re_p, 2.8358), 0.3542) / (3.0946 * std::pow(re_p, 0.6769));
+  if (re_p <= 282.84)
+    return std::pow(1.0 + std::pow(0.0223 * re_p, 2.8358), 0.3542) / (3.0946 * std::pow(re_p, 0.6769));
   return 0.045;
 }
 

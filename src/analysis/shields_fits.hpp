@@ -16,12 +16,12 @@ namespace sedonset {
 enum class FitVariable { kReStar, kDStar, kReP };
 
 struct ShieldsFit {
-  std::string id;      ///< short key, e.g. "paphitis2001"
-  std::string label;   ///< legend text with the source
+  std::string id;     ///< short key, e.g. "paphitis2001"
+  std::string label;  ///< legend text with the source
   FitVariable variable;
-  double valid_lo, valid_hi;  ///< validity range, in `variable` (Paphitis D*-form: in Re*)
+  double valid_lo, valid_hi;      ///< validity range, in `variable` (Paphitis D*-form: in Re*)
   bool range_in_re_star = false;  ///< the validity range is stated in Re* although the fit is in D*
-  double (*theta_c)(double);       ///< Θc as a function of `variable`
+  double (*theta_c)(double);      ///< Θc as a function of `variable`
 };
 
 /// Paphitis (2001), Coastal Eng. 43, 227, Re* form: 0.01 < Re* < 10^4.

@@ -23,8 +23,9 @@ std::vector<std::string> validate(const SearchSettings& s) {
   if (e.empty() && !(s.theta_lo < s.theta_hi))
     e.push_back(fmt::format("study.theta_lo = {:g}: must be below study.theta_hi = {:g}", s.theta_lo, s.theta_hi));
   if (e.empty() && !(s.theta_min <= s.theta_lo && s.theta_hi <= s.theta_max))
-    e.push_back(fmt::format("study.theta_min = {:g}, study.theta_max = {:g}: must enclose [theta_lo, theta_hi] = [{:g}, {:g}]",
-                            s.theta_min, s.theta_max, s.theta_lo, s.theta_hi));
+    e.push_back(
+        fmt::format("study.theta_min = {:g}, study.theta_max = {:g}: must enclose [theta_lo, theta_hi] = [{:g}, {:g}]",
+                    s.theta_min, s.theta_max, s.theta_lo, s.theta_hi));
   return e;
 }
 

@@ -42,7 +42,8 @@ double arc_moment(const Vec<2>& c, double rho, double t0, double t1) {
 
 /// ∫ (x dy − y dx)/2 along the same arc, in closed form.
 double arc_area(const Vec<2>& c, double rho, double t0, double t1) {
-  return 0.5 * (rho * rho * (t1 - t0) + rho * (c[0] * (std::sin(t1) - std::sin(t0)) - c[1] * (std::cos(t1) - std::cos(t0))));
+  return 0.5 *
+         (rho * rho * (t1 - t0) + rho * (c[0] * (std::sin(t1) - std::sin(t0)) - c[1] * (std::cos(t1) - std::cos(t0))));
 }
 
 }  // namespace
@@ -143,9 +144,9 @@ double max_a_over_d(int n) {
 double mu_eff(int n, double a_over_d) {
   const double hi = max_a_over_d(n);
   if (!(a_over_d > 0.0 && a_over_d < hi))
-    throw std::invalid_argument(fmt::format(
-        "--a-over-d {:g}: for n = {} the groove holds only for a/d in (0, {:.6g}) (μ_eff from 0 to ∞)", a_over_d, n,
-        hi));
+    throw std::invalid_argument(
+        fmt::format("--a-over-d {:g}: for n = {} the groove holds only for a/d in (0, {:.6g}) (μ_eff from 0 to ∞)",
+                    a_over_d, n, hi));
   return groove_ratio(n, a_over_d);
 }
 

@@ -42,8 +42,8 @@ struct EngineParams {
   Friction friction = Friction::kNone;
   TangentialLaw tangential;  ///< μ of Cundall–Strack friction
   AsperityModel asperity;    ///< shape of Friction::kAsperity grains (2D only)
-  double dt = 1e-3;      ///< t0
-  double gravity = 1.0;  ///< g' (0 only for verification)
+  double dt = 1e-3;          ///< t0
+  double gravity = 1.0;      ///< g' (0 only for verification)
   bool floor = true;
   double skin = 0.3;      ///< neighbor-list skin, D
   int sort_interval = 8;  ///< list builds between spatial re-sorts of the grains (0: never)
@@ -122,10 +122,10 @@ class Engine {
   // Per-grain fluid constants: B1 D_i, B2 D_i², λ (B1_i v0 + B2_i v0²).
   std::vector<double> b1_, b2_, lift_force_;
   PackingScratch packing_scratch_;
-  ContactHistory<D, Vec<D>> history_;             // Cundall–Strack u_t, one per contact pair
-  std::vector<Spin<D>> wp_;                       // predicted spin ω + τ/I dt/2 (friction)
+  ContactHistory<D, Vec<D>> history_;              // Cundall–Strack u_t, one per contact pair
+  std::vector<Spin<D>> wp_;                        // predicted spin ω + τ/I dt/2 (friction)
   std::vector<Spin<D>> pair_torque_, own_torque_;  // as pair_force_, own_force_ (friction)
-  std::vector<Vec<D>> external_;                  // set_external_force (verification)
+  std::vector<Vec<D>> external_;                   // set_external_force (verification)
   // Gear-6: scaled derivatives r_k = x^(k) dt^k / k!, k = 2 … 5 (x and v are the grains'
   // own), and the same for the rotation angle (ω is the grains' own; 3D spheres carry an
   // angle only as the integral of ω).
@@ -133,8 +133,8 @@ class Engine {
   std::vector<Spin<D>> gear_spin_[4];
   std::vector<Spin<D>> angle_;  // 2D: mirrors grains().orientation; 3D: ∫ω dt
   bool gear_started_ = false;
-  std::vector<Vec<D>> asp_off_;           // asperity offsets, n per grain (Friction::kAsperity)
-  std::vector<unsigned char> floor_touch_;  // per grain: an asperity touches the floor
+  std::vector<Vec<D>> asp_off_;                   // asperity offsets, n per grain (Friction::kAsperity)
+  std::vector<unsigned char> floor_touch_;        // per grain: an asperity touches the floor
   std::vector<Vec<D>> pair_force_;                // one per contact-list slot
   std::vector<Vec<D>> own_force_;                 // per grain: the sum over its own pairs
   std::vector<double> pair_inv_dij_, pair_mass_;  // one per contact pair: 1/D_ij, m_ij

@@ -26,10 +26,10 @@ struct RunPlan {
   CessationSettings cessation;
   FluidInputs fluid_inputs;
   FluidCoefficients coeffs{};
-  double tau_c = 0.0;   ///< collision time, t0
+  double tau_c = 0.0;                      ///< collision time, t0
   double asperity_inertia_per_mass = 0.0;  ///< D_i² units; asperity clusters only
   double tau_c_asperity = 0.0;             ///< collision time of two mean clusters' asperities, t0
-  double v_init = 0.0;  ///< sqrt(g'D)
+  double v_init = 0.0;                     ///< sqrt(g'D)
   std::uint64_t seed = 1;
 };
 

@@ -43,7 +43,9 @@ std::size_t LocalExecutor::in_flight() const {
   return submitted_ - collected_;
 }
 
-std::string LocalExecutor::describe() const { return fmt::format("{} worker thread{}", slots(), slots() == 1 ? "" : "s"); }
+std::string LocalExecutor::describe() const {
+  return fmt::format("{} worker thread{}", slots(), slots() == 1 ? "" : "s");
+}
 
 void LocalExecutor::work() {
   for (;;) {

@@ -13,8 +13,8 @@ namespace sedonset {
 struct LevelSummary {
   double re_star = 0.0, theta = 0.0;
   int members = 0, moving = 0, stopped = 0, failed = 0;
-  double fraction_moving = 0.0;  ///< of the members that did not fail
-  bool mobile = false;           ///< at least half of them still moving at t_max
+  double fraction_moving = 0.0;                ///< of the members that did not fail
+  bool mobile = false;                         ///< at least half of them still moving at t_max
   double mean_t_stop = NAN, sem_t_stop = NAN;  ///< stopped members
   double mean_q = NAN, sem_q = NAN;            ///< q* of the moving members
 };

@@ -89,9 +89,7 @@ class MpiExecutor final : public Executor {
 
   std::size_t in_flight() const override { return submitted_ - collected_; }
   int slots() const override { return total_; }
-  std::string describe() const override {
-    return fmt::format("{} MPI ranks, {} runs at once", free_.size(), total_);
-  }
+  std::string describe() const override { return fmt::format("{} MPI ranks, {} runs at once", free_.size(), total_); }
 
  private:
   /// Hands queued runs to ranks with free slots; other ranks before rank 0, whose main

@@ -27,7 +27,7 @@ std::string quote(const std::string& s) {
 std::string find_plot_python() {
   const char* env = std::getenv("SEDONSET_PYTHON");
   for (const std::string& py : {std::string(env ? env : ""), std::string(SEDONSET_BUILD_PYTHON),
-                               std::string("/usr/bin/python3"), std::string("python3")}) {
+                                std::string("/usr/bin/python3"), std::string("python3")}) {
     if (py.empty()) continue;
     const std::string cmd = quote(py) + " -c 'import matplotlib, numpy' >/dev/null 2>&1";
     if (std::system(cmd.c_str()) == 0) return py;
@@ -48,7 +48,8 @@ bool draw_plot(const std::string& kind, const std::filesystem::path& dir, const 
   const std::filesystem::path script =
       std::filesystem::temp_directory_path() / fmt::format("sedonset_plots_{}.py", static_cast<long>(getpid()));
   write_file_atomic(script, kPlotScript);
-  const std::string cmd = fmt::format("{} {} {} {} {}", quote(py), quote(script.string()), kind, quote(dir.string()), extra);
+  const std::string cmd =
+      fmt::format("{} {} {} {} {}", quote(py), quote(script.string()), kind, quote(dir.string()), extra);
   const int rc = std::system(cmd.c_str());
   std::filesystem::remove(script);
   if (rc != 0) {

@@ -72,8 +72,8 @@ std::optional<RunRecord> reuse_run(const RunSpec& spec) {
 }
 
 std::string to_json(const RunSpec& s) {
-  return nlohmann::json{{"id", s.id}, {"config_text", s.config_text}, {"source", s.source},
-                        {"overrides", s.overrides}, {"dir", s.dir}}
+  return nlohmann::json{
+      {"id", s.id}, {"config_text", s.config_text}, {"source", s.source}, {"overrides", s.overrides}, {"dir", s.dir}}
       .dump();
 }
 
@@ -89,8 +89,8 @@ RunSpec spec_from_json(const std::string& text) {
 }
 
 std::string to_json(const RunRecord& r) {
-  return nlohmann::json{{"id", r.id},         {"status", r.status},   {"t_stop", r.t_stop},
-                        {"t_end", r.t_end},   {"q_star", r.q_star},   {"wall_seconds", r.wall_seconds},
+  return nlohmann::json{{"id", r.id},         {"status", r.status},  {"t_stop", r.t_stop},
+                        {"t_end", r.t_end},   {"q_star", r.q_star},  {"wall_seconds", r.wall_seconds},
                         {"reused", r.reused}, {"message", r.message}}
       .dump();
 }

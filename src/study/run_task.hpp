@@ -32,7 +32,9 @@ struct RunRecord {
 
 /// A record counts as finished (and is reused on resume) unless it was interrupted or
 /// could not run.
-inline bool finished(const RunRecord& r) { return r.status == "stopped" || r.status == "moving" || r.status == "failed"; }
+inline bool finished(const RunRecord& r) {
+  return r.status == "stopped" || r.status == "moving" || r.status == "failed";
+}
 
 /// Runs the spec into its folder with one thread; never throws (errors become status "error").
 RunRecord perform_run(const RunSpec& spec, const std::atomic<bool>* interrupt);

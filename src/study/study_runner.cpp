@@ -135,8 +135,7 @@ void StudyRunner::write_runs_csv() const {
     const std::string t_stop = r.t_stop >= 0 ? fmt::format("{:.10g}", r.t_stop) : "";
     csv += fmt::format("{:.10g},{:.10g},{},{},{},{},{},{:.10g},{:.10g},{:.3f},{}\n", m.key.re_star, m.key.theta,
                        m.key.member, m.key.seed, r.status, r.status == "stopped" ? "true" : "false", t_stop, r.t_end,
-                       r.q_star, r.wall_seconds,
-                       std::filesystem::relative(run_dir(m.key), input_.out).string());
+                       r.q_star, r.wall_seconds, std::filesystem::relative(run_dir(m.key), input_.out).string());
   }
   write_file_atomic(input_.out / "runs.csv", csv);
 }

@@ -51,9 +51,8 @@ int interrupted_exit(StudyRunner& runner, const StudyInput& in, std::ostream& lo
   drain(runner);
   runner.write_runs_csv();
   runner.finish_progress();
-  log << fmt::format(
-      "sedonset: interrupted; {} finished runs are kept in {}. Run the same command again to resume.\n",
-      runner.results().size(), in.out.string());
+  log << fmt::format("sedonset: interrupted; {} finished runs are kept in {}. Run the same command again to resume.\n",
+                     runner.results().size(), in.out.string());
   return 130;
 }
 
@@ -160,12 +159,13 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
   // levels.csv: every level, per Re* in the order the search chose them.
   std::string levels_csv = std::string(grouped ? "group," : "") + level_csv_header();
   for (std::size_t gi = 0; gi < groups.size(); ++gi)
-    for (const Level& l : groups[gi].levels) levels_csv += (grouped ? opt.labels[gi] + "," : "") + level_csv_row(l.summary);
+    for (const Level& l : groups[gi].levels)
+      levels_csv += (grouped ? opt.labels[gi] + "," : "") + level_csv_row(l.summary);
   write_file_atomic(in.out / "levels.csv", levels_csv);
 
   std::string csv = std::string(grouped ? "group," : "") +
-      "re_star,re_star_study,re_star_stokes,theta_c,theta_lo,theta_hi,state,members,levels,runs,"
-      "theta_c_flux,theta_c_flux_err,beta_flux,theta_c_tstop,theta_c_tstop_err,gamma_tstop,t_stop0\n";
+                    "re_star,re_star_study,re_star_stokes,theta_c,theta_lo,theta_hi,state,members,levels,runs,"
+                    "theta_c_flux,theta_c_flux_err,beta_flux,theta_c_tstop,theta_c_tstop_err,gamma_tstop,t_stop0\n";
   out << fmt::format("{}{:>9} {:>9} {:>21} {:>11} {:>5} {:>18} {:>18}\n", grouped ? fmt::format("{:<18}", "group") : "",
                      "Re*", "Θc", "bracket", "state", "runs", "Θc (q → 0 fit)", "Θc (t_s fit)");
   for (std::size_t gi = 0; gi < groups.size(); ++gi) {
@@ -194,18 +194,17 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
     if (grouped) csv += opt.labels[gi] + ",";
     csv += fmt::format("{:.10g},{},{},{:.10g},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", g.re_star, num(re_study),
                        num(re_stokes), g.search.theta_c(), lo > 0 ? num(lo) : "", hi > 0 ? num(hi) : "",
-                       to_string(g.search.state()), opt.members, g.levels.size(), runs,
-                       fq.ok ? num(fq.theta_c) : "", fq.ok ? num(fq.theta_c_err) : "", fq.ok ? num(fq.exponent) : "",
-                       ft.ok ? num(ft.theta_c) : "", ft.ok ? num(ft.theta_c_err) : "", ft.ok ? num(ft.exponent) : "",
-                       ft.ok ? num(ft.offset) : "");
+                       to_string(g.search.state()), opt.members, g.levels.size(), runs, fq.ok ? num(fq.theta_c) : "",
+                       fq.ok ? num(fq.theta_c_err) : "", fq.ok ? num(fq.exponent) : "", ft.ok ? num(ft.theta_c) : "",
+                       ft.ok ? num(ft.theta_c_err) : "", ft.ok ? num(ft.exponent) : "", ft.ok ? num(ft.offset) : "");
     auto fit_text = [](const PowerFit& f) {
       return f.ok ? fmt::format("{:.4g} ± {:.2g}", f.theta_c, f.theta_c_err) : std::string("–");
     };
     if (grouped) out << fmt::format("{:<18}", opt.labels[gi]);
-    out << fmt::format("{:>9.4g} {:>9.4g} {:>21} {:>11} {:>5} {:>18} {:>18}\n", g.re_star, g.search.theta_c(),
-                       fmt::format("[{}, {}]", lo > 0 ? fmt::format("{:.4g}", lo) : "–",
-                                   hi > 0 ? fmt::format("{:.4g}", hi) : "–"),
-                       to_string(g.search.state()), runs, fit_text(fq), fit_text(ft));
+    out << fmt::format(
+        "{:>9.4g} {:>9.4g} {:>21} {:>11} {:>5} {:>18} {:>18}\n", g.re_star, g.search.theta_c(),
+        fmt::format("[{}, {}]", lo > 0 ? fmt::format("{:.4g}", lo) : "–", hi > 0 ? fmt::format("{:.4g}", hi) : "–"),
+        to_string(g.search.state()), runs, fit_text(fq), fit_text(ft));
   }
   write_file_atomic(in.out / "threshold.csv", csv);
 
@@ -214,8 +213,7 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
   for (const Group& g : groups) re_lo = std::min(re_lo, g.re_star), re_hi = std::max(re_hi, g.re_star);
   write_file_atomic(in.out / "shields_fits.csv",
                     shields_fits_csv(std::max(0.01, re_lo / 3.0), std::min(1e4, std::max(re_hi * 3.0, 10.0))));
-  out << fmt::format("{} runs ({} reused); outputs in {}\n", runner.results().size(), runner.reused(),
-                     in.out.string());
+  out << fmt::format("{} runs ({} reused); outputs in {}\n", runner.results().size(), runner.reused(), in.out.string());
   if (in.plot && !grouped) {
     const std::string conv = [&] {
       PlanResult pr = plan_from_text(in.config_text, in.source, in.overrides);
@@ -252,8 +250,8 @@ int run_sweep(Executor& ex, const StudyInput& in, const SweepOptions& opt, std::
       c.push_back(m);
       if (static_cast<int>(c.size()) == opt.members) {
         const LevelSummary s = summarise_level(c);
-        runner.note(fmt::format("Re* = {:<8g} Θ = {:<10.5g} {}/{} moving", s.re_star, s.theta, s.moving,
-                                s.moving + s.stopped));
+        runner.note(
+            fmt::format("Re* = {:<8g} Θ = {:<10.5g} {}/{} moving", s.re_star, s.theta, s.moving, s.moving + s.stopped));
       }
     }
     runner.write_runs_csv();
@@ -271,8 +269,7 @@ int run_sweep(Executor& ex, const StudyInput& in, const SweepOptions& opt, std::
                        std::isfinite(s.mean_q) ? fmt::format("{:.4g}", s.mean_q) : "–");
   }
   write_file_atomic(in.out / "sweep.csv", csv);
-  out << fmt::format("{} runs ({} reused); outputs in {}\n", runner.results().size(), runner.reused(),
-                     in.out.string());
+  out << fmt::format("{} runs ({} reused); outputs in {}\n", runner.results().size(), runner.reused(), in.out.string());
   if (in.plot && draw_plot("sweep", in.out, "", log)) out << fmt::format("plot: {}\n", (in.out / "sweep.png").string());
   return 0;
 }

@@ -57,7 +57,7 @@ TEST(Asperity, UnionAreaAndMomentAgreeWithAGridIntegration) {
   // Every n with several a/d, including rings with a hole in the middle (n = 5, a/d = 0.6)
   // and disjoint asperities (n = 3, a/d = 0.75). A 1500² grid resolves area and moment
   // to about 1e-5 relative; the tolerance is 1e-4.
-  const std::pair<int, double> cases[] = {{2, 0.1}, {2, 0.4}, {3, 0.2}, {3, 0.5}, {3, 0.75}, {4, 0.5},
+  const std::pair<int, double> cases[] = {{2, 0.1},  {2, 0.4}, {3, 0.2}, {3, 0.5}, {3, 0.75}, {4, 0.5},
                                           {4, 0.75}, {4, 1.0}, {5, 0.1}, {5, 0.4}, {5, 0.6}};
   for (const auto& [n, ad] : cases) {
     const auto c = asperity_centres(n, ad);

@@ -4,8 +4,8 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <nlohmann/json.hpp>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "cli.hpp"
@@ -167,8 +167,7 @@ TEST(Cli, MuEffForwardInverseAndErrors) {
   EXPECT_NEAR(nlohmann::json::parse(inv.out).at("a_over_d").get<double>(), 0.2, 1e-6);  // to_string: 6 decimals
   const Result bad = cli({"mu-eff", "--n", "2", "--a-over-d", "0.9"});
   EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.err.find("--a-over-d 0.9: for n = 2 the groove holds only for a/d in (0, 0.707107)"),
-            std::string::npos)
+  EXPECT_NE(bad.err.find("--a-over-d 0.9: for n = 2 the groove holds only for a/d in (0, 0.707107)"), std::string::npos)
       << bad.err;
   EXPECT_EQ(cli({"mu-eff", "--n", "3"}).code, 2);
   EXPECT_EQ(cli({"mu-eff", "--n", "7", "--a-over-d", "0.2"}).code, 2);
@@ -176,8 +175,8 @@ TEST(Cli, MuEffForwardInverseAndErrors) {
 
 TEST(Cli, AsperityRunWritesItsShapeAndDrawsTheBed) {
   const auto dir = testkit::temp_dir("cli_asperity");
-  const Result r = cli({"run", "S-6-quick", "--set", "system.n=40", "--set", "run.t_max=5", "--set",
-                        "grain.mu_eff=0.6", "--out", (dir / "a").string(), "--quiet"});
+  const Result r = cli({"run", "S-6-quick", "--set", "system.n=40", "--set", "run.t_max=5", "--set", "grain.mu_eff=0.6",
+                        "--out", (dir / "a").string(), "--quiet"});
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string xyz = read_file(dir / "a" / "final.xyz");
   EXPECT_NE(xyz.find(":orientation:R:1"), std::string::npos);

@@ -19,7 +19,8 @@ EngineParams cluster_params(int n, double a_over_d, double e_n, Grains<2>& g) {
   p.friction = Friction::kAsperity;
   p.asperity = {n, c.d, c.a};
   p.sort_interval = 0;
-  for (std::size_t i = 0; i < g.size(); ++i) g.inertia[i] = g.mass[i] * c.inertia_per_mass * g.diameter[i] * g.diameter[i];
+  for (std::size_t i = 0; i < g.size(); ++i)
+    g.inertia[i] = g.mass[i] * c.inertia_per_mass * g.diameter[i] * g.diameter[i];
   return p;
 }
 
@@ -113,8 +114,7 @@ TEST(AsperityDynamics, BedOfClustersSettlesWithBothIntegrators) {
     Rng rng(3);
     for (int row = 0; row < 4; ++row)
       for (int col = 0; col < 8; ++col)
-        g.add(Vec<2>{{0.8 + 1.6 * col + 0.1 * rng.uniform(), 0.8 + 1.6 * row}}, row % 2 ? 1.1 : 0.9,
-              Species::kSmall);
+        g.add(Vec<2>{{0.8 + 1.6 * col + 0.1 * rng.uniform(), 0.8 + 1.6 * row}}, row % 2 ? 1.1 : 0.9, Species::kSmall);
     for (std::size_t i = 0; i < g.size(); ++i) g.orientation[i] = 2.0 * kPi * rng.uniform();
     EngineParams p = cluster_params(3, 0.4, 0.5, g);
     const ClusterShape c = cluster_shape(3, 0.4);
@@ -132,7 +132,7 @@ TEST(AsperityDynamics, BedOfClustersSettlesWithBothIntegrators) {
     for (std::size_t i = 0; i < e.grains().size(); ++i)
       vmax = std::max(vmax, norm(e.grains().v[i])), zmax = std::max(zmax, e.grains().x[i][1]);
     EXPECT_LT(vmax, 1e-4) << int(integ);  // at rest, decaying
-    EXPECT_LT(e.max_overlap(), 0.01);  // resting contacts: ξ ≈ m g'/K per layer
-    EXPECT_LT(zmax, 4.5);              // 32 grains, 8 per row over 12.8 D: four rows high
+    EXPECT_LT(e.max_overlap(), 0.01);     // resting contacts: ξ ≈ m g'/K per layer
+    EXPECT_LT(zmax, 4.5);                 // 32 grains, 8 per row over 12.8 D: four rows high
   }
 }

@@ -35,8 +35,8 @@ TEST(FrictionLaw, TurningTheContactKeepsTheStoredDisplacementInThePlane) {
   const double a = 0.3;  // the normal turns by 0.3 rad about y
   const Vec<3> n{{std::sin(a), 0.0, std::cos(a)}};
   const Vec<3> F = law.update(u, n, Vec<3>{}, 1e-3, 50.0, 1.0);
-  EXPECT_NEAR(dot(u, n), 0.0, 1e-15);    // in the new tangent plane
-  EXPECT_NEAR(norm(u), 0.01, 1e-15);     // with its length kept
+  EXPECT_NEAR(dot(u, n), 0.0, 1e-15);  // in the new tangent plane
+  EXPECT_NEAR(norm(u), 0.01, 1e-15);   // with its length kept
   EXPECT_NEAR(norm(F), 50.0 * 0.01, 1e-13);
 }
 

@@ -61,11 +61,11 @@ void expect_same_study(const std::filesystem::path& a, const std::filesystem::pa
 TEST(Study, ThresholdIsTheSameForOneAndTwoJobs) {
   const auto dir = testkit::temp_dir("study_jobs");
   const auto cfg = tiny_config(dir).string();
-  const auto r1 = cli({"threshold", cfg, "--re-star", "10", "--jobs", "1", "--out", (dir / "j1").string(), "--quiet",
-                       "--no-plot"});
+  const auto r1 =
+      cli({"threshold", cfg, "--re-star", "10", "--jobs", "1", "--out", (dir / "j1").string(), "--quiet", "--no-plot"});
   ASSERT_EQ(r1.code, 0) << r1.err;
-  const auto r2 = cli({"threshold", cfg, "--re-star", "10", "--jobs", "2", "--out", (dir / "j2").string(), "--quiet",
-                       "--no-plot"});
+  const auto r2 =
+      cli({"threshold", cfg, "--re-star", "10", "--jobs", "2", "--out", (dir / "j2").string(), "--quiet", "--no-plot"});
   ASSERT_EQ(r2.code, 0) << r2.err;
   expect_same_study(dir / "j1", dir / "j2");
   // A real bracket: the tiny bed is static at 0.06 and mobile at 0.3, so Θc lies between.
@@ -97,7 +97,7 @@ TEST(Study, ResumeAfterAnInterruptionEqualsAnUninterruptedStudy) {
   // The second start reused what the first had finished.
   const auto again = cli({"threshold", cfg, "--re-star", "10", "--out", (dir / "cut").string(), "--no-plot"});
   ASSERT_EQ(again.code, 0);
-  EXPECT_NE(again.out.find("(" ), std::string::npos);
+  EXPECT_NE(again.out.find("("), std::string::npos);
   const std::string runs = read_file(dir / "cut" / "runs.csv");
   const auto n_runs = std::count(runs.begin(), runs.end(), '\n') - 1;
   EXPECT_NE(again.out.find(fmt::format("{} runs ({} reused)", n_runs, n_runs)), std::string::npos) << again.out;
@@ -110,7 +110,7 @@ TEST(Study, SweepWritesTheGridAndItsPlot) {
                       (dir / "s").string(), "--quiet"});
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string csv = read_file(dir / "s" / "sweep.csv");
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;  // header + 2 levels
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;              // header + 2 levels
   EXPECT_NE(csv.find("10,0.05,2,0,2,0,0,false,"), std::string::npos) << csv;  // static: both stop
   EXPECT_NE(csv.find("10,0.4,2,2,0,0,1,true,"), std::string::npos) << csv;    // mobile: both move
 #ifdef SEDONSET_PYTHON
@@ -140,8 +140,8 @@ TEST(Study, BadStudyInputIsAClearError) {
   auto r = cli({"threshold", cfg, "--re-star", "10,-1", "--out", (dir / "x").string()});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--re-star -1: every Re* must be in (0, 1e7]"), std::string::npos) << r.err;
-  r = cli({"threshold", cfg, "--set", "study.theta_lo=0.5", "--set", "study.theta_hi=0.2", "--out",
-           (dir / "x").string()});
+  r = cli(
+      {"threshold", cfg, "--set", "study.theta_lo=0.5", "--set", "study.theta_hi=0.2", "--out", (dir / "x").string()});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("study.theta_lo = 0.5: must be below study.theta_hi = 0.2"), std::string::npos) << r.err;
   r = cli({"threshold", cfg, "--set", "study.members=0", "--out", (dir / "x").string()});
@@ -156,8 +156,8 @@ TEST(Study, BadStudyInputIsAClearError) {
 TEST(Study, PlateausRunOneSearchPerFrictionSettingAndReStar) {
   const auto dir = testkit::temp_dir("study_plateaus");
   const auto cfg = tiny_config(dir).string();
-  const auto r = cli({"plateaus", cfg, "--mu", "1", "--materials", "3:0.4", "--re-star", "10", "--tol", "0.5",
-                      "--set", "study.theta_hi=0.25", "--out", (dir / "p").string(), "--quiet"});
+  const auto r = cli({"plateaus", cfg, "--mu", "1", "--materials", "3:0.4", "--re-star", "10", "--tol", "0.5", "--set",
+                      "study.theta_hi=0.25", "--out", (dir / "p").string(), "--quiet"});
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string csv = read_file(dir / "p" / "plateaus.csv");
   EXPECT_NE(csv.find("cs_mu1,cundall-strack,1,,,,10,"), std::string::npos) << csv;

@@ -125,6 +125,11 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
       Level& l = g.levels[m.key.sequence];
       l.members.push_back(m);
       if (static_cast<int>(l.members.size()) < opt.members) continue;
+      // Members arrive in whatever order the workers finish; the fits' bootstrap draws
+      // by position, so put them in member order first (or the error bars would depend
+      // on the number of jobs).
+      std::sort(l.members.begin(), l.members.end(),
+                [](const MemberResult& a, const MemberResult& b) { return a.key.member < b.key.member; });
       l.decided = true;
       l.summary = summarise_level(l.members);
       if (l.summary.moving + l.summary.stopped == 0) {
@@ -248,6 +253,8 @@ int run_sweep(Executor& ex, const StudyInput& in, const SweepOptions& opt, std::
     for (const MemberResult& m : got) {
       auto& c = cells[{m.key.group, m.key.sequence}];
       c.push_back(m);
+      std::sort(c.begin(), c.end(),
+                [](const MemberResult& a, const MemberResult& b) { return a.key.member < b.key.member; });
       if (static_cast<int>(c.size()) == opt.members) {
         const LevelSummary s = summarise_level(c);
         runner.note(

@@ -61,11 +61,13 @@ void expect_same_study(const std::filesystem::path& a, const std::filesystem::pa
 TEST(Study, ThresholdIsTheSameForOneAndTwoJobs) {
   const auto dir = testkit::temp_dir("study_jobs");
   const auto cfg = tiny_config(dir).string();
-  const auto r1 =
-      cli({"threshold", cfg, "--re-star", "10", "--jobs", "1", "--out", (dir / "j1").string(), "--quiet", "--no-plot"});
+  // --fit-levels 2 gives the flux fit enough levels, so its bootstrap errors (which draw
+  // members by position, whatever order they finished in) are compared too.
+  const auto r1 = cli({"threshold", cfg, "--re-star", "10", "--jobs", "1", "--fit-levels", "2", "--out",
+                       (dir / "j1").string(), "--quiet", "--no-plot"});
   ASSERT_EQ(r1.code, 0) << r1.err;
-  const auto r2 =
-      cli({"threshold", cfg, "--re-star", "10", "--jobs", "2", "--out", (dir / "j2").string(), "--quiet", "--no-plot"});
+  const auto r2 = cli({"threshold", cfg, "--re-star", "10", "--jobs", "2", "--fit-levels", "2", "--out",
+                       (dir / "j2").string(), "--quiet", "--no-plot"});
   ASSERT_EQ(r2.code, 0) << r2.err;
   expect_same_study(dir / "j1", dir / "j2");
   // A real bracket: the tiny bed is static at 0.06 and mobile at 0.3, so Θc lies between.

@@ -85,7 +85,9 @@ class Engine {
 
   // Diagnostics, O(N) or O(pairs), not used in the step.
   double kinetic_energy() const;  ///< translational + rotational
-  double elastic_energy() const;  ///< Σ K D_ij ξ²/2 over contacts and the floor, + Σ k_t |u_t|²/2
+  /// Σ K D_ij ξ²/2 over contacts and the floor, + Σ k_t |u_t|²/2 (Cundall–Strack); for round
+  /// grains only: asperity-cluster contacts are not included.
+  double elastic_energy() const;
   Vec<D> momentum() const;
   /// Σ (x_i × m_i v_i + I_i ω_i), about the origin, with x unwrapped (no periodic wrap
   /// between list builds); exact only while no grain is wrapped.

@@ -47,6 +47,13 @@ std::string xyz_frame(const Engine<D>& e) {
   return out;
 }
 
+std::string format_duration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "--:--";
+  const long s = std::lround(seconds);
+  return s >= 3600 ? fmt::format("{}:{:02}:{:02}", s / 3600, (s / 60) % 60, s % 60)
+                   : fmt::format("{}:{:02}", s / 60, s % 60);
+}
+
 namespace {
 
 std::string profiles_csv(const Profiles& p) {
@@ -55,13 +62,6 @@ std::string profiles_csv(const Profiles& p) {
     out += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", p.z[k], p.phi[k], p.vx_grain[k], p.vx_fluid[k],
                        p.ax_over_theta_g[k]);
   return out;
-}
-
-std::string format_eta(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "--:--";
-  const long s = std::lround(seconds);
-  return s >= 3600 ? fmt::format("{}:{:02}:{:02}", s / 3600, (s / 60) % 60, s % 60)
-                   : fmt::format("{}:{:02}", s / 60, s % 60);
 }
 
 template <int D>
@@ -89,7 +89,7 @@ RunOutcome run_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& log
       const double frac = s.t / plan.cessation.t_max;
       const double eta = frac > 0 ? wall * (1.0 - frac) / frac : NAN;
       log << fmt::format("\r  t = {:.1f}/{:.0f} ({:3.0f}%)  q* = {:.4g}  mobile = {}/{}  ETA {}   ", s.t,
-                         plan.cessation.t_max, 100.0 * frac, s.q_star, s.mobile, plan.n, format_eta(eta))
+                         plan.cessation.t_max, 100.0 * frac, s.q_star, s.mobile, plan.n, format_duration(eta))
           << std::flush;
     };
   }

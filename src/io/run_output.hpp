@@ -31,6 +31,9 @@ struct RunOutcome {
 
 RunOutcome execute_run(const RunPlan& plan, const RunOptions& opt, std::ostream& log);
 
+/// "0:12", "1:02:03" (m:ss or h:mm:ss); "--:--" when unknown. For progress lines.
+std::string format_duration(double seconds);
+
 /// Extended XYZ frame (OVITO/ASE): species H (small) / He (large) since ASE insists on
 /// chemical symbols, plus size_class, diameter, radius, velo, id. 2D beds are written in
 /// the x–z plane with y = 0.

@@ -7,6 +7,7 @@
 #include <ostream>
 
 #include "io/files.hpp"
+#include "io/run_output.hpp"
 
 namespace sedonset {
 
@@ -15,13 +16,6 @@ double now_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 }  // namespace
-
-std::string format_duration(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "--:--";
-  const long s = std::lround(seconds);
-  return s >= 3600 ? fmt::format("{}:{:02}:{:02}", s / 3600, (s / 60) % 60, s % 60)
-                   : fmt::format("{}:{:02}", s / 60, s % 60);
-}
 
 StudyRunner::StudyRunner(Executor& executor, const StudyInput& input, std::atomic<bool>* interrupt, std::ostream& log)
     : executor_(executor), input_(input), interrupt_(interrupt), log_(log), started_(now_seconds()) {}

@@ -104,7 +104,4 @@ class StudyRunner {
 /// neighbouring levels comparable.
 inline std::uint64_t member_seed(std::uint64_t base, int member) { return base + static_cast<std::uint64_t>(member); }
 
-/// "0:12", "1:02:03": for progress lines.
-std::string format_duration(double seconds);
-
 }  // namespace sedonset

@@ -50,7 +50,8 @@ target_link_libraries(sedonset_core PUBLIC sedonset_fluid OpenMP::OpenMP_CXX fmt
 sedonset_library(sedonset_fluid src/fluid/fluid_params.cpp src/fluid/packing.cpp)
 target_link_libraries(sedonset_fluid PUBLIC OpenMP::OpenMP_CXX)
 
-sedonset_library(sedonset_protocol src/protocol/lattice.cpp src/protocol/observables.cpp src/protocol/cessation.cpp)
+sedonset_library(sedonset_protocol src/protocol/lattice.cpp src/protocol/observables.cpp src/protocol/cessation.cpp
+                 src/protocol/onset.cpp)
 target_link_libraries(sedonset_protocol PUBLIC sedonset_core)
 
 # Presets are TOML files in presets/, compiled into the binary so `sedonset preset`
@@ -64,6 +65,7 @@ add_custom_command(
   DEPENDS ${SEDONSET_PRESET_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_presets.cmake
   COMMENT "Embedding presets")
 sedonset_library(sedonset_io src/io/config.cpp src/io/config_schema.cpp src/io/run_plan.cpp src/io/files.cpp src/io/run_output.cpp
+                 src/io/onset_output.cpp src/io/bed_file.cpp
                  ${SEDONSET_PRESETS_CPP})
 target_link_libraries(sedonset_io PUBLIC sedonset_protocol tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
 
@@ -77,7 +79,7 @@ endif()
 
 # Threshold search, fits of Θc, published Shields curves: pure functions of numbers.
 sedonset_library(sedonset_analysis src/analysis/shields_fits.cpp src/analysis/threshold_search.cpp
-                 src/analysis/power_fits.cpp)
+                 src/analysis/power_fits.cpp src/analysis/weibull.cpp)
 target_link_libraries(sedonset_analysis PUBLIC sedonset_core fmt::fmt)
 
 # Studies: ensembles of runs on worker threads, or on MPI ranks (Open MPI from Debian).

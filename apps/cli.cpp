@@ -108,6 +108,23 @@ int cmd_run(const RunArgs& a, std::ostream& out, std::ostream& err) {
     return 2;
   }
   std::signal(SIGINT, old);
+  if (o.onset) {
+    const OnsetResult& ramp = o.onset->ramp;
+    if (!ramp.message.empty()) err << "sedonset: " << ramp.message << "\n";
+    if (!a.quiet) {
+      out << fmt::format("{}: {}", dir.string(), to_string(ramp.status));
+      if (ramp.status == OnsetStatus::kMobilised)
+        out << fmt::format(" at Θ_f = {:.5g}, t_m = {}", ramp.theta_f,
+                           std::isfinite(ramp.t_m) ? fmt::format("{:.4g}", ramp.t_m) : "–");
+      else if (!ramp.levels.empty())
+        out << fmt::format(" up to Θ = {:.5g}", ramp.levels.back().theta);
+      out << fmt::format(", {} levels, t = {:.6g}, {:.3g} particle-steps/s of ramp\n", ramp.levels.size(), ramp.t_end,
+                         o.onset->wall_seconds > 0 ? static_cast<double>(plan->n) *
+                                                         static_cast<double>(o.onset->steps) / o.onset->wall_seconds
+                                                   : 0.0);
+    }
+    return o.exit_code;
+  }
   const CessationResult& r = o.result;
   if (!r.message.empty()) err << "sedonset: " << r.message << "\n";
   if (!a.quiet) {

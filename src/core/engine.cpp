@@ -33,15 +33,7 @@ Engine<D>::Engine(Grains<D> grains, const Box<D>& box, const EngineParams& param
   const std::size_t n = g_.size();
   lists_.set_threads(p_.threads);
   team_ = team_size(p_.threads, n);
-  b1_.resize(n);
-  b2_.resize(n);
-  lift_force_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double d = g_.diameter[i];
-    b1_[i] = p_.fluid.B1 * d;
-    b2_[i] = p_.fluid.B2 * d * d;
-    lift_force_[i] = p_.fluid.lambda * (b1_[i] * p_.fluid.v0 + b2_[i] * p_.fluid.v0 * p_.fluid.v0);
-  }
+  set_grain_fluid_constants();
   rebuild_lists();
   history_.reset(lists_);
   wp_ = g_.omega;
@@ -53,6 +45,29 @@ Engine<D>::Engine(Grains<D> grains, const Box<D>& box, const EngineParams& param
   g_.vp = g_.v;
   refresh_fluid();
   compute_forces();
+}
+
+template <int D>
+void Engine<D>::set_grain_fluid_constants() {
+  const std::size_t n = g_.size();
+  b1_.resize(n);
+  b2_.resize(n);
+  lift_force_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = g_.diameter[i];
+    b1_[i] = p_.fluid.B1 * d;
+    b2_[i] = p_.fluid.B2 * d * d;
+    lift_force_[i] = p_.fluid.lambda * (b1_[i] * p_.fluid.v0 + b2_[i] * p_.fluid.v0 * p_.fluid.v0);
+  }
+}
+
+template <int D>
+void Engine<D>::set_fluid_coefficients(double B1, double B2, double v0) {
+  p_.fluid.B1 = B1;
+  p_.fluid.B2 = B2;
+  p_.fluid.v0 = v0;
+  set_grain_fluid_constants();
+  refresh_fluid();
 }
 
 template <int D>

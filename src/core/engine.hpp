@@ -69,6 +69,12 @@ class Engine {
   /// Recomputes φ_i, l_i and u_i now (also done on the φ schedule inside step()).
   void refresh_fluid();
 
+  /// New fluid coefficients of the mean grain (the onset ramp changes Θ at fixed Re*):
+  /// the per-grain drag and lift constants and u_i now. The forces of the last
+  /// evaluation are kept (recomputing them would advance the Cundall–Strack springs a
+  /// second time), so the new Θ acts from the next step's force evaluation on.
+  void set_fluid_coefficients(double B1, double B2, double v0);
+
   double time() const { return time_; }
   long steps() const { return steps_; }
   const Grains<D>& grains() const { return g_; }
@@ -106,6 +112,7 @@ class Engine {
 
  private:
   void compute_forces();
+  void set_grain_fluid_constants();  ///< b1_, b2_, lift_force_ from p_.fluid
   void step_verlet();
   void step_gear6();
   template <bool kFriction>

@@ -64,6 +64,8 @@ std::string describe(const KeySpec& k) {
   switch (k.kind) {
     case Kind::kBool:
       return "must be true or false";
+    case Kind::kText:
+      return "must be a string";
     case Kind::kChoice: {
       std::string s = "must be one of";
       for (const auto& c : k.choices) s += " \"" + c + "\"";
@@ -83,6 +85,9 @@ std::optional<std::string> check(const KeySpec& k, Value& v) {
   switch (k.kind) {
     case Kind::kBool:
       if (!std::holds_alternative<bool>(v)) return shown + ": " + describe(k);
+      return std::nullopt;
+    case Kind::kText:
+      if (!std::holds_alternative<std::string>(v)) return shown + ": " + describe(k);
       return std::nullopt;
     case Kind::kChoice: {
       const auto* s = std::get_if<std::string>(&v);
@@ -221,6 +226,10 @@ ConfigResult load_config(std::string_view toml_text, std::string_view source,
   int n_phys = 0;
   for (const char* k : kPhysical) n_phys += given.count(k) ? 1 : 0;
   const bool physical = n_phys > 0 || given.count("physical.g");
+  if (physical && cfg.has("run.protocol") && cfg.text("run.protocol") == "onset")
+    err.push_back(
+        "run.protocol = \"onset\": the [physical] form fixes Θ, but an onset ramp raises it; give "
+        "fluid.re_star (and fluid.density_ratio) instead");
   if (physical) {
     for (const char* k : kPhysical)
       if (!given.count(k))
@@ -238,8 +247,11 @@ ConfigResult load_config(std::string_view toml_text, std::string_view source,
           "physical.grain_density = {}: must exceed physical.fluid_density = {} (grains must sink)",
           format_value(cfg.values["physical.grain_density"]), format_value(cfg.values["physical.fluid_density"])));
   } else {
+    // An onset ramp sets Θ itself (from onset.theta_prep up), so it needs only Re*.
+    const bool onset = cfg.has("run.protocol") && cfg.text("run.protocol") == "onset";
     for (const char* k : {"fluid.theta", "fluid.re_star"})
-      if (!given.count(k)) err.push_back(fmt::format("{}: missing (required, or give the [physical] form)", k));
+      if (!given.count(k) && !(onset && std::string_view(k) == "fluid.theta"))
+        err.push_back(fmt::format("{}: missing (required, or give the [physical] form)", k));
   }
 
   if (cfg.dim == 3 && cfg.has("fluid.phi_m") && cfg.has("fluid.phi_t") &&

@@ -17,7 +17,7 @@ namespace sedonset {
 
 using Value = std::variant<bool, std::int64_t, double, std::string>;
 
-enum class Kind { kBool, kInt, kReal, kChoice };
+enum class Kind { kBool, kInt, kReal, kChoice, kText };
 enum class Missing {
   kDefault,   ///< a default applies
   kRequired,  ///< must be given

@@ -92,7 +92,8 @@ const std::vector<KeySpec>& schema() {
       flag("fluid.enabled", true, "apply the model fluid (false: gravity and contacts only)"),
       choice("fluid.flow", "model", {"model", "still"},
              "model: u = v0 f(φ) x̂; still: fluid at rest, drag only (settling, benchmarks)"),
-      special("fluid.theta", Kind::kReal, Missing::kRequired, 0.0, 100.0, true, false, "", "Shields number Θ"),
+      special("fluid.theta", Kind::kReal, Missing::kRequired, 0.0, 100.0, true, false, "",
+              "Shields number Θ (not used by onset ramps, which start at onset.theta_prep)"),
       special("fluid.re_star", Kind::kReal, Missing::kRequired, 0.0, 1e7, true, false, "",
               "shear Reynolds number Re*, in fluid.re_star_convention"),
       choice("fluid.drag", "quadratic", {"linear", "quadratic"}, "drag law: B2 = 0, or B2 = 0.3 m/(s D)"),
@@ -123,7 +124,10 @@ const std::vector<KeySpec>& schema() {
       special("physical.g", Kind::kReal, Missing::kOptional, 0.0, kInf, true, true, "m/s²",
               "gravitational acceleration (default 9.81)"),
 
-      real1("run.t_max", 1000.0, 0.0, 1e9, true, false, "t0", "longest run time"),
+      choice("run.protocol", "cessation", {"cessation", "onset"},
+             "cessation (mobile → static at fixed Θ) or onset (static bed, Θ ramped up; [onset] keys)"),
+      real1("run.t_max", 1000.0, 0.0, 1e9, true, false, "t0",
+            "longest run time (onset: of the cessation run that prepares the bed)"),
       integer("run.seed", 1, 0, 9.2e18, "", "random seed of the lattice order and initial velocities"),
       choice("run.integrator", "verlet", {"verlet", "gear6"},
              "velocity Verlet with predicted velocity, or Gear's sixth-order predictor-corrector"),
@@ -135,6 +139,24 @@ const std::vector<KeySpec>& schema() {
       real1("run.skin", 0.3, 0.01, 5.0, false, false, "D", "neighbor-list skin (numerics only)"),
       integer("run.sort_interval", 8, 0, 1e6, "builds",
               "neighbor-list builds between spatial re-sorts of the grains (0: never; numerics only)"),
+
+      // The onset ramp (SPEC §6), run.protocol = "onset".
+      real1("onset.theta_prep", 0.033, 0.0, 100.0, true, false, "",
+            "Θ of the cessation run that prepares the static bed"),
+      special("onset.theta_start", Kind::kReal, Missing::kOptional, 0.0, 100.0, true, false, "",
+              "first Θ of the ramp (default: onset.theta_prep)"),
+      real1("onset.theta_max", 1.0, 0.0, 100.0, true, false, "",
+            "top of the ramp: a bed still static there is censored"),
+      real1("onset.step", 0.05, 0.0, 0.05, true, false, "", "ramp step ΔΘ/Θ (SPEC: ΔΘ ≤ 0.05 Θ)"),
+      real1("onset.dwell", 20.0, 0.0, 1e7, true, false, "t0", "time at each Θ level"),
+      real1("onset.hold_max", 100.0, 0.0, 1e7, true, false, "t0",
+            "motion that lasts this long at one level is sustained: the bed failed (Θ_f)"),
+      real1("onset.t_m_fraction", 0.9, 0.0, 1.0, true, true, "",
+            "t_m: time from the failure hold's start until q first reaches this fraction of its later mean"),
+      integer("onset.prep_attempts", 5, 1, 1000, "",
+              "cessation runs (seeds run.seed + 1000003 k) tried to get a bed that stops"),
+      special("onset.bed", Kind::kText, Missing::kOptional, 0.0, 0.0, false, false, "",
+              "extended XYZ of a prepared bed (a run's bed.xyz): start the ramp from it, no preparation"),
 
       real1("output.interval", 1.0, 0.0, 1e6, true, false, "t0",
             "time between rows of timeseries.csv and profile samples"),
@@ -192,6 +214,8 @@ std::string schema_markdown() {
       for (const auto& c : k.choices) allowed += (allowed.empty() ? "" : ", ") + ("`" + c + "`");
     } else if (k.kind == Kind::kBool) {
       allowed = "true, false";
+    } else if (k.kind == Kind::kText) {
+      allowed = "a file path";
     } else {
       auto num = [&](double v) { return v == kInf ? std::string("∞") : fmt::format("{:g}", v); };
       allowed =

@@ -130,7 +130,7 @@ RunOutcome run_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& log
       r.wall_seconds > 0 ? static_cast<double>(plan.n) * static_cast<double>(r.steps) / r.wall_seconds : 0.0;
   write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
 
-  RunOutcome out{std::move(r), 0};
+  RunOutcome out{std::move(r), std::nullopt, 0};
   if (out.result.status == RunStatus::kFailed) out.exit_code = 3;
   if (out.result.status == RunStatus::kInterrupted) out.exit_code = 130;
   return out;
@@ -139,6 +139,7 @@ RunOutcome run_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& log
 }  // namespace
 
 RunOutcome execute_run(const RunPlan& plan, const RunOptions& opt, std::ostream& log) {
+  if (plan.protocol == Protocol::kOnset) return execute_onset(plan, opt, log);
   return plan.dim == 2 ? run_dim<2>(plan, opt, log) : run_dim<3>(plan, opt, log);
 }
 

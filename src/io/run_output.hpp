@@ -10,10 +10,12 @@
 #include <atomic>
 #include <filesystem>
 #include <iosfwd>
+#include <optional>
 #include <string>
 
 #include "io/run_plan.hpp"
 #include "protocol/cessation.hpp"
+#include "protocol/onset.hpp"
 
 namespace sedonset {
 
@@ -24,12 +26,28 @@ struct RunOptions {
   int threads = 1;  ///< OpenMP threads of the engine (results do not depend on it)
 };
 
-struct RunOutcome {
-  CessationResult result;
-  int exit_code = 0;  ///< 0 finished (stopped or moving at t_max), 3 blew up, 130 interrupted
+/// What an onset run (run.protocol = "onset") adds: the preparation and the ramp.
+struct OnsetOutcome {
+  OnsetResult ramp;
+  bool bed_from_file = false;   ///< started from onset.bed, no preparation
+  int prep_runs = 0;            ///< cessation runs made to get a static bed
+  std::uint64_t prep_seed = 0;  ///< seed of the bed that was used
+  double prep_t_stop = -1.0;    ///< when that bed stopped
+  long steps = 0;               ///< steps of the ramp
+  double wall_seconds = 0.0;    ///< preparation and ramp
 };
 
+struct RunOutcome {
+  CessationResult result;             ///< cessation runs; onset: the preparation that was used
+  std::optional<OnsetOutcome> onset;  ///< onset runs only
+  int exit_code = 0;                  ///< 0 finished (stopped, moving, mobilised, static), 3 blew up, 130 interrupted
+};
+
+/// One run into opt.out_dir, cessation or onset (plan.protocol).
 RunOutcome execute_run(const RunPlan& plan, const RunOptions& opt, std::ostream& log);
+/// The onset run (io/onset_output.cpp): config.toml, bed.xyz (the prepared bed),
+/// ramp.csv (every motion check), final.xyz, summary.json (Θ_f, t_m, the levels).
+RunOutcome execute_onset(const RunPlan& plan, const RunOptions& opt, std::ostream& log);
 
 /// "0:12", "1:02:03" (m:ss or h:mm:ss); "--:--" when unknown. For progress lines.
 std::string format_duration(double seconds);

@@ -110,9 +110,38 @@ PlanResult make_plan(Config cfg) {
   p.engine.sort_interval = static_cast<int>(cfg.integer("run.sort_interval"));
   p.engine.d_large = p.sizes.large;
 
+  // Protocol. An onset ramp sets Θ itself: fluid.theta is not used (and left out of the
+  // resolved config), the coefficients below are those of Θ_prep.
+  p.protocol = cfg.text("run.protocol") == "onset" ? Protocol::kOnset : Protocol::kCessation;
+  if (p.protocol == Protocol::kOnset) {
+    cfg.values.erase("fluid.theta");
+    OnsetSettings& os = p.onset;
+    os.theta_prep = cfg.real("onset.theta_prep");
+    os.theta_start = cfg.has("onset.theta_start") ? cfg.real("onset.theta_start") : os.theta_prep;
+    os.theta_max = cfg.real("onset.theta_max");
+    os.step = cfg.real("onset.step");
+    os.dwell = cfg.real("onset.dwell");
+    os.hold_max = cfg.real("onset.hold_max");
+    os.check_interval = cfg.real("run.check_interval");
+    os.a_thresh = cfg.real("run.a_thresh");
+    os.v_thresh = cfg.real("run.v_thresh");
+    os.t_m_fraction = cfg.real("onset.t_m_fraction");
+    os.prep_attempts = static_cast<int>(cfg.integer("onset.prep_attempts"));
+    if (cfg.has("onset.bed")) p.bed_file = cfg.text("onset.bed");
+    if (!(os.theta_start < os.theta_max))
+      err.push_back(fmt::format("onset.theta_max = {:g}: must exceed the ramp's first level {:g} ({})", os.theta_max,
+                                os.theta_start,
+                                cfg.has("onset.theta_start") ? "onset.theta_start" : "onset.theta_prep"));
+    if (os.dwell < os.check_interval)
+      err.push_back(
+          fmt::format("onset.dwell = {:g}: must be at least run.check_interval = {:g}", os.dwell, os.check_interval));
+    if (!cfg.flag("fluid.enabled"))
+      err.push_back("fluid.enabled = false: an onset ramp raises the fluid's Θ, so it needs the fluid");
+  }
+
   // Fluid.
   FluidInputs& fi = p.fluid_inputs;
-  fi.theta = cfg.real("fluid.theta");
+  fi.theta = p.protocol == Protocol::kOnset ? p.onset.theta_prep : cfg.real("fluid.theta");
   fi.re_star = cfg.real("fluid.re_star");
   fi.drag = cfg.text("fluid.drag") == "linear" ? Drag::kLinear : Drag::kQuadratic;
   fi.density_ratio = cfg.real("fluid.density_ratio");
@@ -134,14 +163,18 @@ PlanResult make_plan(Config cfg) {
 
   // Explicit drag is accurate only if dt resolves the viscous time of the smallest grain,
   // τ_ν,i = m_i/B1_i = D_s^(d−1) τ_ν.
+  // τ_ν falls as Θ rises at fixed Re*: an onset ramp is checked at its top level.
   if (fm.enabled) {
-    const double tau_nu_small = std::pow(p.sizes.small, p.dim - 1) * p.coeffs.tau_nu;
+    FluidInputs top = fi;
+    if (p.protocol == Protocol::kOnset) top.theta = std::max(p.onset.theta_max, p.onset.theta_prep);
+    const double tau_nu_small = std::pow(p.sizes.small, p.dim - 1) * derive_coefficients(top).tau_nu;
     if (p.engine.dt > 0.1 * tau_nu_small) {
       const double need = std::ceil(10.0 * p.tau_c / tau_nu_small);
       err.push_back(
           fmt::format("run.steps_per_collision = {:g}: dt = {:.3g} exceeds a tenth of the small grains' viscous "
                       "time τ_ν = {:.3g} at Re* = {:g}, Θ = {:g} (raise run.steps_per_collision to at least {:g})",
-                      cfg.real("run.steps_per_collision"), p.engine.dt, tau_nu_small, fi.re_star, fi.theta, need));
+                      cfg.real("run.steps_per_collision"), p.engine.dt, tau_nu_small, fi.re_star, top.theta, need) +
+          (p.protocol == Protocol::kOnset ? " or lower onset.theta_max" : ""));
     }
   }
 

@@ -13,8 +13,11 @@
 #include "fluid/fluid_params.hpp"
 #include "io/config.hpp"
 #include "protocol/cessation.hpp"
+#include "protocol/onset.hpp"
 
 namespace sedonset {
+
+enum class Protocol { kCessation, kOnset };
 
 struct RunPlan {
   Config config;  ///< resolved, derived keys (lx, ly, profile_height, [physical] → Θ, Re*, s) filled in
@@ -23,7 +26,10 @@ struct RunPlan {
   Bidisperse sizes{1.0, 1.0};
   double lx = 0.0, ly = 0.0;  ///< D; ly unused in 2D
   EngineParams engine;
-  CessationSettings cessation;
+  Protocol protocol = Protocol::kCessation;
+  CessationSettings cessation;  ///< onset: the bed preparation at Θ_prep
+  OnsetSettings onset;          ///< onset only
+  std::string bed_file;         ///< onset.bed: a prepared bed to start from (empty: prepare one)
   FluidInputs fluid_inputs;
   FluidCoefficients coeffs{};
   double tau_c = 0.0;                      ///< collision time, t0

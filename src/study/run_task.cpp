@@ -12,6 +12,12 @@ namespace sedonset {
 
 namespace {
 
+/// A number that may be null or absent (NaN then).
+double optional_number(const nlohmann::json& j, const char* key) {
+  auto it = j.find(key);
+  return it == j.end() || it->is_null() ? NAN : it->get<double>();
+}
+
 RunRecord record_from_summary(std::size_t id, const nlohmann::json& j) {
   RunRecord r;
   r.id = id;
@@ -21,6 +27,8 @@ RunRecord record_from_summary(std::size_t id, const nlohmann::json& j) {
   r.q_star = j.at("q_star").get<double>();
   r.wall_seconds = j.value("wall_seconds", 0.0);
   r.message = j.value("message", std::string());
+  r.theta_f = optional_number(j, "theta_f");
+  r.t_m = optional_number(j, "t_m");
   return r;
 }
 
@@ -48,6 +56,17 @@ RunRecord perform_run(const RunSpec& spec, const std::atomic<bool>* interrupt) {
     r.q_star = o.result.q_star;
     r.wall_seconds = o.result.wall_seconds;
     r.message = o.result.message;
+    if (o.onset) {
+      const OnsetResult& ramp = o.onset->ramp;
+      r.status = to_string(ramp.status);
+      r.theta_f = ramp.theta_f;
+      r.t_m = ramp.t_m;
+      r.t_stop = -1.0;
+      r.t_end = ramp.t_end;
+      r.q_star = std::isfinite(ramp.q_steady) ? ramp.q_steady : 0.0;
+      r.wall_seconds = o.onset->wall_seconds;
+      r.message = ramp.message;
+    }
   } catch (const std::exception& e) {
     r.status = "error";
     r.message = e.what();
@@ -89,9 +108,16 @@ RunSpec spec_from_json(const std::string& text) {
 }
 
 std::string to_json(const RunRecord& r) {
-  return nlohmann::json{{"id", r.id},         {"status", r.status},  {"t_stop", r.t_stop},
-                        {"t_end", r.t_end},   {"q_star", r.q_star},  {"wall_seconds", r.wall_seconds},
-                        {"reused", r.reused}, {"message", r.message}}
+  return nlohmann::json{{"id", r.id},
+                        {"status", r.status},
+                        {"t_stop", r.t_stop},
+                        {"t_end", r.t_end},
+                        {"q_star", r.q_star},
+                        {"wall_seconds", r.wall_seconds},
+                        {"theta_f", std::isfinite(r.theta_f) ? nlohmann::json(r.theta_f) : nlohmann::json(nullptr)},
+                        {"t_m", std::isfinite(r.t_m) ? nlohmann::json(r.t_m) : nlohmann::json(nullptr)},
+                        {"reused", r.reused},
+                        {"message", r.message}}
       .dump();
 }
 
@@ -104,6 +130,8 @@ RunRecord record_from_json(const std::string& text) {
   r.t_end = j.at("t_end").get<double>();
   r.q_star = j.at("q_star").get<double>();
   r.wall_seconds = j.at("wall_seconds").get<double>();
+  r.theta_f = optional_number(j, "theta_f");
+  r.t_m = optional_number(j, "t_m");
   r.reused = j.at("reused").get<bool>();
   r.message = j.at("message").get<std::string>();
   return r;

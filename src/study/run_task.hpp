@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <cmath>
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -21,19 +22,24 @@ struct RunSpec {
 
 struct RunRecord {
   std::size_t id = 0;
-  std::string status;  ///< stopped, moving, failed (blow-up), interrupted, error (could not run)
+  /// stopped, moving (cessation); mobilised, static (onset); failed (blow-up, or no static
+  /// bed for an onset); interrupted; error (could not run)
+  std::string status;
   double t_stop = -1.0;
   double t_end = 0.0;
   double q_star = 0.0;
   double wall_seconds = 0.0;
-  bool reused = false;  ///< read back from a finished folder, not run now
+  double theta_f = NAN;  ///< onset runs: failure level (NaN if none)
+  double t_m = NAN;      ///< onset runs: mobilisation time
+  bool reused = false;   ///< read back from a finished folder, not run now
   std::string message;
 };
 
 /// A record counts as finished (and is reused on resume) unless it was interrupted or
 /// could not run.
 inline bool finished(const RunRecord& r) {
-  return r.status == "stopped" || r.status == "moving" || r.status == "failed";
+  return r.status == "stopped" || r.status == "moving" || r.status == "failed" || r.status == "mobilised" ||
+         r.status == "static";
 }
 
 /// Runs the spec into its folder with one thread; never throws (errors become status "error").

@@ -93,7 +93,7 @@ add_custom_command(
   DEPENDS ${PROJECT_SOURCE_DIR}/python/sedonset_plots.py ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
   COMMENT "Embedding the plot script")
 set(SEDONSET_STUDY_SOURCES src/study/run_task.cpp src/study/executor.cpp src/study/study_runner.cpp
-    src/study/levels.cpp src/study/plots.cpp src/study/threshold_study.cpp ${SEDONSET_PLOTS_CPP})
+    src/study/levels.cpp src/study/plots.cpp src/study/threshold_study.cpp src/study/onset_study.cpp ${SEDONSET_PLOTS_CPP})
 if(SEDONSET_MPI)
   if(NOT MPI_CXX_FOUND)
     message(FATAL_ERROR "SEDONSET_MPI=ON but no MPI found: apt-get install libopenmpi-dev openmpi-bin")

@@ -23,6 +23,7 @@
 #include "io/run_output.hpp"
 #include "io/run_plan.hpp"
 #include "study/executor.hpp"
+#include "study/onset_study.hpp"
 #include "study/plots.hpp"
 #include "study/threshold_study.hpp"
 
@@ -225,10 +226,13 @@ struct StudyArgs {
   std::vector<std::string> set;
   std::vector<double> re_star, theta, mu;
   std::vector<std::string> materials;
-  int members = 0;      // 0: study.members
-  double tol = 0;       // 0: study.tol
-  int fit_levels = -1;  // < 0: study.fit_levels
-  int jobs = 0;         // 0: every core (one per MPI rank under mpirun)
+  std::vector<double> sizes;      // onset: W or H values (default study.size_*)
+  std::vector<std::string> beds;  // onset: prepared beds, one per member
+  double theta_c = -1.0;          // onset: Θc of the Weibull excess (< 0: fitted)
+  int members = 0;                // 0: study.members
+  double tol = 0;                 // 0: study.tol
+  int fit_levels = -1;            // < 0: study.fit_levels
+  int jobs = 0;                   // 0: every core (one per MPI rank under mpirun)
   std::string out;
   std::int64_t seed = -1;
   bool quiet = false, no_plot = false;
@@ -335,6 +339,62 @@ void write_plateaus_csv(const std::filesystem::path& dir, const std::vector<Plat
   write_file_atomic(dir / "plateaus.csv", csv);
 }
 
+/// The onset study's own settings (sizes, beds, Θc) on top of the common ones.
+int onset_study(const StudyArgs& a, const Config& c, Executor& ex, StudyInput in, std::ostream& out,
+                std::ostream& err) {
+  OnsetStudyOptions o;
+  o.re_stars = a.re_star.empty() ? std::vector<double>{c.real("fluid.re_star")} : a.re_star;
+  std::sort(o.re_stars.begin(), o.re_stars.end());
+  o.re_stars.erase(std::unique(o.re_stars.begin(), o.re_stars.end()), o.re_stars.end());
+  o.axis = c.text("study.size_axis") == "fill" ? SizeAxis::kFill : SizeAxis::kLength;
+  o.members = static_cast<int>(c.integer("study.members"));
+  o.base_seed = static_cast<std::uint64_t>(c.integer("run.seed"));
+  o.bootstrap = static_cast<int>(c.integer("study.bootstrap"));
+  if (a.theta_c >= 0) o.theta_c = a.theta_c;
+  std::vector<std::string> errors;
+  o.sizes = a.sizes;
+  if (o.sizes.empty() && c.has("study.size_min")) {
+    const double lo = c.real("study.size_min");
+    const double hi = c.has("study.size_max") ? c.real("study.size_max") : lo;
+    const auto n = c.integer("study.size_points");
+    for (std::int64_t k = 0; k < n; ++k)
+      o.sizes.push_back(std::stod(fmt::format(
+          "{:.3g}", n == 1 ? lo : lo * std::pow(hi / lo, static_cast<double>(k) / static_cast<double>(n - 1)))));
+  }
+  std::sort(o.sizes.begin(), o.sizes.end());
+  o.sizes.erase(std::unique(o.sizes.begin(), o.sizes.end()), o.sizes.end());
+  for (double v : o.sizes)
+    if (!(v >= 1.0 && v <= 1e5)) errors.push_back(fmt::format("--sizes {:g}: every size must be in [1, 1e5] D", v));
+  for (double v : o.re_stars)
+    if (!(v > 0.0 && v <= 1e7)) errors.push_back(fmt::format("--re-star {:g}: every Re* must be in (0, 1e7]", v));
+  if (!a.beds.empty()) {
+    if (o.sizes.size() > 1)
+      errors.push_back(
+          fmt::format("--bed: prepared beds have one size, but the study has {} (give --sizes once or "
+                      "leave study.size_min out)",
+                      o.sizes.size()));
+    if (a.members > 0 && a.members != static_cast<int>(a.beds.size()))
+      errors.push_back(
+          fmt::format("--members {}: with --bed there is one member per bed ({} given)", a.members, a.beds.size()));
+    o.members = static_cast<int>(a.beds.size());
+    for (const std::string& b : a.beds) {
+      if (!std::filesystem::is_regular_file(b))
+        errors.push_back(fmt::format("--bed {}: no such file", b));
+      else
+        o.beds.push_back(std::filesystem::absolute(b).string());
+    }
+  }
+  if (!errors.empty()) {
+    print_errors(in.source, errors, err);
+    return 2;
+  }
+  if (!a.quiet)
+    err << fmt::format("sedonset onset: {} Re* value{} × {} size{}, {} ramps each, {} → {}\n", o.re_stars.size(),
+                       o.re_stars.size() == 1 ? "" : "s", std::max<std::size_t>(1, o.sizes.size()),
+                       o.sizes.size() > 1 ? "s" : "", o.members, ex.describe(), in.out.string());
+  return run_onset(ex, in, o, &g_interrupted, out, err);
+}
+
 /// threshold and sweep: parse → validate → (MPI) executor → study.
 int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostream& err) {
   StudyScope scope;
@@ -356,6 +416,7 @@ int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostr
   } guard{ec};
   if (!ec.is_root) return 0;  // an MPI worker rank: it ran what rank 0 sent
 
+  if (kind == "onset") a.set.push_back("run.protocol=\"onset\"");
   if (a.members > 0) a.set.push_back(fmt::format("study.members={}", a.members));
   if (a.tol > 0) a.set.push_back(fmt::format("study.tol={:.17g}", a.tol));
   if (a.fit_levels >= 0) a.set.push_back(fmt::format("study.fit_levels={}", a.fit_levels));
@@ -380,15 +441,17 @@ int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostr
   ss.theta_max = c.real("study.theta_max");
   ss.tol = c.real("study.tol");
   ss.fit_levels = static_cast<int>(c.integer("study.fit_levels"));
-  if (kind != "sweep")
+  if (kind != "sweep" && kind != "onset")
     for (const std::string& e : validate(ss)) errors.push_back(e);
   if (kind == "sweep" && a.theta.empty()) errors.push_back("--theta: the sweep needs a list of Θ values");
   if (!errors.empty()) {
     print_errors(a.config, errors, err);
     return 2;
   }
-  std::vector<double> re =
-      a.re_star.empty() ? (kind == "plateaus" ? std::vector<double>{0.1, 100.0} : default_re_stars(c)) : a.re_star;
+  std::vector<double> re = !a.re_star.empty()   ? a.re_star
+                           : kind == "plateaus" ? std::vector<double>{0.1, 100.0}
+                           : kind == "onset"    ? std::vector<double>{c.real("fluid.re_star")}
+                                                : default_re_stars(c);
   std::sort(re.begin(), re.end());
   re.erase(std::unique(re.begin(), re.end()), re.end());
 
@@ -401,10 +464,11 @@ int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostr
   in.progress = !a.quiet && isatty(STDERR_FILENO);
   in.plot = !a.no_plot;
   in.stop_after = a.stop_after;
-  if (!a.quiet)
+  if (!a.quiet && kind != "onset")
     err << fmt::format("sedonset {}: {} Re* value{}, {} members per level, {} → {}\n", kind, re.size(),
                        re.size() == 1 ? "" : "s", c.integer("study.members"), ec.executor->describe(), in.out.string());
   const auto base_seed = static_cast<std::uint64_t>(c.integer("run.seed"));
+  if (kind == "onset") return onset_study(a, c, *ec.executor, in, out, err);
   if (kind == "threshold" || kind == "plateaus") {
     ThresholdOptions o;
     o.members = static_cast<int>(c.integer("study.members"));
@@ -441,8 +505,9 @@ int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostr
   return run_sweep(*ec.executor, in, o, &g_interrupted, out, err);
 }
 
-void add_study_options(CLI::App* cmd, StudyArgs& a, bool sweep, bool plateaus = false) {
-  if (plateaus) {
+void add_study_options(CLI::App* cmd, StudyArgs& a, const std::string& kind) {
+  const bool sweep = kind == "sweep", onset = kind == "onset";
+  if (kind == "plateaus") {
     cmd->add_option("--mu", a.mu, "Cundall–Strack μ values, comma-separated (default 1e-4 … 5)")
         ->delimiter(',')
         ->allow_extra_args(false);
@@ -452,16 +517,30 @@ void add_study_options(CLI::App* cmd, StudyArgs& a, bool sweep, bool plateaus = 
         ->allow_extra_args(false);
   }
   cmd->add_option("config", a.config, "TOML file or preset name (e.g. S-1-quick)")->required();
-  cmd->add_option("--re-star", a.re_star, "Re* values, comma-separated (default: study.re_star_min … max)")
+  cmd->add_option("--re-star", a.re_star,
+                  onset ? "Re* values, comma-separated (default: fluid.re_star)"
+                        : "Re* values, comma-separated (default: study.re_star_min … max)")
       ->delimiter(',')
       ->allow_extra_args(false);
+  if (onset) {
+    cmd->add_option("--sizes", a.sizes,
+                    "sizes in D, comma-separated: W or fill height per study.size_axis (default study.size_min … max)")
+        ->delimiter(',')
+        ->allow_extra_args(false);
+    cmd->add_option("--bed", a.beds, "a prepared bed (bed.xyz of an earlier run) per member, repeatable")
+        ->allow_extra_args(false);
+    cmd->add_option("--theta-c", a.theta_c, "Θc for the Weibull excess Θ_f − Θc (default: fitted)")
+        ->check(CLI::PositiveNumber);
+  }
   if (sweep)
     cmd->add_option("--theta", a.theta, "Θ values, comma-separated")
         ->delimiter(',')
         ->allow_extra_args(false)
         ->required();
-  cmd->add_option("--members", a.members, "runs per level (default study.members)")->check(CLI::Range(1, 10000));
-  if (!sweep) {
+  cmd->add_option("--members", a.members,
+                  onset ? "ramps per size (default study.members)" : "runs per level (default study.members)")
+      ->check(CLI::Range(1, 10000));
+  if (!sweep && !onset) {
     cmd->add_option("--tol", a.tol, "relative bracket width to stop at (default study.tol)")
         ->check(CLI::Range(1e-3, 1.0));
     cmd->add_option("--fit-levels", a.fit_levels, "extra levels each side of the bracket for the fits of Θc")
@@ -469,7 +548,7 @@ void add_study_options(CLI::App* cmd, StudyArgs& a, bool sweep, bool plateaus = 
   }
   cmd->add_option("--jobs", a.jobs, "runs at once (default: every core; 1 per rank under mpirun)")
       ->check(CLI::Range(1, 4096));
-  cmd->add_option("--out", a.out, "study folder (default runs/NAME-threshold or -sweep); reused runs are kept");
+  cmd->add_option("--out", a.out, "study folder (default runs/NAME-" + kind + "); reused runs are kept");
   cmd->add_option("--set", a.set, "override a key: section.key=value (repeatable)")->allow_extra_args(false);
   cmd->add_option("--seed", a.seed, "base seed (member k runs with seed + k)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet", a.quiet, "no progress and no level lines");
@@ -578,20 +657,41 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
   StudyArgs ta;
   auto* threshold =
       app.add_subcommand("threshold", "map Θc(Re*): bracket and bisect on the ensemble majority at each Re* (SPEC §8)");
-  add_study_options(threshold, ta, false);
+  add_study_options(threshold, ta, "threshold");
   StudyArgs pl;
   auto* plateaus = app.add_subcommand(
       "plateaus", "Θc at a low and a high Re* for each friction setting: μ (Cundall–Strack) and μ_eff (asperities)");
-  add_study_options(plateaus, pl, false, true);
+  add_study_options(plateaus, pl, "plateaus");
   StudyArgs sa;
   auto* sweep = app.add_subcommand("sweep", "grid of (Θ, Re*): fraction moving, mean t_s, mean q (SPEC §8)");
-  add_study_options(sweep, sa, true);
+  add_study_options(sweep, sa, "sweep");
+  StudyArgs oa;
+  auto* onset = app.add_subcommand(
+      "onset", "ensembles of onset ramps (static → mobile, SPEC §6) per Re* and size, then the Weibull analysis");
+  add_study_options(onset, oa, "onset");
+  std::vector<std::string> weibull_dirs;
+  std::string weibull_out;
+  double weibull_theta_c = -1.0;
+  int weibull_bootstrap = 200;
+  bool weibull_no_plot = false;
+  auto* weibull = app.add_subcommand(
+      "weibull", "weakest-link analysis of finished onset studies: Weibull fit, collapse, size scaling, t_m");
+  weibull->add_option("dirs", weibull_dirs, "onset study folders (each holds onset.csv)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  weibull->add_option("--theta-c", weibull_theta_c, "Θc of the excess Θ_f − Θc (default: fitted as a parameter)")
+      ->check(CLI::PositiveNumber);
+  weibull->add_option("--out", weibull_out,
+                      "folder for weibull.csv and weibull.png (default: the one folder given, "
+                      "else runs/weibull)");
+  weibull->add_option("--bootstrap", weibull_bootstrap, "bootstrap resamples")->check(CLI::Range(10, 100000));
+  weibull->add_flag("--no-plot", weibull_no_plot, "write the CSV files only");
 
   std::string plot_kind, plot_dir, plot_convention = "study";
   auto* plot = app.add_subcommand("plot", "redraw a study's plot from its CSV files");
   plot->add_option("kind", plot_kind, "shields (threshold folder), sweep (sweep folder) or bed (a final.xyz)")
       ->required()
-      ->check(CLI::IsMember({"shields", "sweep", "bed", "plateaus"}));
+      ->check(CLI::IsMember({"shields", "sweep", "bed", "plateaus", "weibull"}));
   plot->add_option("dir", plot_dir, "the study folder, or for bed the .xyz file (writes bed.png beside it)")
       ->required()
       ->check(CLI::ExistingPath);
@@ -621,6 +721,20 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
     if (threshold->parsed()) return cmd_study("threshold", ta, out, err);
     if (sweep->parsed()) return cmd_study("sweep", sa, out, err);
     if (plateaus->parsed()) return cmd_study("plateaus", pl, out, err);
+    if (onset->parsed()) return cmd_study("onset", oa, out, err);
+    if (weibull->parsed()) {
+      std::vector<OnsetRow> rows;
+      for (const std::string& d : weibull_dirs) {
+        std::vector<OnsetRow> r = read_onset_csv(std::filesystem::path(d) / "onset.csv");
+        rows.insert(rows.end(), r.begin(), r.end());
+      }
+      const std::filesystem::path dir = !weibull_out.empty()       ? std::filesystem::path(weibull_out)
+                                        : weibull_dirs.size() == 1 ? std::filesystem::path(weibull_dirs[0])
+                                                                   : std::filesystem::path("runs") / "weibull";
+      std::optional<double> tc;
+      if (weibull_theta_c > 0) tc = weibull_theta_c;
+      return write_weibull(dir, rows, tc, weibull_bootstrap, 8, !weibull_no_plot, out, err) ? 0 : 1;
+    }
     if (plot->parsed()) {
       std::string extra = plot_kind == "shields" ? "--convention " + plot_convention : "";
       if (plot_kind == "bed") extra = "'" + (std::filesystem::path(plot_dir).parent_path() / "bed").string() + "'";

@@ -21,7 +21,7 @@ sedonset_test(test_unit unit
   protocol/test_onset.cpp)
 sedonset_test(test_physics physics
   physics/test_collisions.cpp physics/test_friction.cpp physics/test_gear6.cpp physics/test_asperity_dynamics.cpp physics/test_drag.cpp physics/test_invariants.cpp physics/test_beds.cpp
-  io/test_cli.cpp study/test_study.cpp)
+  io/test_cli.cpp study/test_study.cpp study/test_onset_study.cpp)
 target_compile_definitions(test_physics PRIVATE SEDONSET_PYTHON="${SEDONSET_PYTHON}")
 target_compile_definitions(test_unit PRIVATE SEDONSET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sedonset_test(test_validation validation physics/test_validation.cpp)

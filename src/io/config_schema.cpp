@@ -166,7 +166,7 @@ const std::vector<KeySpec>& schema() {
       special("output.profile_height", Kind::kReal, Missing::kDerived, 0.0, 1e6, true, false, "D",
               "top of profiles.csv (derived: 2 fill_height + 2 when not given)"),
 
-      // Study settings (SPEC §8): read by `sedonset threshold` and `sweep`, ignored by `run`.
+      // Study settings (SPEC §8): read by the study commands, ignored by `run`.
       integer("study.members", 10, 1, 10000, "", "runs per (Θ, Re*) level; seeds run.seed + 0 … members − 1"),
       real1("study.tol", 0.05, 1e-3, 1.0, false, false, "",
             "relative bracket width Θ_hi/Θ_lo − 1 at which bisection stops"),
@@ -180,6 +180,15 @@ const std::vector<KeySpec>& schema() {
       real1("study.re_star_max", 1000.0, 0.0, 1e7, true, false, "", "largest Re* of the default Re* list"),
       integer("study.re_star_points", 8, 1, 1000, "",
               "Re* values of the default list, log-spaced from re_star_min to re_star_max"),
+      choice("study.size_axis", "length", {"length", "fill"},
+             "`sedonset onset` sizes: stream-wise length W (n from the fill height) or fill height H (n from the box)"),
+      special("study.size_min", Kind::kReal, Missing::kOptional, 0.0, 1e6, true, false, "D",
+              "smallest size of the onset study (absent: the config's own box only)"),
+      special("study.size_max", Kind::kReal, Missing::kOptional, 0.0, 1e6, true, false, "D",
+              "largest size of the onset study"),
+      integer("study.size_points", 1, 1, 100, "", "sizes, log-spaced from size_min to size_max"),
+      integer("study.bootstrap", 200, 10, 100000, "",
+              "bootstrap resamples of the Weibull fit's intervals and goodness-of-fit test"),
   };
   return keys;
 }

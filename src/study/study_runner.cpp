@@ -8,6 +8,7 @@
 
 #include "io/files.hpp"
 #include "io/run_output.hpp"
+#include "io/run_plan.hpp"
 
 namespace sedonset {
 
@@ -23,8 +24,9 @@ StudyRunner::StudyRunner(Executor& executor, const StudyInput& input, std::atomi
 std::filesystem::path StudyRunner::run_dir(const MemberKey& k) const {
   std::filesystem::path base = input_.out / "runs";
   if (k.group < labels_.size()) base /= labels_[k.group];
-  return base / fmt::format("re_{:.6g}", k.re_star) / fmt::format("theta_{:.7g}", k.theta) /
-         fmt::format("m{:02}", k.member);
+  base /= fmt::format("re_{:.6g}", k.re_star);
+  if (!onset_) base /= fmt::format("theta_{:.7g}", k.theta);
+  return base / fmt::format("m{:02}", k.member);
 }
 
 void StudyRunner::submit(const MemberKey& key) {
@@ -37,7 +39,12 @@ void StudyRunner::submit(const MemberKey& key) {
     spec.overrides.insert(spec.overrides.end(), group_overrides_[key.group].begin(), group_overrides_[key.group].end());
   // {:.17g}: the run sees exactly the Θ and Re* the study chose.
   spec.overrides.push_back(fmt::format("fluid.re_star={:.17g}", key.re_star));
-  spec.overrides.push_back(fmt::format("fluid.theta={:.17g}", key.theta));
+  if (onset_) {
+    spec.overrides.push_back("run.protocol=\"onset\"");
+    if (!key.bed.empty()) spec.overrides.push_back(fmt::format("onset.bed={}", nlohmann::json(key.bed).dump()));
+  } else {
+    spec.overrides.push_back(fmt::format("fluid.theta={:.17g}", key.theta));
+  }
   spec.overrides.push_back(fmt::format("run.seed={}", key.seed));
   spec.dir = run_dir(key).string();
   keys_[spec.id] = key;
@@ -121,6 +128,19 @@ std::vector<MemberResult> StudyRunner::results() const {
 
 void StudyRunner::write_runs_csv() const {
   const bool grouped = !labels_.empty();
+  if (onset_) {
+    std::string csv =
+        std::string(grouped ? "group," : "") + "re_star,member,seed,status,theta_f,t_m,t_end,wall_seconds,dir\n";
+    for (const auto& [k, m] : done_) {
+      const RunRecord& r = m.record;
+      if (grouped) csv += labels_[m.key.group] + ",";
+      csv += fmt::format("{:.10g},{},{},{},{},{},{:.10g},{:.3f},{}\n", m.key.re_star, m.key.member, m.key.seed,
+                         r.status, csv_number(r.theta_f), csv_number(r.t_m), r.t_end, r.wall_seconds,
+                         std::filesystem::relative(run_dir(m.key), input_.out).string());
+    }
+    write_file_atomic(input_.out / "runs.csv", csv);
+    return;
+  }
   std::string csv = std::string(grouped ? "group," : "") +
                     "re_star,theta,member,seed,status,stopped,t_stop,t_end,q_star,wall_seconds,dir\n";
   for (const auto& [k, m] : done_) {
@@ -133,5 +153,45 @@ void StudyRunner::write_runs_csv() const {
   }
   write_file_atomic(input_.out / "runs.csv", csv);
 }
+
+void write_study_header(const StudyInput& in, const nlohmann::ordered_json& settings) {
+  std::filesystem::create_directories(in.out);
+  PlanResult pr = plan_from_text(in.config_text, in.source, in.overrides);
+  if (pr.plan) write_file_atomic(in.out / "config.toml", resolved_toml(*pr.plan, true));
+  write_file_atomic(in.out / "study.json", settings.dump(2) + "\n");
+}
+
+void drain(StudyRunner& runner) {
+  while (runner.in_flight() > 0) runner.wait();
+}
+
+std::string error_of(const std::vector<MemberResult>& got) {
+  for (const MemberResult& m : got)
+    if (m.record.status == "error")
+      return m.key.theta > 0 ? fmt::format("run at Re* = {:g}, Θ = {:g}, seed {} could not run: {}", m.key.re_star,
+                                           m.key.theta, m.key.seed, m.record.message)
+                             : fmt::format("onset run at Re* = {:g}, seed {} could not run: {}", m.key.re_star,
+                                           m.key.seed, m.record.message);
+  return "";
+}
+
+int interrupted_exit(StudyRunner& runner, const StudyInput& in, std::ostream& log) {
+  drain(runner);
+  runner.write_runs_csv();
+  runner.finish_progress();
+  log << fmt::format("sedonset: interrupted; {} finished runs are kept in {}. Run the same command again to resume.\n",
+                     runner.results().size(), in.out.string());
+  return 130;
+}
+
+int error_exit(StudyRunner& runner, const std::string& message, std::ostream& log) {
+  drain(runner);
+  runner.write_runs_csv();
+  runner.finish_progress();
+  log << "sedonset: " << message << "\n";
+  return 2;
+}
+
+std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : ""; }
 
 }  // namespace sedonset

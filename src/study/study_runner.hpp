@@ -13,6 +13,8 @@
 #include <tuple>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "study/executor.hpp"
 
 namespace sedonset {
@@ -37,8 +39,9 @@ struct MemberKey {
   std::size_t sequence = 0;
   int member = 0;
   double re_star = 0.0;
-  double theta = 0.0;
+  double theta = 0.0;  ///< cessation: the run's Θ; onset: unused (0)
   std::uint64_t seed = 0;
+  std::string bed;  ///< onset: a prepared bed to start from (onset.bed), empty: prepare one
 };
 
 struct MemberResult {
@@ -77,6 +80,8 @@ class StudyRunner {
     labels_ = std::move(labels);
     group_overrides_ = std::move(overrides);
   }
+  /// Onset members: run.protocol = "onset", no fluid.theta, folders runs/[label/]re_R/mNN.
+  void set_onset() { onset_ = true; }
 
  private:
   void draw_progress();
@@ -96,7 +101,24 @@ class StudyRunner {
   std::vector<std::vector<std::string>> group_overrides_;
   double started_ = 0.0;
   bool drawn_ = false;
+  bool onset_ = false;
 };
+
+// Steps every study command shares.
+
+/// Folder, resolved config.toml and study.json, before any run starts.
+void write_study_header(const StudyInput& in, const nlohmann::ordered_json& settings);
+/// Drains the runs in flight after an interruption (finished ones are kept).
+void drain(StudyRunner& runner);
+/// The message of the first run in `got` that could not run ("" if none).
+std::string error_of(const std::vector<MemberResult>& got);
+/// Interrupted: drain, write runs.csv, say how to resume; exit code 130.
+int interrupted_exit(StudyRunner& runner, const StudyInput& in, std::ostream& log);
+/// A run that could not run (or a level where all blew up) ends the study: exit 2, the
+/// finished runs kept.
+int error_exit(StudyRunner& runner, const std::string& message, std::ostream& log);
+/// A CSV number: 10 significant digits, empty if not finite.
+std::string csv_number(double v);
 
 /// The member's seed: the study's base seed + member index (run.seed of SPEC's "one base
 /// seed and their index"; Rng seeds through splitmix64, so neighbouring seeds give

@@ -26,48 +26,6 @@ struct Level {
   LevelSummary summary;
 };
 
-/// Folder, resolved config.toml and study.json, before any run starts.
-void write_study_header(const StudyInput& in, const nlohmann::ordered_json& settings) {
-  std::filesystem::create_directories(in.out);
-  PlanResult pr = plan_from_text(in.config_text, in.source, in.overrides);
-  if (pr.plan) write_file_atomic(in.out / "config.toml", resolved_toml(*pr.plan, true));
-  write_file_atomic(in.out / "study.json", settings.dump(2) + "\n");
-}
-
-/// Drains the runs in flight after an interruption (finished ones are kept).
-void drain(StudyRunner& runner) {
-  while (runner.in_flight() > 0) runner.wait();
-}
-
-std::string error_of(const std::vector<MemberResult>& got) {
-  for (const MemberResult& m : got)
-    if (m.record.status == "error")
-      return fmt::format("run at Re* = {:g}, Θ = {:g}, seed {} could not run: {}", m.key.re_star, m.key.theta,
-                         m.key.seed, m.record.message);
-  return "";
-}
-
-int interrupted_exit(StudyRunner& runner, const StudyInput& in, std::ostream& log) {
-  drain(runner);
-  runner.write_runs_csv();
-  runner.finish_progress();
-  log << fmt::format("sedonset: interrupted; {} finished runs are kept in {}. Run the same command again to resume.\n",
-                     runner.results().size(), in.out.string());
-  return 130;
-}
-
-/// A run that could not run (or a level where all blew up) ends the study: exit 2, the
-/// finished runs kept.
-int error_exit(StudyRunner& runner, const std::string& message, std::ostream& log) {
-  drain(runner);
-  runner.write_runs_csv();
-  runner.finish_progress();
-  log << "sedonset: " << message << "\n";
-  return 2;
-}
-
-std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : ""; }
-
 }  // namespace
 
 int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& opt, std::atomic<bool>* interrupt,
@@ -108,7 +66,7 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
     for (double theta : g.search.next()) {
       g.levels.push_back({theta, {}, false, {}});
       for (int m = 0; m < opt.members; ++m)
-        runner.submit({gi, g.levels.size() - 1, m, g.re_star, theta, member_seed(opt.base_seed, m)});
+        runner.submit({gi, g.levels.size() - 1, m, g.re_star, theta, member_seed(opt.base_seed, m), {}});
     }
   };
   for (std::size_t gi = 0; gi < groups.size(); ++gi) launch(gi);
@@ -197,11 +155,13 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
     if (pr.plan) re_study = pr.plan->coeffs.re_star_study, re_stokes = pr.plan->coeffs.re_star_stokes;
     const double lo = g.search.theta_lo(), hi = g.search.theta_hi();
     if (grouped) csv += opt.labels[gi] + ",";
-    csv += fmt::format("{:.10g},{},{},{:.10g},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", g.re_star, num(re_study),
-                       num(re_stokes), g.search.theta_c(), lo > 0 ? num(lo) : "", hi > 0 ? num(hi) : "",
-                       to_string(g.search.state()), opt.members, g.levels.size(), runs, fq.ok ? num(fq.theta_c) : "",
-                       fq.ok ? num(fq.theta_c_err) : "", fq.ok ? num(fq.exponent) : "", ft.ok ? num(ft.theta_c) : "",
-                       ft.ok ? num(ft.theta_c_err) : "", ft.ok ? num(ft.exponent) : "", ft.ok ? num(ft.offset) : "");
+    csv += fmt::format("{:.10g},{},{},{:.10g},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", g.re_star,
+                       csv_number(re_study), csv_number(re_stokes), g.search.theta_c(), lo > 0 ? csv_number(lo) : "",
+                       hi > 0 ? csv_number(hi) : "", to_string(g.search.state()), opt.members, g.levels.size(), runs,
+                       fq.ok ? csv_number(fq.theta_c) : "", fq.ok ? csv_number(fq.theta_c_err) : "",
+                       fq.ok ? csv_number(fq.exponent) : "", ft.ok ? csv_number(ft.theta_c) : "",
+                       ft.ok ? csv_number(ft.theta_c_err) : "", ft.ok ? csv_number(ft.exponent) : "",
+                       ft.ok ? csv_number(ft.offset) : "");
     auto fit_text = [](const PowerFit& f) {
       return f.ok ? fmt::format("{:.4g} ± {:.2g}", f.theta_c, f.theta_c_err) : std::string("–");
     };
@@ -244,7 +204,7 @@ int run_sweep(Executor& ex, const StudyInput& in, const SweepOptions& opt, std::
   for (std::size_t gi = 0; gi < opt.re_stars.size(); ++gi)
     for (std::size_t ti = 0; ti < opt.thetas.size(); ++ti)
       for (int m = 0; m < opt.members; ++m)
-        runner.submit({gi, ti, m, opt.re_stars[gi], opt.thetas[ti], member_seed(opt.base_seed, m)});
+        runner.submit({gi, ti, m, opt.re_stars[gi], opt.thetas[ti], member_seed(opt.base_seed, m), {}});
   runner.set_remaining_estimate([] { return std::size_t{0}; });
   while (runner.in_flight() > 0) {
     if (runner.interrupted()) return interrupted_exit(runner, in, log);

@@ -148,3 +148,25 @@ TEST(LayerPhi, GrainsSeeTheHorizontallyAveragedProfile) {
     EXPECT_NEAR(e.grains().u_fluid[i], p.fluid.profile.f3(phi), 1e-12);
   }
 }
+
+TEST(Drag, NewCoefficientsActFromTheNextStep) {
+  // The onset ramp changes Θ (so B1, B2, v0) mid-run: afterwards the grain must relax
+  // towards the new fluid velocity with the new coefficients, exactly as a grain that had
+  // them from the start, once the one step of lag (the kept force) has decayed.
+  auto grain = [] {
+    Grains<3> g;
+    g.add({1.0, 1.0, 50.0}, 1.0, Species::kSmall);
+    return g;
+  };
+  Engine<3> changed(grain(), testkit::cube<3>(10.0), fluid_params<3>(0.5, 0.1, 1.0, 0.0));
+  changed.set_fluid_coefficients(0.8, 0.05, 2.0);
+  Engine<3> fresh(grain(), testkit::cube<3>(10.0), fluid_params<3>(0.8, 0.05, 2.0, 0.0));
+  EXPECT_DOUBLE_EQ(changed.grains().u_fluid[0], fresh.grains().u_fluid[0]);  // u = v0 f(φ) at once
+  EXPECT_NEAR(changed.grains().u_fluid[0], 2.0 * fresh.params().fluid.profile.f3(fresh.grains().phi[0]), 1e-15);
+  while (fresh.time() < 20.0) changed.step(), fresh.step();  // 16 viscous times m/B1
+  // The first half-kick used the old force (a velocity error ≈ F_old dt/2 ≈ 5e-4),
+  // which decays as e^(−B_eff t/m) to ≪ 1e-9 after 16 τ_ν.
+  EXPECT_NEAR(changed.grains().v[0][0], fresh.grains().v[0][0], 1e-9);
+  // Terminal, V = u: the slip left is below u e^(−B1 t/m) = 17.4 e^(−16) = 2e-6.
+  EXPECT_NEAR(fresh.grains().v[0][0], fresh.grains().u_fluid[0], 2e-6);
+}

@@ -79,7 +79,8 @@ endif()
 
 # Threshold search, fits of Θc, published Shields curves: pure functions of numbers.
 sedonset_library(sedonset_analysis src/analysis/shields_fits.cpp src/analysis/threshold_search.cpp
-                 src/analysis/power_fits.cpp src/analysis/weibull.cpp)
+                 src/analysis/power_fits.cpp src/analysis/weibull.cpp
+                 src/analysis/lift_fit.cpp src/analysis/bed_profiles.cpp)
 target_link_libraries(sedonset_analysis PUBLIC sedonset_core fmt::fmt)
 
 # Studies: ensembles of runs on worker threads, or on MPI ranks (Open MPI from Debian).
@@ -93,7 +94,8 @@ add_custom_command(
   DEPENDS ${PROJECT_SOURCE_DIR}/python/sedonset_plots.py ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
   COMMENT "Embedding the plot script")
 set(SEDONSET_STUDY_SOURCES src/study/run_task.cpp src/study/executor.cpp src/study/study_runner.cpp
-    src/study/levels.cpp src/study/plots.cpp src/study/threshold_study.cpp src/study/onset_study.cpp ${SEDONSET_PLOTS_CPP})
+    src/study/levels.cpp src/study/plots.cpp src/study/threshold_study.cpp src/study/onset_study.cpp
+    src/study/comparison_studies.cpp ${SEDONSET_PLOTS_CPP})
 if(SEDONSET_MPI)
   if(NOT MPI_CXX_FOUND)
     message(FATAL_ERROR "SEDONSET_MPI=ON but no MPI found: apt-get install libopenmpi-dev openmpi-bin")

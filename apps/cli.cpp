@@ -22,6 +22,7 @@
 #include "io/presets.hpp"
 #include "io/run_output.hpp"
 #include "io/run_plan.hpp"
+#include "study/comparison_studies.hpp"
 #include "study/executor.hpp"
 #include "study/onset_study.hpp"
 #include "study/plots.hpp"
@@ -226,13 +227,18 @@ struct StudyArgs {
   std::vector<std::string> set;
   std::vector<double> re_star, theta, mu;
   std::vector<std::string> materials;
-  std::vector<double> sizes;      // onset: W or H values (default study.size_*)
-  std::vector<std::string> beds;  // onset: prepared beds, one per member
-  double theta_c = -1.0;          // onset: Θc of the Weibull excess (< 0: fitted)
-  int members = 0;                // 0: study.members
-  double tol = 0;                 // 0: study.tol
-  int fit_levels = -1;            // < 0: study.fit_levels
-  int jobs = 0;                   // 0: every core (one per MPI rank under mpirun)
+  std::vector<double> sizes;         // onset: W or H values (default study.size_*)
+  std::vector<std::string> beds;     // onset: prepared beds, one per member
+  double theta_c = -1.0;             // onset: Θc of the Weibull excess (< 0: fitted)
+  std::vector<double> lambdas;       // lift: λ values
+  std::vector<double> restitutions;  // hysteresis: e_n values
+  std::string reference;             // hysteresis: a second config (S-1 against S-3)
+  int onset_members = 0;             // hysteresis: ramps per (e_n, Re*) (0: study.members)
+  double onset_size = 0.0;           // hysteresis: W or H of the onset beds (0: the config's box)
+  int members = 0;                   // 0: study.members
+  double tol = 0;                    // 0: study.tol
+  int fit_levels = -1;               // < 0: study.fit_levels
+  int jobs = 0;                      // 0: every core (one per MPI rank under mpirun)
   std::string out;
   std::int64_t seed = -1;
   bool quiet = false, no_plot = false;
@@ -469,7 +475,7 @@ int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostr
                        re.size() == 1 ? "" : "s", c.integer("study.members"), ec.executor->describe(), in.out.string());
   const auto base_seed = static_cast<std::uint64_t>(c.integer("run.seed"));
   if (kind == "onset") return onset_study(a, c, *ec.executor, in, out, err);
-  if (kind == "threshold" || kind == "plateaus") {
+  if (kind == "threshold" || kind == "plateaus" || kind == "lift" || kind == "hysteresis") {
     ThresholdOptions o;
     o.members = static_cast<int>(c.integer("study.members"));
     o.search = ss;
@@ -494,6 +500,61 @@ int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostr
       if (!a.no_plot && draw_plot("plateaus", in.out, "", err))
         out << fmt::format("plot: {}\n", (in.out / "plateaus.png").string());
       return 0;
+    }
+    if (kind == "lift") {
+      std::vector<double> lambdas = a.lambdas.empty() ? std::vector<double>{0.0, 1.0, 2.0, 3.0} : a.lambdas;
+      std::sort(lambdas.begin(), lambdas.end());
+      lambdas.erase(std::unique(lambdas.begin(), lambdas.end()), lambdas.end());
+      for (double l : lambdas)
+        if (!(l >= 0.0 && l <= 100.0)) errors.push_back(fmt::format("--lambda {:g}: every λ must be in [0, 100]", l));
+      if (lambdas.front() != 0.0) errors.push_back("--lambda: the list must hold 0, the reference of the fit of c");
+      if (lambdas.size() < 2) errors.push_back("--lambda: at least one λ > 0 is needed");
+      if (!errors.empty()) {
+        print_errors(a.config, errors, err);
+        return 2;
+      }
+      for (double l : lambdas)
+        for (double r : re) {
+          o.re_stars.push_back(r);
+          o.labels.push_back(lift_label(l));
+          o.overrides.push_back({fmt::format("fluid.lift={:.17g}", l)});
+        }
+      in.plot = false;
+      const int rc = run_threshold(*ec.executor, in, o, &g_interrupted, out, err);
+      if (rc != 0) return rc;
+      write_lift(in.out, lambdas, static_cast<int>(c.integer("study.bootstrap")), base_seed + 11, !a.no_plot, out, err);
+      return 0;
+    }
+    if (kind == "hysteresis") {
+      HysteresisOptions h;
+      h.re_stars = re;
+      h.restitutions = a.restitutions.empty() ? std::vector<double>{0.1, 0.2, 0.5, 0.8, 0.9} : a.restitutions;
+      for (double e : h.restitutions)
+        if (!(e > 0.0 && e <= 1.0)) errors.push_back(fmt::format("--restitution {:g}: every e_n must be in (0, 1]", e));
+      if (a.onset_size != 0.0 && !(a.onset_size >= 1.0 && a.onset_size <= 1e5))
+        errors.push_back(fmt::format("--onset-size {:g}: must be in [1, 1e5] D", a.onset_size));
+      h.threshold = o;
+      h.onset_members = a.onset_members > 0 ? a.onset_members : o.members;
+      if (a.onset_size > 0) h.onset_sizes = {a.onset_size};
+      h.axis = c.text("study.size_axis") == "fill" ? SizeAxis::kFill : SizeAxis::kLength;
+      h.bootstrap = static_cast<int>(c.integer("study.bootstrap"));
+      if (!a.reference.empty()) {
+        StudyInput r = in;
+        std::string rstem;
+        if (!read_config_source(a.reference, r.config_text, rstem, err)) return 2;
+        r.source = a.reference;
+        PlanResult rp = plan_from_text(r.config_text, r.source, r.overrides);
+        if (!rp.plan) {
+          print_errors(a.reference, rp.errors, err);
+          return 2;
+        }
+        h.reference = r;
+      }
+      if (!errors.empty()) {
+        print_errors(a.config, errors, err);
+        return 2;
+      }
+      return run_hysteresis(*ec.executor, in, h, &g_interrupted, out, err);
     }
     o.re_stars = re;
     return run_threshold(*ec.executor, in, o, &g_interrupted, out, err);
@@ -522,6 +583,21 @@ void add_study_options(CLI::App* cmd, StudyArgs& a, const std::string& kind) {
                         : "Re* values, comma-separated (default: study.re_star_min … max)")
       ->delimiter(',')
       ->allow_extra_args(false);
+  if (kind == "lift")
+    cmd->add_option("--lambda", a.lambdas, "lift/drag ratios λ, comma-separated, with 0 (default 0,1,2,3)")
+        ->delimiter(',')
+        ->allow_extra_args(false);
+  if (kind == "hysteresis") {
+    cmd->add_option("--restitution", a.restitutions, "e_n values, comma-separated (default 0.1,0.2,0.5,0.8,0.9)")
+        ->delimiter(',')
+        ->allow_extra_args(false);
+    cmd->add_option("--reference", a.reference,
+                    "a second config or preset searched and ramped at its own e_n (e.g. S-1-quick against S-3-quick)");
+    cmd->add_option("--onset-members", a.onset_members, "onset ramps per (e_n, Re*) (default study.members)")
+        ->check(CLI::Range(1, 10000));
+    cmd->add_option("--onset-size", a.onset_size,
+                    "size of the onset beds in D (W or fill height per study.size_axis; default the config's box)");
+  }
   if (onset) {
     cmd->add_option("--sizes", a.sizes,
                     "sizes in D, comma-separated: W or fill height per study.size_axis (default study.size_min … max)")
@@ -665,6 +741,20 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
   StudyArgs sa;
   auto* sweep = app.add_subcommand("sweep", "grid of (Θ, Re*): fraction moving, mean t_s, mean q (SPEC §8)");
   add_study_options(sweep, sa, "sweep");
+  StudyArgs la;
+  auto* lift = app.add_subcommand("lift", "Θc(Re*) for each λ = F_l/F_d and the fit of c (SPEC §8)");
+  add_study_options(lift, la, "lift");
+  StudyArgs ha;
+  auto* hysteresis =
+      app.add_subcommand("hysteresis", "per e_n and Re*: Θc from cessation against the onset level of ramps (SPEC §8)");
+  add_study_options(hysteresis, ha, "hysteresis");
+  std::string profiles_dir, profiles_out;
+  bool profiles_no_plot = false;
+  auto* profiles = app.add_subcommand(
+      "profiles", "bed profiles at Θ ≈ Θc from a finished threshold study: φ, v_x, a_x and mobile-layer figures");
+  profiles->add_option("dir", profiles_dir, "the threshold study folder")->required()->check(CLI::ExistingDirectory);
+  profiles->add_option("--out", profiles_out, "folder for the outputs (default: the study folder)");
+  profiles->add_flag("--no-plot", profiles_no_plot, "write the CSV files only");
   StudyArgs oa;
   auto* onset = app.add_subcommand(
       "onset", "ensembles of onset ramps (static → mobile, SPEC §6) per Re* and size, then the Weibull analysis");
@@ -691,7 +781,7 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
   auto* plot = app.add_subcommand("plot", "redraw a study's plot from its CSV files");
   plot->add_option("kind", plot_kind, "shields (threshold folder), sweep (sweep folder) or bed (a final.xyz)")
       ->required()
-      ->check(CLI::IsMember({"shields", "sweep", "bed", "plateaus", "weibull"}));
+      ->check(CLI::IsMember({"shields", "sweep", "bed", "plateaus", "weibull", "lift", "hysteresis", "profiles"}));
   plot->add_option("dir", plot_dir, "the study folder, or for bed the .xyz file (writes bed.png beside it)")
       ->required()
       ->check(CLI::ExistingPath);
@@ -722,6 +812,13 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
     if (sweep->parsed()) return cmd_study("sweep", sa, out, err);
     if (plateaus->parsed()) return cmd_study("plateaus", pl, out, err);
     if (onset->parsed()) return cmd_study("onset", oa, out, err);
+    if (lift->parsed()) return cmd_study("lift", la, out, err);
+    if (hysteresis->parsed()) return cmd_study("hysteresis", ha, out, err);
+    if (profiles->parsed())
+      return write_profiles(profiles_dir, profiles_out.empty() ? profiles_dir : profiles_out, !profiles_no_plot, out,
+                            err)
+                 ? 0
+                 : 1;
     if (weibull->parsed()) {
       std::vector<OnsetRow> rows;
       for (const std::string& d : weibull_dirs) {

@@ -11,6 +11,16 @@
         DIR/weibull.csv, weibull_collapse.csv, tm.csv -> DIR/weibull.png, .svg: the
         collapse of the Θ_f distributions with the fitted Weibull, mean excess against
         size with the fitted slope and −1/α, and t_m against Θ_f
+    sedonset_plots.py lift DIR
+        DIR/lift.csv -> DIR/lift.png, .svg: Θc(Re*) per λ with the fitted law, and
+        1/Θc(λ) − 1/Θc(0) against λ with slope c
+    sedonset_plots.py hysteresis DIR
+        DIR/hysteresis.csv -> DIR/hysteresis.png, .svg: Θc(Re*) from cessation per e_n,
+        the onset level (mean Θ_f of the ramps) drawn over it
+    sedonset_plots.py profiles DIR
+        DIR/profiles_at_threshold.csv, profiles_by_re.csv -> DIR/profiles.png, .svg:
+        φ(z), v_x(z), a_x/(Θ g') at Θ ≈ Θc, and z_max, the mobile layer's velocity
+        ratio and acceleration against Re*
     sedonset_plots.py bed FILE.xyz OUT_STEM
         a 2D bed from a run's final.xyz (asperity clusters drawn asperity by asperity)
         -> OUT_STEM.png, OUT_STEM.svg
@@ -227,6 +237,141 @@ def plot_weibull(out_dir):
     save(fig, out_dir, "weibull")
 
 
+def log_axes_plain(*axes):
+    for ax in axes:
+        for a in (ax.xaxis, ax.yaxis):
+            a.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+            a.set_minor_formatter(matplotlib.ticker.NullFormatter())
+
+
+def plot_lift(out_dir):
+    rows = read_csv(os.path.join(out_dir, "lift.csv"))
+    lams = sorted({float(r["lambda"]) for r in rows})
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4.3))
+    c, c_lo, c_hi = num(rows[0], "c"), num(rows[0], "c_lo"), num(rows[0], "c_hi")
+    zero = {float(r["re_star"]): num(r, "theta_c") for r in rows if float(r["lambda"]) == 0.0}
+    for k, lam in enumerate(lams):
+        rr = sorted((r for r in rows if float(r["lambda"]) == lam), key=lambda r: float(r["re_star"]))
+        re = np.array([float(r["re_star"]) for r in rr])
+        tc = np.array([num(r, "theta_c") for r in rr])
+        lo = np.array([num(r, "theta_lo") for r in rr])
+        hi = np.array([num(r, "theta_hi") for r in rr])
+        col = plt.cm.viridis(k / max(1, len(lams) - 1))
+        ok = np.isfinite(tc)
+        ax.errorbar(re[ok], tc[ok], yerr=[tc[ok] - lo[ok], hi[ok] - tc[ok]], fmt="o-", color=col, capsize=3,
+                    label=f"λ = {lam:g}")
+        model = np.array([num(r, "theta_c_model") for r in rr])
+        if lam > 0:
+            ax.plot(re, model, "--", color=col, lw=1)
+            y = [1 / t - 1 / zero[x] for x, t in zip(re, tc) if np.isfinite(t) and np.isfinite(zero.get(x, np.nan))]
+            ax2.plot([lam] * len(y), y, "o", color=col)
+    lg = np.linspace(0, max(lams), 50)
+    ax2.plot(lg, c * lg, "k-", label=f"c = {c:.3g} [{c_lo:.3g}, {c_hi:.3g}]")
+    ax2.fill_between(lg, c_lo * lg, c_hi * lg, color="0.8", alpha=0.6)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("Re*")
+    ax.set_ylabel("Θc")
+    ax.set_title("Θc(Re*) per λ; dashed: Θc(0)/(1 + c Θc(0) λ)")
+    ax.legend(fontsize=8)
+    log_axes_plain(ax)
+    ax2.set_xlabel("λ = F_l / F_d")
+    ax2.set_ylabel("1/Θc(λ) − 1/Θc(0)")
+    ax2.set_title("the lift law is linear in 1/Θc")
+    ax2.legend(fontsize=8)
+    fig.tight_layout()
+    save(fig, out_dir, "lift")
+
+
+def plot_hysteresis(out_dir):
+    rows = read_csv(os.path.join(out_dir, "hysteresis.csv"))
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+    keys = []
+    for r in rows:
+        k = (r["set"], r["config"], r["drag"], float(r["e_n"]))
+        if k not in keys:
+            keys.append(k)
+    for i, (st, cfg, drag, e) in enumerate(keys):
+        rr = sorted((r for r in rows if (r["set"], r["config"], r["drag"], float(r["e_n"])) == (st, cfg, drag, e)),
+                    key=lambda r: float(r["re_star"]))
+        re = np.array([float(r["re_star"]) for r in rr])
+        tc = np.array([num(r, "theta_c") for r in rr])
+        lo = np.array([num(r, "theta_c_lo") for r in rr])
+        hi = np.array([num(r, "theta_c_hi") for r in rr])
+        om = np.array([num(r, "onset_theta_f_mean") for r in rr])
+        oe = np.array([num(r, "onset_theta_f_sem") for r in rr])
+        col = "k" if st == "reference" else plt.cm.plasma(i / max(1, len(keys)))
+        name = f"{os.path.basename(cfg)} ({drag}), e_n = {e:g}"
+        ok = np.isfinite(tc)
+        ax.errorbar(re[ok], tc[ok], yerr=[tc[ok] - lo[ok], hi[ok] - tc[ok]], fmt="o-", color=col, capsize=3,
+                    label=f"cessation Θc: {name}")
+        ok = np.isfinite(om)
+        if ok.any():
+            ax.errorbar(re[ok], om[ok], yerr=np.where(np.isfinite(oe[ok]), oe[ok], 0), fmt="s--", color=col,
+                        mfc="none", capsize=3, label=f"onset ⟨Θ_f⟩: {name}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("Re*")
+    ax.set_ylabel("Θ")
+    ax.set_title("hysteresis: beds stop (cessation) below where they start (onset)")
+    ax.legend(fontsize=6.5, ncol=1)
+    log_axes_plain(ax)
+    fig.tight_layout()
+    save(fig, out_dir, "hysteresis")
+
+
+def plot_profiles(out_dir):
+    at = read_csv(os.path.join(out_dir, "profiles_at_threshold.csv"))
+    by = read_csv(os.path.join(out_dir, "profiles_by_re.csv"))
+    groups = []
+    for r in by:
+        if r["group"] not in groups:
+            groups.append(r["group"])
+    fig, axes = plt.subplots(2, 3, figsize=(14, 8))
+    keys = [(r["group"], r["re_star"]) for r in by]
+    for k, (g, re) in enumerate(keys):
+        rr = [r for r in at if (r["group"], r["re_star"]) == (g, re)]
+        z = np.array([float(r["z"]) for r in rr])
+        col = plt.cm.viridis(k / max(1, len(keys) - 1))
+        lab = (f"{g}, " if g else "") + f"Re* = {float(re):g}"
+        axes[0, 0].plot([float(r["phi"]) for r in rr], z, color=col, label=lab)
+        axes[0, 1].plot([float(r["vx_grain"]) for r in rr], z, color=col, label=lab + " grains")
+        axes[0, 1].plot([float(r["vx_fluid"]) for r in rr], z, "--", color=col, lw=0.8)
+        axes[0, 2].plot([float(r["ax_over_theta_g"]) for r in rr], z, color=col, label=lab)
+    axes[0, 0].set_xlabel("φ")
+    axes[0, 1].set_xlabel("v_x / sqrt(g′D)  (dashed: fluid)")
+    axes[0, 1].set_xscale("symlog", linthresh=1e-3)
+    axes[0, 2].set_xlabel("a_x / (Θ g′)")
+    for ax in axes[0]:
+        ax.set_ylabel("z / D")
+    axes[0, 0].legend(fontsize=7)
+    axes[0, 0].set_title("packing fraction at Θ ≈ Θc")
+    axes[0, 1].set_title("grain and fluid velocity")
+    axes[0, 2].set_title("horizontal grain acceleration")
+    for gi, g in enumerate(groups):
+        rr = sorted((r for r in by if r["group"] == g), key=lambda r: float(r["re_star"]))
+        re = np.array([float(r["re_star"]) for r in rr])
+        col = plt.cm.Dark2(gi % 8)
+        lab = g or None
+        zm = np.array([num(r, "z_max") for r in rr])
+        ze = np.array([num(r, "z_max_sem") for r in rr])
+        surf = np.array([num(r, "bed_surface") for r in rr])
+        axes[1, 0].errorbar(re, zm, yerr=np.where(np.isfinite(ze), ze, 0), fmt="o-", color=col, capsize=3, label=lab)
+        axes[1, 0].plot(re, surf, ":", color=col)
+        axes[1, 1].plot(re, [num(r, "velocity_ratio") for r in rr], "o-", color=col, label=lab)
+        axes[1, 2].plot(re, [num(r, "ax_mobile") for r in rr], "o-", color=col, label=lab)
+    for ax in axes[1]:
+        ax.set_xscale("log")
+        ax.set_xlabel("Re*")
+    axes[1, 0].set_ylabel("z_max / D  (dotted: bed surface)")
+    axes[1, 1].set_ylabel("grain / fluid velocity, mobile layer")
+    axes[1, 2].set_ylabel("mean a_x / (Θ g′), mobile layer")
+    if any(groups):
+        axes[1, 0].legend(fontsize=7)
+    fig.tight_layout()
+    save(fig, out_dir, "profiles")
+
+
 def read_xyz(path):
     """The last frame of an extended XYZ file: header dict and rows as dicts."""
     with open(path) as f:
@@ -298,7 +443,8 @@ def plot_bed(xyz, stem):
 
 def main(argv):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("kind", choices=["shields", "sweep", "bed", "plateaus", "weibull"])
+    p.add_argument("kind", choices=["shields", "sweep", "bed", "plateaus", "weibull", "lift", "hysteresis",
+                                    "profiles"])
     p.add_argument("dir")
     p.add_argument("stem", nargs="?", default=None)
     p.add_argument("--convention", choices=["study", "stokes"], default="study")
@@ -309,6 +455,8 @@ def main(argv):
         plot_plateaus(a.dir)
     elif a.kind == "weibull":
         plot_weibull(a.dir)
+    elif a.kind in ("lift", "hysteresis", "profiles"):
+        {"lift": plot_lift, "hysteresis": plot_hysteresis, "profiles": plot_profiles}[a.kind](a.dir)
     elif a.kind == "shields":
         plot_shields(a.dir, a.convention)
     else:

@@ -1,5 +1,7 @@
 #include "io/files.hpp"
 
+#include <fmt/format.h>
+
 #include <sstream>
 #include <stdexcept>
 
@@ -42,6 +44,36 @@ std::string read_file(const std::filesystem::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+std::vector<std::map<std::string, std::string>> read_csv_table(const std::filesystem::path& path) {
+  std::istringstream in(read_file(path));
+  auto split = [](const std::string& line) {
+    std::vector<std::string> f;
+    std::size_t at = 0;
+    for (;;) {
+      const std::size_t comma = line.find(',', at);
+      f.push_back(line.substr(at, comma == std::string::npos ? std::string::npos : comma - at));
+      if (comma == std::string::npos) break;
+      at = comma + 1;
+    }
+    return f;
+  };
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> names = split(line);
+  std::vector<std::map<std::string, std::string>> rows;
+  for (int line_no = 2; std::getline(in, line); ++line_no) {
+    if (line.empty()) continue;
+    const std::vector<std::string> f = split(line);
+    if (f.size() != names.size())
+      throw std::runtime_error(
+          fmt::format("{}:{}: {} fields, the header has {}", path.string(), line_no, f.size(), names.size()));
+    std::map<std::string, std::string> row;
+    for (std::size_t k = 0; k < f.size(); ++k) row[names[k]] = f[k];
+    rows.push_back(std::move(row));
+  }
+  return rows;
 }
 
 }  // namespace sedonset

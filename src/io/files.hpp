@@ -4,7 +4,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
+#include <vector>
 
 namespace sedonset {
 
@@ -27,5 +29,10 @@ class StreamingFile {
 };
 
 std::string read_file(const std::filesystem::path& path);
+
+/// A CSV file with a header row (sedonset's own: no quoting, no commas in fields), as
+/// rows of column name → text. Throws std::runtime_error naming the file and the line
+/// when a row has the wrong number of fields.
+std::vector<std::map<std::string, std::string>> read_csv_table(const std::filesystem::path& path);
 
 }  // namespace sedonset

@@ -23,6 +23,7 @@ namespace {
 
 /// One (Re*, size) ensemble.
 struct Group {
+  std::string entry;  ///< OnsetStudyOptions::labels[i], or empty
   double re_star = 0.0;
   double size = 0.0;
   std::size_t n = 0;
@@ -48,65 +49,46 @@ double value_or_nan(const std::string& s) { return s.empty() ? NAN : std::stod(s
 }  // namespace
 
 std::string onset_csv(const std::vector<OnsetRow>& rows) {
-  std::string csv = "re_star,size_axis,size,n,member,seed,status,theta_f,t_m,q_steady,t_end,wall_seconds,dir\n";
+  std::string csv = "group,re_star,size_axis,size,n,member,seed,status,theta_f,t_m,q_steady,t_end,wall_seconds,dir\n";
   for (const OnsetRow& r : rows)
-    csv += fmt::format("{:.10g},{},{:.10g},{},{},{},{},{},{},{},{},{:.3f},{}\n", r.re_star, r.axis, r.size, r.n,
-                       r.member, r.seed, r.status, csv_number(r.theta_f), csv_number(r.t_m), csv_number(r.q_steady),
-                       csv_number(r.t_end), r.wall_seconds, r.dir);
+    csv += fmt::format("{},{:.10g},{},{:.10g},{},{},{},{},{},{},{},{},{:.3f},{}\n", r.group, r.re_star, r.axis, r.size,
+                       r.n, r.member, r.seed, r.status, csv_number(r.theta_f), csv_number(r.t_m),
+                       csv_number(r.q_steady), csv_number(r.t_end), r.wall_seconds, r.dir);
   return csv;
 }
 
 std::vector<OnsetRow> read_onset_csv(const std::filesystem::path& file) {
   if (!std::filesystem::is_regular_file(file))
     throw std::runtime_error(fmt::format("{}: no such file (an onset study folder holds onset.csv)", file.string()));
-  std::istringstream in(read_file(file));
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  {
-    std::istringstream h(line);
-    std::string c;
-    while (std::getline(h, c, ',')) names.push_back(c);
-  }
-  auto col = [&](const char* name) {
-    const auto it = std::find(names.begin(), names.end(), name);
-    if (it == names.end()) throw std::runtime_error(fmt::format("{}: no column {}", file.string(), name));
-    return static_cast<std::size_t>(it - names.begin());
-  };
-  const std::size_t c_re = col("re_star"), c_axis = col("size_axis"), c_size = col("size"), c_n = col("n"),
-                    c_m = col("member"), c_seed = col("seed"), c_status = col("status"), c_tf = col("theta_f"),
-                    c_tm = col("t_m"), c_q = col("q_steady"), c_te = col("t_end"), c_w = col("wall_seconds"),
-                    c_dir = col("dir");
   std::vector<OnsetRow> rows;
-  int line_no = 1;
-  while (std::getline(in, line)) {
+  std::size_t line_no = 1;
+  for (const auto& f : read_csv_table(file)) {
     ++line_no;
-    if (line.empty()) continue;
-    std::vector<std::string> f;
-    std::istringstream l(line);
-    std::string c;
-    while (std::getline(l, c, ',')) f.push_back(c);
-    if (f.size() + 1 == names.size()) f.emplace_back();  // empty last field
+    auto at = [&](const char* name) -> const std::string& {
+      const auto it = f.find(name);
+      if (it == f.end()) throw std::runtime_error(fmt::format("{}: no column {}", file.string(), name));
+      return it->second;
+    };
+    OnsetRow r;
     try {
-      if (f.size() != names.size()) throw std::invalid_argument("field count");
-      OnsetRow r;
-      r.re_star = std::stod(f[c_re]);
-      r.axis = f[c_axis];
-      r.size = std::stod(f[c_size]);
-      r.n = static_cast<std::size_t>(std::stoul(f[c_n]));
-      r.member = std::stoi(f[c_m]);
-      r.seed = std::stoull(f[c_seed]);
-      r.status = f[c_status];
-      r.theta_f = value_or_nan(f[c_tf]);
-      r.t_m = value_or_nan(f[c_tm]);
-      r.q_steady = value_or_nan(f[c_q]);
-      r.t_end = value_or_nan(f[c_te]);
-      r.wall_seconds = value_or_nan(f[c_w]);
-      r.dir = f[c_dir];
-      rows.push_back(std::move(r));
-    } catch (const std::exception&) {
-      throw std::runtime_error(fmt::format("{}:{}: not an onset.csv row: {}", file.string(), line_no, line));
+      if (f.count("group")) r.group = f.at("group");
+      r.re_star = std::stod(at("re_star"));
+      r.axis = at("size_axis");
+      r.size = std::stod(at("size"));
+      r.n = static_cast<std::size_t>(std::stoul(at("n")));
+      r.member = std::stoi(at("member"));
+      r.seed = std::stoull(at("seed"));
+      r.status = at("status");
+      r.theta_f = value_or_nan(at("theta_f"));
+      r.t_m = value_or_nan(at("t_m"));
+      r.q_steady = value_or_nan(at("q_steady"));
+      r.t_end = value_or_nan(at("t_end"));
+      r.wall_seconds = value_or_nan(at("wall_seconds"));
+      r.dir = at("dir");
+    } catch (const std::logic_error&) {  // std::stod and friends
+      throw std::runtime_error(fmt::format("{}:{}: not a number where onset.csv has one", file.string(), line_no));
     }
+    rows.push_back(std::move(r));
   }
   return rows;
 }
@@ -115,18 +97,21 @@ bool write_weibull(const std::filesystem::path& out_dir, const std::vector<Onset
                    std::optional<double> theta_c, int bootstrap, std::uint64_t seed, bool plot, std::ostream& out,
                    std::ostream& log) {
   // Per Re*, per size: the mobilised members' Θ_f (sizes sorted).
-  std::map<double, std::map<double, std::vector<const OnsetRow*>>> by;
-  for (const OnsetRow& r : rows) by[r.re_star][r.size].push_back(&r);
+  std::map<std::pair<std::string, double>, std::map<double, std::vector<const OnsetRow*>>> by;
+  for (const OnsetRow& r : rows) by[{r.group, r.re_star}][r.size].push_back(&r);
   std::string csv =
-      "re_star,size_axis,size,n,members,mobilised,censored,failed,mean_theta_f,theta_c,theta_c_lo,theta_c_hi,"
+      "group,re_star,size_axis,size,n,members,mobilised,censored,failed,mean_theta_f,theta_c,theta_c_lo,theta_c_hi,"
       "theta_c_given,alpha,alpha_lo,alpha_hi,beta,beta_lo,beta_hi,mean_excess,ks_d,ks_p,slope,slope_lo,slope_hi,"
       "minus_inv_alpha,minus_inv_alpha_lo,minus_inv_alpha_hi\n";
-  std::string collapse = "re_star,size,excess_over_mean,cdf\n";
-  std::string tm = "re_star,theta_lo,theta_hi,theta_mid,t_m_mean,t_m_sem,count\n";
+  std::string collapse = "group,re_star,size,excess_over_mean,cdf\n";
+  std::string tm = "group,re_star,theta_lo,theta_hi,theta_mid,t_m_mean,t_m_sem,count\n";
   bool any = false;
   out << fmt::format("{:>9} {:>8} {:>5} {:>9} {:>10} {:>22} {:>20} {:>9} {:>7} {:>24}\n", "Re*", "size", "fits",
                      "⟨Θ_f⟩", "Θc", "α [95 %]", "β [95 %]", "KS p", "", "slope [95 %] vs −1/α");
-  for (const auto& [re, sizes] : by) {
+  for (const auto& [key, sizes] : by) {
+    const std::string& grp = key.first;
+    const double re = key.second;
+    const std::string gp = grp.empty() ? "" : grp + ", ";
     std::vector<std::vector<double>> samples;
     std::vector<double> used_sizes;
     struct Counts {
@@ -151,8 +136,9 @@ bool write_weibull(const std::filesystem::path& out_dir, const std::vector<Onset
       }
       c.mobilised = static_cast<int>(tf.size());
       if (tf.size() < 3) {
-        log << fmt::format("sedonset weibull: Re* = {:g}, size {:g}: {} mobilised members, too few to fit (3 needed)\n",
-                           re, size, tf.size());
+        log << fmt::format(
+            "sedonset weibull: {}Re* = {:g}, size {:g}: {} mobilised members, too few to fit (3 needed)\n", gp, re,
+            size, tf.size());
         continue;
       }
       double s = 0;
@@ -165,7 +151,8 @@ bool write_weibull(const std::filesystem::path& out_dir, const std::vector<Onset
     if (samples.empty()) continue;
     const WeibullAnalysis a = analyse_weibull(samples, used_sizes, theta_c, bootstrap, seed);
     if (!a.fit.ok) {
-      log << fmt::format("sedonset weibull: Re* = {:g}: the fit failed (Θ_f all equal, or not above --theta-c)\n", re);
+      log << fmt::format("sedonset weibull: {}Re* = {:g}: the fit failed (Θ_f all equal, or not above --theta-c)\n", gp,
+                         re);
       continue;
     }
     any = true;
@@ -174,27 +161,27 @@ bool write_weibull(const std::filesystem::path& out_dir, const std::vector<Onset
     for (std::size_t g = 0; g < samples.size(); ++g) {
       const Counts& c = counts[g];
       csv += fmt::format(
-          "{:.10g},{},{:.10g},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", re, c.axis,
-          used_sizes[g], c.n, c.members, c.mobilised, c.censored, c.failed, csv_number(c.mean), csv_number(f.theta_c),
-          csv_number(a.theta_c.lo), csv_number(a.theta_c.hi), theta_c ? "true" : "false", csv_number(f.alpha),
-          csv_number(a.alpha.lo), csv_number(a.alpha.hi), csv_number(f.beta[g]), csv_number(a.beta[g].lo),
-          csv_number(a.beta[g].hi), csv_number(a.mean_excess[g]), csv_number(a.ks[g]), csv_number(a.ks_p[g]),
-          csv_number(a.slope), csv_number(a.slope_ci.lo), csv_number(a.slope_ci.hi), csv_number(inv),
-          csv_number(-1.0 / a.alpha.lo), csv_number(-1.0 / a.alpha.hi));
+          "{},{:.10g},{},{:.10g},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", grp, re,
+          c.axis, used_sizes[g], c.n, c.members, c.mobilised, c.censored, c.failed, csv_number(c.mean),
+          csv_number(f.theta_c), csv_number(a.theta_c.lo), csv_number(a.theta_c.hi), theta_c ? "true" : "false",
+          csv_number(f.alpha), csv_number(a.alpha.lo), csv_number(a.alpha.hi), csv_number(f.beta[g]),
+          csv_number(a.beta[g].lo), csv_number(a.beta[g].hi), csv_number(a.mean_excess[g]), csv_number(a.ks[g]),
+          csv_number(a.ks_p[g]), csv_number(a.slope), csv_number(a.slope_ci.lo), csv_number(a.slope_ci.hi),
+          csv_number(inv), csv_number(-1.0 / a.alpha.lo), csv_number(-1.0 / a.alpha.hi));
       std::vector<double> y = samples[g];
       std::sort(y.begin(), y.end());
       for (std::size_t i = 0; i < y.size(); ++i)
-        collapse +=
-            fmt::format("{:.10g},{:.10g},{:.10g},{:.10g}\n", re, used_sizes[g], (y[i] - f.theta_c) / a.mean_excess[g],
-                        (static_cast<double>(i) + 0.5) / static_cast<double>(y.size()));
-      out << fmt::format(
-          "{:>9.4g} {:>8g} {:>5} {:>9.4g} {:>10.4g} {:>22} {:>20} {:>9.3g} {:>7} {:>24}\n", re, used_sizes[g],
-          c.mobilised, c.mean, f.theta_c, fmt::format("{:.3g} [{:.3g}, {:.3g}]", f.alpha, a.alpha.lo, a.alpha.hi),
-          fmt::format("{:.3g} [{:.3g}, {:.3g}]", f.beta[g], a.beta[g].lo, a.beta[g].hi), a.ks_p[g],
-          c.censored ? fmt::format("{} cens", c.censored) : "",
-          std::isfinite(a.slope)
-              ? fmt::format("{:.3g} [{:.3g}, {:.3g}] vs {:.3g}", a.slope, a.slope_ci.lo, a.slope_ci.hi, inv)
-              : "–");
+        collapse += fmt::format("{},{:.10g},{:.10g},{:.10g},{:.10g}\n", grp, re, used_sizes[g],
+                                (y[i] - f.theta_c) / a.mean_excess[g],
+                                (static_cast<double>(i) + 0.5) / static_cast<double>(y.size()));
+      out << fmt::format("{}{:>9.4g} {:>8g} {:>5} {:>9.4g} {:>10.4g} {:>22} {:>20} {:>9.3g} {:>7} {:>24}\n",
+                         grp.empty() ? "" : fmt::format("{:<12}", grp), re, used_sizes[g], c.mobilised, c.mean,
+                         f.theta_c, fmt::format("{:.3g} [{:.3g}, {:.3g}]", f.alpha, a.alpha.lo, a.alpha.hi),
+                         fmt::format("{:.3g} [{:.3g}, {:.3g}]", f.beta[g], a.beta[g].lo, a.beta[g].hi), a.ks_p[g],
+                         c.censored ? fmt::format("{} cens", c.censored) : "",
+                         std::isfinite(a.slope) ? fmt::format("{:.3g} [{:.3g}, {:.3g}] vs {:.3g}", a.slope,
+                                                              a.slope_ci.lo, a.slope_ci.hi, inv)
+                                                : "–");
     }
     // t_m against Θ_f (all sizes): means in up to 8 bins of equal width in ln Θ_f.
     if (!all_theta.empty()) {
@@ -217,8 +204,8 @@ bool write_weibull(const std::filesystem::path& out_dir, const std::vector<Onset
         const double sem =
             v.size() > 1 ? std::sqrt(s2 / static_cast<double>(v.size() - 1) / static_cast<double>(v.size())) : NAN;
         const double t_lo = lo * std::exp(w * b), t_hi = w > 0 ? lo * std::exp(w * (b + 1)) : hi;
-        tm += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{},{}\n", re, t_lo, t_hi, std::sqrt(t_lo * t_hi), m,
-                          csv_number(sem), v.size());
+        tm += fmt::format("{},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{},{}\n", grp, re, t_lo, t_hi,
+                          std::sqrt(t_lo * t_hi), m, csv_number(sem), v.size());
       }
     }
   }
@@ -245,16 +232,21 @@ int run_onset(Executor& ex, const StudyInput& in, const OnsetStudyOptions& opt, 
   const RunPlan& bp = *base.plan;
   const double fill = bp.config.real("system.fill_height");
   std::vector<Group> groups;
-  for (double re : opt.re_stars) {
+  for (std::size_t ei = 0; ei < opt.re_stars.size(); ++ei) {
+    const double re = opt.re_stars[ei];
+    const std::string entry = ei < opt.labels.size() ? opt.labels[ei] : "";
+    const std::vector<std::string> extra = ei < opt.overrides.size() ? opt.overrides[ei] : std::vector<std::string>{};
+    const std::string prefix = entry.empty() ? "" : entry + "/";
     if (opt.sizes.empty()) {
-      groups.push_back({re, bp.lx, bp.n, "box", {}});
+      groups.push_back({entry, re, bp.lx, bp.n, prefix + "box", extra});
       continue;
     }
     for (double s : opt.sizes) {
-      Group g{re, s, 0, size_label(opt.axis, s), {}};
+      Group g{entry, re, s, 0, prefix + size_label(opt.axis, s), extra};
       const double lx = opt.axis == SizeAxis::kLength ? s : bp.lx;
       g.n = grains_for(bp, lx, opt.axis == SizeAxis::kLength ? fill : s);
-      g.overrides = {fmt::format("system.lx={:.17g}", lx), fmt::format("system.n={}", g.n)};
+      g.overrides.push_back(fmt::format("system.lx={:.17g}", lx));
+      g.overrides.push_back(fmt::format("system.n={}", g.n));
       if (bp.dim == 3) g.overrides.push_back(fmt::format("system.ly={:.17g}", bp.ly));
       if (opt.axis == SizeAxis::kFill) g.overrides.push_back(fmt::format("system.fill_height={:.17g}", s));
       groups.push_back(std::move(g));
@@ -264,6 +256,8 @@ int run_onset(Executor& ex, const StudyInput& in, const OnsetStudyOptions& opt, 
                           {"source", in.source},
                           {"overrides", in.overrides},
                           {"re_star", opt.re_stars},
+                          {"labels", opt.labels},
+                          {"group_overrides", opt.overrides},
                           {"size_axis", opt.sizes.empty() ? "box" : to_string(opt.axis)},
                           {"sizes", opt.sizes},
                           {"members", opt.members},
@@ -309,6 +303,7 @@ int run_onset(Executor& ex, const StudyInput& in, const OnsetStudyOptions& opt, 
     const Group& g = groups[m.key.group];
     const RunRecord& r = m.record;
     OnsetRow row;
+    row.group = g.entry;
     row.re_star = g.re_star;
     row.axis = opt.sizes.empty() ? "box" : to_string(opt.axis);
     row.size = g.size;

@@ -31,6 +31,11 @@ std::string to_string(SizeAxis a);
 
 struct OnsetStudyOptions {
   std::vector<double> re_stars;
+  /// Optional, parallel to re_stars (as ThresholdOptions'): a label and extra overrides
+  /// per entry (the hysteresis study: one e_n and Θ_prep per entry). Every size is run
+  /// for each entry; folders runs/LABEL/SIZE/re_R/mNN; a `group` column names the label.
+  std::vector<std::string> labels;
+  std::vector<std::vector<std::string>> overrides;
   SizeAxis axis = SizeAxis::kLength;
   std::vector<double> sizes;  ///< empty: the config's own box only
   int members = 10;
@@ -42,6 +47,7 @@ struct OnsetStudyOptions {
 
 /// One member's outcome, as onset.csv holds it.
 struct OnsetRow {
+  std::string group;  ///< the entry's label (empty for a plain onset study)
   double re_star = 0.0;
   std::string axis;   ///< "length", "fill" or "box"
   double size = 0.0;  ///< W or H (D); box: lx

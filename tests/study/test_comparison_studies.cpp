@@ -1,0 +1,118 @@
+// `sedonset lift`, `hysteresis` and `profiles` end to end on a tiny 2D bed (24 grains,
+// runs of ~0.1 s): the files, their consistency with the threshold searches they are
+// built on, the physics they must show, and clear errors.
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include <fstream>
+
+#include "helpers.hpp"
+#include "io/files.hpp"
+
+using namespace sedonset;
+using testkit::cli;
+
+namespace {
+
+const char* kTiny =
+    "[system]\ndim = 2\nn = 24\nfill_height = 3.0\n"
+    "[contact]\nrestitution = 0.5\n"
+    "[fluid]\ntheta = 0.1\nre_star = 10.0\ndrag = \"linear\"\n"
+    "[run]\nt_max = 40.0\n"
+    "[onset]\ndwell = 2.0\nhold_max = 15.0\ntheta_max = 0.8\n"
+    "[study]\nmembers = 3\ntol = 0.3\ntheta_lo = 0.06\ntheta_hi = 0.3\ntheta_max = 1.0\nbootstrap = 50\n";
+
+std::filesystem::path write_config(const std::filesystem::path& dir, const std::string& name, std::string text) {
+  std::ofstream(dir / name) << text;
+  return dir / name;
+}
+
+using Table = std::vector<std::map<std::string, std::string>>;
+double num(const std::map<std::string, std::string>& r, const char* k) { return std::stod(r.at(k)); }
+
+}  // namespace
+
+TEST(LiftStudy, LiftLowersTheThresholdAndGivesAPositiveConstant) {
+  const auto dir = testkit::temp_dir("lift_study");
+  const auto cfg = write_config(dir, "tiny.toml", kTiny).string();
+  const auto r = cli({"lift", cfg, "--re-star", "1,10", "--lambda", "0,2", "--out", (dir / "l").string(), "--quiet",
+                      "--no-plot", "--jobs", "2"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Table lift = read_csv_table(dir / "l" / "lift.csv");
+  ASSERT_EQ(lift.size(), 4u);
+  std::map<std::pair<double, double>, double> tc;
+  for (const auto& row : lift) tc[{num(row, "re_star"), num(row, "lambda")}] = num(row, "theta_c");
+  // Lift pushes surface grains up, so the bed moves at a lower Θ at both Re*.
+  auto at_ = [&](double re, double lam) { return tc[std::make_pair(re, lam)]; };
+  EXPECT_LT(at_(1.0, 2.0), at_(1.0, 0.0));
+  EXPECT_LT(at_(10.0, 2.0), at_(10.0, 0.0));
+  // c is the least-squares slope of 1/Θc(λ) − 1/Θc(0) against λ, recomputed here.
+  double sxy = 0, sxx = 0;
+  for (double re : {1.0, 10.0}) sxy += 2.0 * (1 / at_(re, 2.0) - 1 / at_(re, 0.0)), sxx += 4.0;
+  EXPECT_NEAR(num(lift[0], "c"), sxy / sxx, 1e-8 * sxy / sxx);
+  EXPECT_GT(num(lift[0], "c"), 0.0);
+  EXPECT_LE(num(lift[0], "c_lo"), num(lift[0], "c"));
+  EXPECT_GE(num(lift[0], "c_hi"), num(lift[0], "c"));
+  // The thresholds are those of the searches (threshold.csv, one group per λ).
+  const Table th = read_csv_table(dir / "l" / "threshold.csv");
+  for (const auto& row : th)
+    EXPECT_EQ(at_(num(row, "re_star"), row.at("group") == "lambda_2" ? 2.0 : 0.0), num(row, "theta_c"));
+
+  // Profiles of the same study: the moving members at each search's lowest mobile level.
+  const auto p = cli({"profiles", (dir / "l").string(), "--no-plot"});
+  ASSERT_EQ(p.code, 0) << p.err;
+  const Table by = read_csv_table(dir / "l" / "profiles_by_re.csv");
+  ASSERT_EQ(by.size(), 4u);
+  for (std::size_t k = 0; k < by.size(); ++k) {
+    EXPECT_EQ(by[k].at("theta"), th[k].at("theta_hi"));
+    EXPECT_GE(num(by[k], "members_moving"), 2);  // a mobile level: a majority of 3 moves
+    EXPECT_GT(num(by[k], "z_max"), 0.5 * num(by[k], "bed_surface"));
+    EXPECT_GT(num(by[k], "velocity_ratio"), 0.0);
+    EXPECT_LT(num(by[k], "velocity_ratio"), 1.0);  // grains lag the fluid that drags them
+  }
+  const Table at = read_csv_table(dir / "l" / "profiles_at_threshold.csv");
+  EXPECT_EQ(at.size() % 4, 0u);
+  EXPECT_GT(at.size(), 4u * 10u);
+
+  const auto bad = cli({"lift", cfg, "--lambda", "1,2", "--out", (dir / "b").string(), "--quiet"});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--lambda: the list must hold 0"), std::string::npos) << bad.err;
+}
+
+TEST(HysteresisStudy, OnsetAboveCessationForBothConfigs) {
+  const auto dir = testkit::temp_dir("hysteresis_study");
+  const auto cfg = write_config(dir, "tiny.toml", kTiny).string();
+  std::string quad = kTiny;
+  quad.replace(quad.find("\"linear\""), 8, "\"quadratic\"");
+  quad.replace(quad.find("restitution = 0.5"), 17, "restitution = 0.9");
+  const auto ref = write_config(dir, "quad.toml", quad).string();
+  const auto r = cli({"hysteresis", cfg, "--re-star", "10", "--restitution", "0.5", "--reference", ref,
+                      "--onset-members", "3", "--out", (dir / "h").string(), "--quiet", "--no-plot", "--jobs", "2"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Table h = read_csv_table(dir / "h" / "hysteresis.csv");
+  ASSERT_EQ(h.size(), 2u);
+  EXPECT_EQ(h[0].at("set"), "main");
+  EXPECT_EQ(h[0].at("drag"), "linear");
+  EXPECT_EQ(num(h[0], "e_n"), 0.5);
+  EXPECT_EQ(h[1].at("set"), "reference");
+  EXPECT_EQ(h[1].at("drag"), "quadratic");
+  EXPECT_EQ(num(h[1], "e_n"), 0.9);
+  for (const auto& row : h) {
+    ASSERT_EQ(row.at("state"), "bracketed");
+    EXPECT_EQ(num(row, "onset_members"), 3);
+    EXPECT_EQ(num(row, "onset_mobilised"), 3);
+    // Static beds resist more than mobile beds can be kept moving: the onset level lies
+    // above the cessation threshold (the hysteresis of SPEC §8): for these seeds by 65 %
+    // (linear drag, e_n = 0.5) and 8 % (quadratic, e_n = 0.9).
+    EXPECT_GT(num(row, "onset_over_cessation"), 1.0) << row.at("set");
+    EXPECT_NEAR(num(row, "onset_over_cessation"), num(row, "onset_theta_f_mean") / num(row, "theta_c"), 1e-8);
+  }
+  // Each part keeps its own study folders, and the ramps started below Θc: Θ_prep = Θc_lo / 2.
+  for (const char* f :
+       {"cessation/threshold.csv", "onset/onset.csv", "reference/cessation/threshold.csv", "reference/onset/onset.csv"})
+    EXPECT_TRUE(std::filesystem::exists(dir / "h" / f)) << f;
+  const std::string member =
+      read_file(dir / "h" / "onset" / "runs" / "e_0.5" / "box" / "re_10" / "m00" / "config.toml");
+  EXPECT_NE(member.find(fmt::format("theta_prep = {}", 0.5 * num(h[0], "theta_c_lo"))), std::string::npos) << member;
+}

@@ -152,8 +152,9 @@ int run_hysteresis(Executor& ex, const StudyInput& in, const HysteresisOptions& 
     for (const Entry& en : entries)
       for (double re : opt.re_stars)
         to.re_stars.push_back(re), to.labels.push_back(en.label), to.overrides.push_back(en.overrides);
-    log << fmt::format("sedonset hysteresis: {} ({}): cessation, {} searches\n", set.name, set.input.source,
-                       to.re_stars.size());
+    if (!in.quiet)
+      log << fmt::format("sedonset hysteresis: {} ({}): cessation, {} searches\n", set.name, set.input.source,
+                         to.re_stars.size());
     if (const int rc = run_threshold(ex, ci, to, interrupt, out, log); rc != 0) return rc;
     std::map<std::pair<std::string, std::string>, Row> tc;  // (label, re_star text) → threshold row
     for (const Row& r : table(ci.out / "threshold.csv", "written by the cessation step"))
@@ -181,8 +182,9 @@ int run_hysteresis(Executor& ex, const StudyInput& in, const HysteresisOptions& 
       oi.out = base / "onset";
       oi.plot = false;
       oi.overrides.push_back("run.protocol=\"onset\"");
-      log << fmt::format("sedonset hysteresis: {} ({}): onset, {} ensembles of {} ramps\n", set.name, set.input.source,
-                         oo.re_stars.size(), oo.members);
+      if (!in.quiet)
+        log << fmt::format("sedonset hysteresis: {} ({}): onset, {} ensembles of {} ramps\n", set.name,
+                           set.input.source, oo.re_stars.size(), oo.members);
       if (const int rc = run_onset(ex, oi, oo, interrupt, out, log); rc != 0) return rc;
       rows = read_onset_csv(oi.out / "onset.csv");
     }

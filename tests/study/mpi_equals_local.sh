@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The same small threshold study under `mpirun -np 2` and locally: every output but the
+# The same small studies under `mpirun -np 2` and locally: every output but the
 # wall-clock column must be identical (issue: "CI runs a small study under mpirun -np 2
 # and checks it equals the local one"). Usage: mpi_equals_local.sh SEDONSET MPIRUN WORKDIR
 set -euo pipefail
@@ -18,6 +18,10 @@ re_star = 10.0
 drag = "linear"
 [run]
 t_max = 40.0
+[onset]
+dwell = 2.0
+hold_max = 15.0
+theta_max = 0.8
 [study]
 members = 3
 tol = 0.3
@@ -36,5 +40,17 @@ for f in threshold.csv levels.csv shields_fits.csv study.json config.toml; do
 done
 diff <(strip "$work/local/runs.csv") <(strip "$work/mpi/runs.csv") >/dev/null || { echo "differs: runs.csv"; status=1; }
 [ -s "$work/mpi/threshold.csv" ] || { echo "no threshold.csv from the MPI run"; status=1; }
-[ $status -eq 0 ] && echo "MPI study equals the local one ($(($(wc -l <"$work/mpi/runs.csv") - 1)) runs)"
+# Two studies in a row on one executor (a threshold search, then onset ramps from beds
+# prepared below its Θc): the hysteresis study.
+hargs=(hysteresis "$work/tiny.toml" --re-star 10 --restitution 0.5 --onset-members 3 --quiet --no-plot)
+"$bin" "${hargs[@]}" --jobs 2 --out "$work/hlocal" >/dev/null
+"$mpirun" -np 2 --oversubscribe "$bin" "${hargs[@]}" --jobs 1 --out "$work/hmpi" >"$work/hmpi.out"
+for f in hysteresis.csv cessation/threshold.csv onset/weibull.csv; do
+  cmp -s "$work/hlocal/$f" "$work/hmpi/$f" || { echo "differs: $f"; diff "$work/hlocal/$f" "$work/hmpi/$f" | head; status=1; }
+done
+ostrip() { cut -d, -f1-12,14- "$1"; }  # onset.csv without wall_seconds (column 13)
+diff <(ostrip "$work/hlocal/onset/onset.csv") <(ostrip "$work/hmpi/onset/onset.csv") >/dev/null ||
+  { echo "differs: onset/onset.csv"; status=1; }
+[ -s "$work/hmpi/hysteresis.csv" ] || { echo "no hysteresis.csv from the MPI run"; status=1; }
+[ $status -eq 0 ] && echo "MPI studies equal the local ones ($(($(wc -l <"$work/mpi/runs.csv") - 1)) threshold runs, $(($(wc -l <"$work/hmpi/onset/onset.csv") - 1)) onset ramps)"
 exit $status

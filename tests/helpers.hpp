@@ -53,6 +53,16 @@ std::vector<Vec<D>> unwrapped_by_id(const Engine<D>& e) {
   return x;
 }
 
+/// The tiny 2D bed of the study tests (24 disks, 3 D fill, linear drag at Re* = 10,
+/// e_n = 0.5: a run takes ~0.1 s), followed by `rest` (more TOML: [run], [study], …).
+/// With a Θ it is a cessation bed; without, an onset ramp sets Θ itself.
+inline std::string tiny_bed(const std::string& theta_line, const std::string& rest) {
+  return "[system]\ndim = 2\nn = 24\nfill_height = 3.0\n"
+         "[contact]\nrestitution = 0.5\n"
+         "[fluid]\n" +
+         theta_line + "re_star = 10.0\ndrag = \"linear\"\n" + rest;
+}
+
 struct CliResult {
   int code;
   std::string out, err;

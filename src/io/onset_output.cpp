@@ -180,16 +180,7 @@ RunOutcome onset_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& l
   j["prep_seed"] = oo.prep_seed;
   j["prep_t_stop"] = oo.prep_t_stop >= 0 ? nlohmann::ordered_json(oo.prep_t_stop) : nlohmann::ordered_json(nullptr);
   j["theta_prep"] = plan.onset.theta_prep;
-  j["re_star"] = plan.fluid_inputs.re_star;
-  j["re_star_convention"] = to_string(plan.fluid_inputs.convention);
-  j["tau_c"] = plan.tau_c;
-  j["dt"] = plan.engine.dt;
-  j["steps"] = oo.steps;
-  j["n"] = plan.n;
-  j["dim"] = plan.dim;
-  j["lx"] = plan.lx;
-  if (D == 3) j["ly"] = plan.ly;
-  j["seed"] = plan.seed;
+  add_run_fields(j, plan, oo.steps);
   j["message"] = r.message;
   j["wall_seconds"] = oo.wall_seconds;
   nlohmann::ordered_json levels = nlohmann::ordered_json::array();

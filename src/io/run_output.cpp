@@ -47,6 +47,19 @@ std::string xyz_frame(const Engine<D>& e) {
   return out;
 }
 
+void add_run_fields(nlohmann::ordered_json& j, const RunPlan& plan, long steps) {
+  j["re_star"] = plan.fluid_inputs.re_star;
+  j["re_star_convention"] = to_string(plan.fluid_inputs.convention);
+  j["tau_c"] = plan.tau_c;
+  j["dt"] = plan.engine.dt;
+  j["steps"] = steps;
+  j["n"] = plan.n;
+  j["dim"] = plan.dim;
+  j["lx"] = plan.lx;
+  if (plan.dim == 3) j["ly"] = plan.ly;
+  j["seed"] = plan.seed;
+}
+
 std::string format_duration(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "--:--";
   const long s = std::lround(seconds);
@@ -112,17 +125,8 @@ RunOutcome run_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& log
   j["phi_bulk"] = r.bed.phi_bulk;
   j["bed_surface"] = r.bed.surface;
   j["theta"] = plan.fluid_inputs.theta;
-  j["re_star"] = plan.fluid_inputs.re_star;
-  j["re_star_convention"] = to_string(plan.fluid_inputs.convention);
+  add_run_fields(j, plan, r.steps);
   for (const NamedValue& nv : named_values(c)) j[nv.name] = nv.value;
-  j["tau_c"] = plan.tau_c;
-  j["dt"] = plan.engine.dt;
-  j["steps"] = r.steps;
-  j["n"] = plan.n;
-  j["dim"] = plan.dim;
-  j["lx"] = plan.lx;
-  if (D == 3) j["ly"] = plan.ly;
-  j["seed"] = plan.seed;
   j["neighbor_builds"] = engine.lists().builds();
   j["message"] = r.message;
   j["wall_seconds"] = r.wall_seconds;

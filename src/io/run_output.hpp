@@ -10,6 +10,7 @@
 #include <atomic>
 #include <filesystem>
 #include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
@@ -48,6 +49,10 @@ RunOutcome execute_run(const RunPlan& plan, const RunOptions& opt, std::ostream&
 /// The onset run (io/onset_output.cpp): config.toml, bed.xyz (the prepared bed),
 /// ramp.csv (every motion check), final.xyz, summary.json (Θ_f, t_m, the levels).
 RunOutcome execute_onset(const RunPlan& plan, const RunOptions& opt, std::ostream& log);
+
+/// The fields every summary.json shares: Re* and its convention, τ_c, dt, steps, n, dim,
+/// lx, ly (3D), seed.
+void add_run_fields(nlohmann::ordered_json& j, const RunPlan& plan, long steps);
 
 /// "0:12", "1:02:03" (m:ss or h:mm:ss); "--:--" when unknown. For progress lines.
 std::string format_duration(double seconds);

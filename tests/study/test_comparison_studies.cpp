@@ -15,15 +15,13 @@ using testkit::cli;
 
 namespace {
 
-const char* kTiny =
-    "[system]\ndim = 2\nn = 24\nfill_height = 3.0\n"
-    "[contact]\nrestitution = 0.5\n"
-    "[fluid]\ntheta = 0.1\nre_star = 10.0\ndrag = \"linear\"\n"
+const std::string kTiny = testkit::tiny_bed(
+    "theta = 0.1\n",
     "[run]\nt_max = 40.0\n"
     "[onset]\ndwell = 2.0\nhold_max = 15.0\ntheta_max = 0.8\n"
-    "[study]\nmembers = 3\ntol = 0.3\ntheta_lo = 0.06\ntheta_hi = 0.3\ntheta_max = 1.0\nbootstrap = 50\n";
+    "[study]\nmembers = 3\ntol = 0.3\ntheta_lo = 0.06\ntheta_hi = 0.3\ntheta_max = 1.0\nbootstrap = 50\n");
 
-std::filesystem::path write_config(const std::filesystem::path& dir, const std::string& name, std::string text) {
+std::filesystem::path write_config(const std::filesystem::path& dir, const std::string& name, const std::string& text) {
   std::ofstream(dir / name) << text;
   return dir / name;
 }

@@ -20,13 +20,11 @@ namespace {
 
 // 2D frictionless disks, linear drag at Re* = 10, beds of 3 D fill; the ramp climbs from
 // Θ = 0.06 in 5 % steps with 2 t0 dwells and fails in the range 0.1–0.4 (measured).
-const char* kTiny =
-    "[system]\ndim = 2\nn = 24\nfill_height = 3.0\n"
-    "[contact]\nrestitution = 0.5\n"
-    "[fluid]\nre_star = 10.0\ndrag = \"linear\"\n"
-    "[run]\nprotocol = \"onset\"\nt_max = 60.0\n"
-    "[onset]\ntheta_prep = 0.06\ntheta_max = 0.6\ndwell = 2.0\nhold_max = 15.0\n"
-    "[study]\nmembers = 4\nsize_min = 6.0\nsize_max = 12.0\nsize_points = 2\nbootstrap = 50\n";
+const std::string kTiny =
+    testkit::tiny_bed("",
+                      "[run]\nprotocol = \"onset\"\nt_max = 60.0\n"
+                      "[onset]\ntheta_prep = 0.06\ntheta_max = 0.6\ndwell = 2.0\nhold_max = 15.0\n"
+                      "[study]\nmembers = 4\nsize_min = 6.0\nsize_max = 12.0\nsize_points = 2\nbootstrap = 50\n");
 
 std::filesystem::path tiny_config(const std::filesystem::path& dir, bool sizes = true) {
   std::string text = kTiny;

@@ -18,12 +18,9 @@ using testkit::cli;
 namespace {
 
 // 2D, 24 grains, linear drag: Θc ≈ 0.22 at Re* = 10 with t_max = 40 (measured), inside [0.06, 0.3].
-const char* kTiny =
-    "[system]\ndim = 2\nn = 24\nfill_height = 3.0\n"
-    "[contact]\nrestitution = 0.5\n"
-    "[fluid]\ntheta = 0.1\nre_star = 10.0\ndrag = \"linear\"\n"
-    "[run]\nt_max = 40.0\n"
-    "[study]\nmembers = 3\ntol = 0.3\ntheta_lo = 0.06\ntheta_hi = 0.3\n";
+const std::string kTiny = testkit::tiny_bed("theta = 0.1\n",
+                                            "[run]\nt_max = 40.0\n"
+                                            "[study]\nmembers = 3\ntol = 0.3\ntheta_lo = 0.06\ntheta_hi = 0.3\n");
 
 std::filesystem::path tiny_config(const std::filesystem::path& dir) {
   std::ofstream(dir / "tiny.toml") << kTiny;

@@ -676,7 +676,8 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
   app.require_subcommand(1);
 
   RunArgs ra;
-  auto* run = app.add_subcommand("run", "run one cessation (mobile → static) simulation");
+  auto* run = app.add_subcommand(
+      "run", "run one simulation: cessation (mobile → static), or an onset ramp with run.protocol = \"onset\"");
   run->add_option("config", ra.config, "TOML file or preset name (e.g. S-1-quick)")->required();
   run->add_option("--set", ra.set, "override a key: section.key=value (repeatable)")
       ->allow_extra_args(false);  // one key=value per --set, so the config may follow
@@ -779,7 +780,9 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
 
   std::string plot_kind, plot_dir, plot_convention = "study";
   auto* plot = app.add_subcommand("plot", "redraw a study's plot from its CSV files");
-  plot->add_option("kind", plot_kind, "shields (threshold folder), sweep (sweep folder) or bed (a final.xyz)")
+  plot->add_option(
+          "kind", plot_kind,
+          "shields, sweep, plateaus, weibull, lift, hysteresis, profiles (a study folder) or bed (a final.xyz)")
       ->required()
       ->check(CLI::IsMember({"shields", "sweep", "bed", "plateaus", "weibull", "lift", "hysteresis", "profiles"}));
   plot->add_option("dir", plot_dir, "the study folder, or for bed the .xyz file (writes bed.png beside it)")

@@ -158,6 +158,12 @@ bool write_weibull(const std::filesystem::path& out_dir, const std::vector<Onset
     any = true;
     const WeibullModel& f = a.fit;
     const double inv = -1.0 / f.alpha;
+    if (!theta_c && f.alpha < 1.0)
+      log << fmt::format(
+          "sedonset weibull: {}Re* = {:g}: α = {:.3g} < 1, where the three-parameter likelihood grows without bound "
+          "as Θc approaches the smallest Θ_f; Θc is then not determined by these data (more ramps, or give "
+          "--theta-c, e.g. the cessation Θc)\n",
+          gp, re, f.alpha);
     for (std::size_t g = 0; g < samples.size(); ++g) {
       const Counts& c = counts[g];
       csv += fmt::format(

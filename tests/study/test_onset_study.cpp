@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "analysis/weibull.hpp"
+#include "core/rng.hpp"
 #include "helpers.hpp"
 #include "io/files.hpp"
 #include "study/onset_study.hpp"
@@ -153,4 +155,25 @@ TEST(OnsetStudy, BadInputIsAClearError) {
   const auto none = cli({"weibull", dir.string(), "--no-plot"});
   EXPECT_EQ(none.code, 2);
   EXPECT_NE(none.err.find("onset.csv: no such file"), std::string::npos) << none.err;
+}
+
+TEST(OnsetStudy, WeibullWarnsWhenThetaCIsNotDetermined) {
+  // Θ_f − 0.1 from a Weibull of α = 0.5: the three-parameter likelihood then grows without
+  // bound as Θc → min Θ_f, and the analysis must say so instead of reporting Θc silently.
+  const auto dir = testkit::temp_dir("onset_weibull_warn");
+  std::vector<OnsetRow> rows;
+  Rng rng(3);
+  for (int k = 0; k < 40; ++k) {
+    OnsetRow r;
+    r.re_star = 10, r.axis = "box", r.size = 8, r.n = 24, r.member = k, r.status = "mobilised";
+    r.theta_f = weibull_quantile(rng.uniform() * 0.999 + 1e-4, 0.1, 0.5, 0.05);
+    rows.push_back(r);
+  }
+  std::ostringstream out, log;
+  ASSERT_TRUE(write_weibull(dir, rows, std::nullopt, 20, 1, false, out, log));
+  EXPECT_NE(log.str().find("< 1, where the three-parameter likelihood grows without bound"), std::string::npos)
+      << log.str();
+  std::ostringstream out2, log2;
+  ASSERT_TRUE(write_weibull(dir, rows, 0.1, 20, 1, false, out2, log2));  // Θc given: nothing to warn about
+  EXPECT_EQ(log2.str().find("without bound"), std::string::npos) << log2.str();
 }

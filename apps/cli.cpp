@@ -422,7 +422,9 @@ int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostr
   } guard{ec};
   if (!ec.is_root) return 0;  // an MPI worker rank: it ran what rank 0 sent
 
-  if (kind == "onset") a.set.push_back("run.protocol=\"onset\"");
+  // The study decides the protocol, whatever the config says (an S-7 preset under
+  // `threshold` runs cessation searches; hysteresis switches its onset part back).
+  a.set.push_back(kind == "onset" ? "run.protocol=\"onset\"" : "run.protocol=\"cessation\"");
   if (a.members > 0) a.set.push_back(fmt::format("study.members={}", a.members));
   if (a.tol > 0) a.set.push_back(fmt::format("study.tol={:.17g}", a.tol));
   if (a.fit_levels >= 0) a.set.push_back(fmt::format("study.fit_levels={}", a.fit_levels));

@@ -187,8 +187,9 @@ const std::vector<KeySpec>& schema() {
       special("study.size_max", Kind::kReal, Missing::kOptional, 0.0, 1e6, true, false, "D",
               "largest size of the onset study"),
       integer("study.size_points", 1, 1, 100, "", "sizes, log-spaced from size_min to size_max"),
-      integer("study.bootstrap", 200, 10, 100000, "",
-              "bootstrap resamples of the Weibull fit's intervals and goodness-of-fit test"),
+      integer(
+          "study.bootstrap", 200, 10, 100000, "",
+          "bootstrap resamples: the Weibull fit's intervals and goodness-of-fit test, the lift constant's interval"),
   };
   return keys;
 }

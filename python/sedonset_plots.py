@@ -310,12 +310,12 @@ def plot_hysteresis(out_dir):
             ax.errorbar(re[ok], om[ok], yerr=np.where(np.isfinite(oe[ok]), oe[ok], 0), fmt="s--", color=col,
                         mfc="none", capsize=3, label=f"onset ⟨Θ_f⟩: {name}")
     ax.set_xscale("log")
-    ax.set_yscale("log")
     ax.set_xlabel("Re*")
     ax.set_ylabel("Θ")
-    ax.set_title("hysteresis: beds stop (cessation) below where they start (onset)")
+    ax.set_title("cessation Θc (filled, bracket) and onset ⟨Θ_f⟩ (open, ± s.e.)")
     ax.legend(fontsize=6.5, ncol=1)
-    log_axes_plain(ax)
+    ax.grid(True, which="both", alpha=0.25)
+    ax.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
     fig.tight_layout()
     save(fig, out_dir, "hysteresis")
 

@@ -114,3 +114,26 @@ TEST(HysteresisStudy, OnsetAboveCessationForBothConfigs) {
       read_file(dir / "h" / "onset" / "runs" / "e_0.5" / "box" / "re_10" / "m00" / "config.toml");
   EXPECT_NE(member.find(fmt::format("theta_prep = {}", 0.5 * num(h[0], "theta_c_lo"))), std::string::npos) << member;
 }
+
+TEST(StudyPlots, TheNewStudiesDrawTheirFigures) {
+  // Every plot kind of the onset, lift, hysteresis and profiles studies renders from the
+  // files its study wrote (the study tests above run with --no-plot).
+  if (std::string(SEDONSET_PYTHON).empty()) GTEST_SKIP() << "no python3 with matplotlib";
+  const auto dir = testkit::temp_dir("study_plots_new");
+  const auto cfg = write_config(dir, "tiny.toml", kTiny).string();
+  ASSERT_EQ(
+      cli({"lift", cfg, "--re-star", "10", "--lambda", "0,2", "--tol", "0.6", "--out", (dir / "l").string(), "--quiet"})
+          .code,
+      0);
+  EXPECT_GT(std::filesystem::file_size(dir / "l" / "lift.png"), 1000u);
+  ASSERT_EQ(cli({"profiles", (dir / "l").string()}).code, 0);
+  EXPECT_GT(std::filesystem::file_size(dir / "l" / "profiles.png"), 1000u);
+  ASSERT_EQ(cli({"hysteresis", cfg, "--re-star", "10", "--restitution", "0.5", "--tol", "0.6", "--onset-members", "3",
+                 "--out", (dir / "h").string(), "--quiet"})
+                .code,
+            0);
+  EXPECT_GT(std::filesystem::file_size(dir / "h" / "hysteresis.png"), 1000u);
+  ASSERT_EQ(cli({"weibull", (dir / "h" / "onset").string()}).code, 0);
+  EXPECT_GT(std::filesystem::file_size(dir / "h" / "onset" / "weibull.png"), 1000u);
+  for (const char* kind : {"lift", "profiles"}) EXPECT_EQ(cli({"plot", kind, (dir / "l").string()}).code, 0) << kind;
+}

@@ -12,6 +12,7 @@
 #include "analysis/lift_fit.hpp"
 #include "io/files.hpp"
 #include "io/run_plan.hpp"
+#include "study/levels.hpp"
 #include "study/plots.hpp"
 
 namespace sedonset {
@@ -55,12 +56,7 @@ OnsetStats onset_stats(const std::vector<OnsetRow>& rows, const std::string& gro
   }
   s.mobilised = static_cast<int>(v.size());
   if (v.empty()) return s;
-  double m = 0, ss = 0;
-  for (double x : v) m += x;
-  m /= static_cast<double>(v.size());
-  for (double x : v) ss += (x - m) * (x - m);
-  s.mean = m;
-  s.sem = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1) / static_cast<double>(v.size())) : NAN;
+  mean_sem(v, s.mean, s.sem);
   s.min = *std::min_element(v.begin(), v.end());
   return s;
 }
@@ -245,14 +241,9 @@ bool write_profiles(const std::filesystem::path& study_dir, const std::filesyste
     if (members.empty()) continue;
     const ProfileTable m = mean_profiles(members);
     const MobileLayer l = mobile_layer(m);
-    double zm = 0, zs = 0, sf = 0;
-    for (double z : zmax) zm += z;
-    zm /= static_cast<double>(zmax.size());
-    for (double z : zmax) zs += (z - zm) * (z - zm);
-    for (double s : surface) sf += s;
-    sf /= static_cast<double>(surface.size());
-    const double sem =
-        zmax.size() > 1 ? std::sqrt(zs / static_cast<double>(zmax.size() - 1) / static_cast<double>(zmax.size())) : NAN;
+    double zm = NAN, sem = NAN, sf = NAN, unused = NAN;
+    mean_sem(zmax, zm, sem);
+    mean_sem(surface, sf, unused);
     by_re += fmt::format("{},{},{},{},{:.10g},{},{:.10g},{},{},{},{}\n", group, re, theta, members.size(), zm,
                          csv_number(sem), sf, l.ok ? csv_number(l.lo) : "", l.ok ? csv_number(l.hi) : "",
                          l.ok ? csv_number(l.velocity_ratio) : "", l.ok ? csv_number(l.ax_mean) : "");

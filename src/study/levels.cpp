@@ -6,7 +6,6 @@
 
 namespace sedonset {
 
-namespace {
 void mean_sem(const std::vector<double>& v, double& mean, double& sem) {
   if (v.empty()) return;
   double s = 0;
@@ -17,8 +16,6 @@ void mean_sem(const std::vector<double>& v, double& mean, double& sem) {
   for (double x : v) ss += (x - mean) * (x - mean);
   sem = std::sqrt(ss / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()));
 }
-std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : ""; }
-}  // namespace
 
 LevelSummary summarise_level(const std::vector<MemberResult>& members) {
   LevelSummary s;
@@ -46,8 +43,8 @@ std::string level_csv_header() {
 
 std::string level_csv_row(const LevelSummary& s) {
   return fmt::format("{:.10g},{:.10g},{},{},{},{},{},{},{},{},{},{}\n", s.re_star, s.theta, s.members, s.moving,
-                     s.stopped, s.failed, num(s.fraction_moving), s.mobile ? "true" : "false", num(s.mean_t_stop),
-                     num(s.sem_t_stop), num(s.mean_q), num(s.sem_q));
+                     s.stopped, s.failed, csv_number(s.fraction_moving), s.mobile ? "true" : "false",
+                     csv_number(s.mean_t_stop), csv_number(s.sem_t_stop), csv_number(s.mean_q), csv_number(s.sem_q));
 }
 
 }  // namespace sedonset

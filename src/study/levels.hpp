@@ -19,6 +19,10 @@ struct LevelSummary {
   double mean_q = NAN, sem_q = NAN;            ///< q* of the moving members
 };
 
+/// Mean and standard error of the mean of v; left untouched when v is empty (mean) or
+/// has fewer than two values (sem), so callers pre-set NaN.
+void mean_sem(const std::vector<double>& v, double& mean, double& sem);
+
 LevelSummary summarise_level(const std::vector<MemberResult>& members);
 
 std::string level_csv_header();

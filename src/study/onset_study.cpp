@@ -6,13 +6,13 @@
 #include <cmath>
 #include <map>
 #include <ostream>
-#include <sstream>
 #include <stdexcept>
 
 #include "analysis/weibull.hpp"
 #include "fluid/geometry.hpp"
 #include "io/files.hpp"
 #include "io/run_plan.hpp"
+#include "study/levels.hpp"
 #include "study/plots.hpp"
 
 namespace sedonset {
@@ -203,12 +203,8 @@ bool write_weibull(const std::filesystem::path& out_dir, const std::vector<Onset
       for (int b = 0; b < bins; ++b) {
         const auto& v = in[static_cast<std::size_t>(b)];
         if (v.empty()) continue;
-        double m = 0, s2 = 0;
-        for (double x : v) m += x;
-        m /= static_cast<double>(v.size());
-        for (double x : v) s2 += (x - m) * (x - m);
-        const double sem =
-            v.size() > 1 ? std::sqrt(s2 / static_cast<double>(v.size() - 1) / static_cast<double>(v.size())) : NAN;
+        double m = NAN, sem = NAN;
+        mean_sem(v, m, sem);
         const double t_lo = lo * std::exp(w * b), t_hi = w > 0 ? lo * std::exp(w * (b + 1)) : hi;
         tm += fmt::format("{},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{},{}\n", grp, re, t_lo, t_hi,
                           std::sqrt(t_lo * t_hi), m, csv_number(sem), v.size());

@@ -17,7 +17,7 @@ double contact_cut_for(const EngineParams& p) {
 }
 
 double probe_cut_for(const EngineParams& p) {
-  if (!p.fluid.enabled || p.fluid.still || p.fluid.phi_mode != PhiMode::kLocal) return 0.0;
+  if (!p.fluid.enabled || p.fluid.still || p.fluid.phi_mode == PhiMode::kLayer) return 0.0;
   return probe_reach(p.d_large, p.fluid.lambda != 0.0);
 }
 }  // namespace
@@ -74,10 +74,10 @@ template <int D>
 void Engine<D>::refresh_fluid() {
   if (!p_.fluid.enabled || p_.fluid.still) return;  // still fluid: u_i, l_i stay 0
   const bool lift = p_.fluid.lambda != 0.0;
-  if (p_.fluid.phi_mode == PhiMode::kLocal)
-    local_packing(g_, lists_, p_.d_large, lift, packing_scratch_, p_.threads);
+  if (p_.fluid.phi_mode == PhiMode::kLayer)
+    layer_packing(g_, box_, p_.fluid.layer_dz, p_.d_large, lift, layer_scratch_);
   else
-    layer_packing(g_, box_, p_.fluid.layer_dz, lift, layer_scratch_);
+    local_packing(g_, lists_, p_.d_large, lift, packing_scratch_, p_.threads, p_.fluid.phi_mode);
   parallel_for(team_, g_.size(),
                [&](std::size_t i) { g_.u_fluid[i] = p_.fluid.v0 * p_.fluid.profile.template f<D>(g_.phi[i]); });
 }
@@ -278,12 +278,14 @@ void Engine<D>::compute_forces() {
     compute_forces_asperity();
   else if (p_.friction == Friction::kCundallStrack)
     compute_forces_with<true>();
+  else if (p_.relative_damping)
+    compute_forces_with<false, true>();
   else
     compute_forces_with<false>();
 }
 
 template <int D>
-template <bool kFriction>
+template <bool kFriction, bool kRelativeDamping>
 void Engine<D>::compute_forces_with() {
   constexpr int Z = kZ<D>;
   const std::size_t n = g_.size();
@@ -328,6 +330,9 @@ void Engine<D>::compute_forces_with() {
       const Vec<D> dv = g_.vp[i] - g_.vp[j];
       const double vn = dot(dv, nrm);
       Vec<D> F = nrm * p_.normal.force(xi, pair_mass_[q], vn);
+      // The whole-velocity reading of the study's −γ m_ij (v_i − v_j)·r̂_ij: its
+      // tangential part damps sliding too, −γ m_ij (Δv − v_n n).
+      if constexpr (kRelativeDamping) F -= (dv - nrm * vn) * (gamma * pair_mass_[q]);
       if constexpr (kFriction) {
         // Contact point at arms a_i = R_i (1 − ξ), a_j = R_j (1 − ξ) from the centres
         // (SPEC's R_i to first order in ξ; a_i + a_j = r exactly, so the pair's torques

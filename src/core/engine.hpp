@@ -49,6 +49,9 @@ struct EngineParams {
   int sort_interval = 8;  ///< list builds between spatial re-sorts of the grains (0: never)
   double d_large = 1.0;   ///< largest grain diameter: sets the probe radius and cut-offs
   int threads = 1;        ///< OpenMP threads per engine; results do not depend on it
+  /// contact.damping = "relative": −γ m_ij (v_i − v_j), the whole relative velocity,
+  /// instead of its normal part (frictionless grains only; no torque, as they do not spin).
+  bool relative_damping = false;
   FluidModel fluid;
 };
 
@@ -115,7 +118,7 @@ class Engine {
   void set_grain_fluid_constants();  ///< b1_, b2_, lift_force_ from p_.fluid
   void step_verlet();
   void step_gear6();
-  template <bool kFriction>
+  template <bool kFriction, bool kRelativeDamping = false>
   void compute_forces_with();
   void compute_forces_asperity();
   /// Rebuilds the lists, first re-sorting the grains into the last build's cell order

@@ -49,6 +49,18 @@ FromPhysical from_physical(const PhysicalInputs& p) {
 
 std::string to_string(Drag d) { return d == Drag::kLinear ? "linear" : "quadratic"; }
 std::string to_string(ReStarConvention c) { return c == ReStarConvention::kStudy ? "study" : "stokes"; }
-std::string to_string(PhiMode m) { return m == PhiMode::kLocal ? "local" : "layer"; }
+std::string to_string(PhiMode m) {
+  switch (m) {
+    case PhiMode::kOthers:
+      return "others";
+    case PhiMode::kCentres:
+      return "centres";
+    case PhiMode::kLayer:
+      return "layer";
+    case PhiMode::kLocal:
+      break;
+  }
+  return "local";
+}
 
 }  // namespace sedonset

@@ -3,7 +3,9 @@
 // Reduced units: the mean grain has m = D = g' = 1.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -11,7 +13,11 @@ namespace sedonset {
 
 enum class Drag { kLinear, kQuadratic };
 enum class ReStarConvention { kStudy, kStokes };
-enum class PhiMode { kLocal, kLayer };
+/// The packing fraction a grain sees (SPEC §4): its probe's covered fraction (local,
+/// the default); the same with the grain itself left out of its probe (others); whole
+/// grains counted whose centres lie in the probe (centres); or the horizontal average of
+/// the probe's covered fraction at the grain's height (layer).
+enum class PhiMode { kLocal, kOthers, kCentres, kLayer };
 
 struct FluidInputs {
   double theta = 0.1;    ///< Shields number Θ
@@ -72,6 +78,9 @@ struct FluidProfile {
   double phi_t;
   double phi_m;  ///< 3D only
   double b;
+  /// Cap on f (fluid.f_max; ∞: none). f(0) is 12.2 in 2D and 10.6 in 3D at the
+  /// defaults, so a cap of a few limits the clear-fluid speed above the bed.
+  double f_max = std::numeric_limits<double>::infinity();
 
   /// 2D: exp(−b(φ − φ_t)).
   double f2(double phi) const { return std::exp(-b * (phi - phi_t)); }
@@ -84,9 +93,9 @@ struct FluidProfile {
   template <int D>
   double f(double phi) const {
     if constexpr (D == 2)
-      return f2(phi);
+      return std::min(f2(phi), f_max);
     else
-      return f3(phi);
+      return std::min(f3(phi), f_max);
   }
 };
 

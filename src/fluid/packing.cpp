@@ -8,8 +8,13 @@
 
 namespace sedonset {
 
-template <int D>
-void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch,
+namespace {
+
+/// The probe pass, for one way of counting a neighbour: kLocal (the exact lens),
+/// kOthers (the same, without the grain itself) or kCentres (a whole grain when its
+/// centre lies in the probe). The mode is a template argument: no branch on it per pair.
+template <int D, PhiMode M>
+void probe_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch,
                    int threads) {
   using geometry::below_plane;
   constexpr int Z = kZ<D>;
@@ -45,7 +50,10 @@ void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, boo
       // was measured slower: a third of the listed pairs are out of reach, and skipping
       // their root and division wins over the mispredictions.)
       const double in_i = (pi - rj) * (pi - rj), in_j = (pj - ri) * (pj - ri);
-      if (d2 >= (pi + rj) * (pi + rj)) {
+      if constexpr (M == PhiMode::kCentres) {
+        own += d2 < pi * pi ? g.volume[j] : 0.0;
+        cov[sj] = d2 < pj * pj ? g.volume[i] : 0.0;
+      } else if (d2 >= (pi + rj) * (pi + rj)) {
         cov[sj] = 0.0;
       } else if (d2 <= in_i && d2 <= in_j) {
         own += g.volume[j];
@@ -95,7 +103,8 @@ void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, boo
     const double inv = 1.0 / geometry::measure<D>(p);
     const double z = g.x[i][Z];
     const std::uint32_t b = list.row[i], e = list.row[i + 1];
-    g.phi[i] = std::min(1.0, (g.volume[i] + below_plane<D>(p, z) + g.phi[i] + slot_sum(cov.data(), b, e)) * inv);
+    const double self = M == PhiMode::kOthers ? 0.0 : g.volume[i];
+    g.phi[i] = std::min(1.0, (self + below_plane<D>(p, z) + g.phi[i] + slot_sum(cov.data(), b, e)) * inv);
     if (lift) {
       const double l = below_plane<D>(p, z - r) + g.lift[i] + slot_sum(lo.data(), b, e);
       const double h = below_plane<D>(p, z + r) + scratch.own_above[i] + slot_sum(hi.data(), b, e);
@@ -104,6 +113,21 @@ void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, boo
       g.lift[i] = 0.0;
     }
   });
+}
+
+}  // namespace
+
+template <int D>
+void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch,
+                   int threads, PhiMode mode) {
+  switch (mode) {
+    case PhiMode::kOthers:
+      return probe_packing<D, PhiMode::kOthers>(g, nl, d_large, lift, scratch, threads);
+    case PhiMode::kCentres:
+      return probe_packing<D, PhiMode::kCentres>(g, nl, d_large, lift, scratch, threads);
+    default:
+      return probe_packing<D, PhiMode::kLocal>(g, nl, d_large, lift, scratch, threads);
+  }
 }
 
 template <int D>
@@ -124,37 +148,43 @@ void layer_profile(const Grains<D>& g, const Box<D>& box, double dz, std::vector
   for (double& v : profile) v = std::min(1.0, v * inv);
 }
 
-double interpolate_profile(const std::vector<double>& profile, double dz, double z) {
-  if (profile.empty()) return 0.0;
-  const double u = z / dz - 0.5;
-  if (u <= 0.0) return profile.front();
-  const auto k = static_cast<std::size_t>(u);
-  const double w = u - static_cast<double>(k);
-  if (k + 1 < profile.size()) return (1.0 - w) * profile[k] + w * profile[k + 1];
-  // Above the last centre φ falls linearly to zero over one bin (nothing lies above).
-  return k + 1 == profile.size() ? profile.back() * (1.0 - w) : 0.0;
+template <int D>
+double layer_probe_phi(const std::vector<double>& profile, double dz, double probe_r, double zc) {
+  // ⟨φ⟩ over horizontal positions of a probe of radius P centred at height zc:
+  // |P|⁻¹ [∫ φ(z) A_P(z − zc) dz + |P below z = 0|], A_P the probe's cross-section
+  // (3D π(P² − t²), 2D 2 sqrt(P² − t²)). φ is constant in each bin, so each bin adds
+  // φ_k times the probe's part in that slab, exactly.
+  double covered = geometry::below_plane<D>(probe_r, zc);
+  const double lo = std::max(0.0, zc - probe_r), hi = zc + probe_r;
+  const auto k0 = static_cast<std::size_t>(lo / dz);
+  for (std::size_t k = k0; k < profile.size() && static_cast<double>(k) * dz < hi; ++k)
+    covered += profile[k] * geometry::in_slab<D>(probe_r, zc, static_cast<double>(k) * dz,
+                                                 static_cast<double>(k + 1) * dz);
+  return std::min(1.0, covered / geometry::measure<D>(probe_r));
 }
 
 template <int D>
-void layer_packing(Grains<D>& g, const Box<D>& box, double dz, bool lift, std::vector<double>& scratch) {
+void layer_packing(Grains<D>& g, const Box<D>& box, double dz, double d_large, bool lift,
+                   std::vector<double>& scratch) {
   layer_profile(g, box, dz, scratch);
   for (std::size_t i = 0; i < g.size(); ++i) {
     const double z = g.x[i][kZ<D>];
-    g.phi[i] = interpolate_profile(scratch, dz, z);
-    if (lift) {
-      const double r = 0.5 * g.diameter[i];
-      g.lift[i] = (interpolate_profile(scratch, dz, z - r) - interpolate_profile(scratch, dz, z + r)) / 0.3;
-    } else {
-      g.lift[i] = 0.0;
-    }
+    const double r = 0.5 * g.diameter[i];
+    const double probe = r + d_large;
+    g.phi[i] = layer_probe_phi<D>(scratch, dz, probe, z);
+    g.lift[i] =
+        lift ? (layer_probe_phi<D>(scratch, dz, probe, z - r) - layer_probe_phi<D>(scratch, dz, probe, z + r)) / 0.3
+             : 0.0;
   }
 }
 
-template void local_packing<2>(Grains<2>&, const NeighborLists<2>&, double, bool, PackingScratch&, int);
-template void local_packing<3>(Grains<3>&, const NeighborLists<3>&, double, bool, PackingScratch&, int);
+template void local_packing<2>(Grains<2>&, const NeighborLists<2>&, double, bool, PackingScratch&, int, PhiMode);
+template void local_packing<3>(Grains<3>&, const NeighborLists<3>&, double, bool, PackingScratch&, int, PhiMode);
+template double layer_probe_phi<2>(const std::vector<double>&, double, double, double);
+template double layer_probe_phi<3>(const std::vector<double>&, double, double, double);
 template void layer_profile<2>(const Grains<2>&, const Box<2>&, double, std::vector<double>&);
 template void layer_profile<3>(const Grains<3>&, const Box<3>&, double, std::vector<double>&);
-template void layer_packing<2>(Grains<2>&, const Box<2>&, double, bool, std::vector<double>&);
-template void layer_packing<3>(Grains<3>&, const Box<3>&, double, bool, std::vector<double>&);
+template void layer_packing<2>(Grains<2>&, const Box<2>&, double, double, bool, std::vector<double>&);
+template void layer_packing<3>(Grains<3>&, const Box<3>&, double, double, bool, std::vector<double>&);
 
 }  // namespace sedonset

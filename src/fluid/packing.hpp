@@ -13,6 +13,7 @@
 #include "core/box.hpp"
 #include "core/grains.hpp"
 #include "core/neighbor_list.hpp"
+#include "fluid/fluid_params.hpp"
 
 namespace sedonset {
 
@@ -37,22 +38,29 @@ inline double slot_sum(const double* v, std::uint32_t b, std::uint32_t e) {
 /// Fills g.phi (and g.lift when `lift`) from the probe list, exactly. Each pair's lenses
 /// are computed once; each grain's value is the sum of its row slots in slot order, so
 /// the result does not depend on how the pairs are split over `threads`.
+/// `mode` (fluid.phi) changes what is counted, never the lift probes (always exact):
+/// kLocal as above; kOthers leaves grain i itself out of its probe; kCentres counts the
+/// whole volume of every grain whose centre lies in the probe (grain i included).
 template <int D>
 void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch,
-                   int threads = 1);
+                   int threads = 1, PhiMode mode = PhiMode::kLocal);
 
 /// The horizontally averaged profile φ(z) in bins [k dz, (k+1) dz), from exact slab
 /// intersections; `profile` is resized to cover every grain.
 template <int D>
 void layer_profile(const Grains<D>& g, const Box<D>& box, double dz, std::vector<double>& profile);
 
-/// Fills g.phi (and g.lift) from the layer profile: φ_i = φ(z_i) interpolated linearly
-/// between bin centres; Δφ_i = φ(z_i − R_i) − φ(z_i + R_i).
+/// The horizontal average of the probe φ (fluid.phi = "layer", SPEC §4): the covered
+/// fraction of a probe of radius `probe_r` centred at height zc, averaged over every
+/// horizontal position: the slab profile convolved with the probe's cross-section, plus
+/// the probe's part below the floor; exact for the binned profile.
 template <int D>
-void layer_packing(Grains<D>& g, const Box<D>& box, double dz, bool lift, std::vector<double>& scratch);
+double layer_probe_phi(const std::vector<double>& profile, double dz, double probe_r, double zc);
 
-/// Linear interpolation in a binned profile at height z (bin centres at (k + ½) dz;
-/// below the first centre the first value, above the last bin zero).
-double interpolate_profile(const std::vector<double>& profile, double dz, double z);
+/// Fills g.phi (and g.lift) with layer_probe_phi at each grain's height, for its own
+/// probe radius R_i + D_l; Δφ_i from the same average R_i below and above.
+template <int D>
+void layer_packing(Grains<D>& g, const Box<D>& box, double dz, double d_large, bool lift,
+                   std::vector<double>& scratch);
 
 }  // namespace sedonset

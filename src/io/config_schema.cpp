@@ -78,6 +78,9 @@ const std::vector<KeySpec>& schema() {
       choice("contact.friction", "none", {"none", "cundall-strack", "asperity"},
              "tangential force: none, Cundall–Strack friction (spring k_t = K/(3 D_ij), Coulomb cap μ K ξ), or "
              "asperity clusters (2D: shape makes the tangential forces)"),
+      choice("contact.damping", "normal", {"normal", "relative"},
+             "dissipative force −γ m_ij times the normal part of v_i − v_j (normal), or times the whole relative "
+             "velocity, which also damps sliding (relative; contact.friction = \"none\" only)"),
       real1("contact.mu", 0.5, 0.0, 100.0, false, false, "",
             "Coulomb friction coefficient μ of contact.friction = \"cundall-strack\""),
 
@@ -104,11 +107,16 @@ const std::vector<KeySpec>& schema() {
                  "packing fraction φ_m where the 3D fluid velocity vanishes"),
            3),
       real1("fluid.b", 5.0, 0.0, 100.0, true, false, "", "decay rate b of the fluid profile"),
-      choice("fluid.phi", "local", {"local", "layer"},
-             "packing fraction seen by a grain: local probe, or horizontally averaged φ(z)"),
+      choice("fluid.phi", "local", {"local", "others", "centres", "layer"},
+             "packing fraction seen by a grain: its probe's covered fraction (local); the same without the grain "
+             "itself (others); whole grains whose centres lie in the probe (centres); the probe's covered fraction "
+             "averaged horizontally at the grain's height (layer)"),
+      special("fluid.f_max", Kind::kReal, Missing::kOptional, 0.0, 1e6, true, false, "",
+              "cap on the fluid profile f(φ) (absent: none; f(0) = 12.2 in 2D, 10.6 in 3D at the defaults)"),
       integer("fluid.phi_interval", 2, 1, 1000, "steps",
               "steps between refreshes of φ (φ changes on the rearrangement time scale; README: interval study)"),
-      real1("fluid.layer_dz", 0.25, 0.01, 10.0, false, false, "D", "bin height of φ(z) for fluid.phi = \"layer\""),
+      real1("fluid.layer_dz", 0.25, 0.01, 10.0, false, false, "D",
+            "bin height of the slab profile φ(z) that fluid.phi = \"layer\" averages over the probe"),
       choice("fluid.re_star_convention", "study", {"study", "stokes"},
              "Re* = √3 τ_ν/τ_Θ (study), or u*D/ν for the grain's Stokes drag (stokes)"),
 
@@ -128,6 +136,9 @@ const std::vector<KeySpec>& schema() {
              "cessation (mobile → static at fixed Θ) or onset (static bed, Θ ramped up; [onset] keys)"),
       real1("run.t_max", 1000.0, 0.0, 1e9, true, false, "t0",
             "longest run time (onset: of the cessation run that prepares the bed)"),
+      real1("run.t_max_advective", 0.0, 0.0, 1e9, false, false, "D/v0",
+            "floor on the run length in advective units: a run lasts up to max(run.t_max, this × D/v0) (low Re*: "
+            "grains move at ≈ v0 ≪ sqrt(g'D); README \"Run length\"); 0 = off"),
       integer("run.seed", 1, 0, 9.2e18, "", "random seed of the lattice order and initial velocities"),
       choice("run.integrator", "verlet", {"verlet", "gear6"},
              "velocity Verlet with predicted velocity, or Gear's sixth-order predictor-corrector"),

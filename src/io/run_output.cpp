@@ -52,6 +52,7 @@ void add_run_fields(nlohmann::ordered_json& j, const RunPlan& plan, long steps) 
   j["re_star_convention"] = to_string(plan.fluid_inputs.convention);
   j["tau_c"] = plan.tau_c;
   j["dt"] = plan.engine.dt;
+  j["t_run_max"] = plan.cessation.t_max;
   j["steps"] = steps;
   j["n"] = plan.n;
   j["dim"] = plan.dim;

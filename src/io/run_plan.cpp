@@ -1,9 +1,8 @@
 #include "io/run_plan.hpp"
 
-#include "core/asperity.hpp"
-
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/asperity.hpp"
@@ -90,6 +89,11 @@ PlanResult make_plan(Config cfg) {
       }
     }
   }
+  p.engine.relative_damping = cfg.text("contact.damping") == "relative";
+  if (p.engine.relative_damping && p.engine.friction != Friction::kNone)
+    err.push_back(fmt::format("contact.damping = \"relative\": needs contact.friction = \"none\" (here \"{}\"); with "
+                              "tangential forces the damping of sliding is theirs",
+                              friction));
   p.engine.tangential.mu = cfg.real("contact.mu");
   p.engine.integrator = cfg.text("run.integrator") == "gear6" ? Integrator::kGear6 : Integrator::kVerlet;
   p.tau_c = p.engine.normal.collision_time();
@@ -157,7 +161,12 @@ PlanResult make_plan(Config cfg) {
   fm.v0 = p.coeffs.v0;
   fm.lambda = fi.lift;
   fm.profile = {cfg.real("fluid.phi_t"), p.dim == 3 ? cfg.real("fluid.phi_m") : 1.0, cfg.real("fluid.b")};
-  fm.phi_mode = cfg.text("fluid.phi") == "layer" ? PhiMode::kLayer : PhiMode::kLocal;
+  const std::string& phi = cfg.text("fluid.phi");
+  fm.phi_mode = phi == "layer"     ? PhiMode::kLayer
+                : phi == "others"  ? PhiMode::kOthers
+                : phi == "centres" ? PhiMode::kCentres
+                                   : PhiMode::kLocal;
+  if (cfg.has("fluid.f_max")) fm.profile.f_max = cfg.real("fluid.f_max");
   fm.phi_interval = static_cast<int>(cfg.integer("fluid.phi_interval"));
   fm.layer_dz = cfg.real("fluid.layer_dz");
 
@@ -179,7 +188,14 @@ PlanResult make_plan(Config cfg) {
   }
 
   CessationSettings& cs = p.cessation;
+  // The run's length: run.t_max, raised to run.t_max_advective D/v0 where the fluid is
+  // slow. At low Re* the grains move at about v0 ≪ sqrt(g'D), so a fixed number of t0 is
+  // only a few D/v0 there: beds are still compacting when the run ends and count as
+  // moving (SPEC §6). The floor makes every Re* of a map equally long in the grains' own
+  // time. Without the fluid (or a still fluid) there is no v0 and the floor is off.
   cs.t_max = cfg.real("run.t_max");
+  const double adv = cfg.real("run.t_max_advective");
+  if (adv > 0.0 && fm.enabled && !fm.still && p.coeffs.v0 > 0.0) cs.t_max = std::max(cs.t_max, adv / p.coeffs.v0);
   cs.check_interval = cfg.real("run.check_interval");
   cs.output_interval = cfg.real("output.interval");
   cs.average_window = cfg.real("output.average_window");
@@ -237,6 +253,7 @@ std::string resolved_toml(const RunPlan& p, bool with_study) {
   row("dt", p.engine.dt, "time step, t0");
   for (const NamedValue& nv : named_values(c)) row(nv.name, nv.value, nv.meaning);
   row("v_thresh_abs", p.cessation.v_thresh, "stop threshold on |v|, sqrt(g'D)");
+  row("t_run_max", p.cessation.t_max, "longest run time max(run.t_max, run.t_max_advective D/v0), t0");
   return out;
 }
 

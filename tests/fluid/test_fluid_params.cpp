@@ -92,3 +92,20 @@ TEST(FluidProfile, ValuesAtTheMarks) {
   EXPECT_NEAR(q.f2(0.0), std::exp(2.5), 1e-12);
   EXPECT_NEAR(q.f2(0.82), std::exp(-1.6), 1e-15);
 }
+
+TEST(FluidProfile, CapLimitsOnlyTheClearFluid) {
+  // fluid.f_max: f = min(f(φ), f_max); below the cap the profile is untouched.
+  FluidProfile p{0.42, 0.70, 5.0};
+  p.f_max = 4.0;
+  EXPECT_EQ(p.f<3>(0.0), 4.0);            // f(0) = 10.6 is capped
+  EXPECT_DOUBLE_EQ(p.f<3>(0.42), 1.0);    // f(φ_t) = 1 < 4
+  EXPECT_EQ(p.f<3>(0.3), std::min(4.0, p.f3(0.3)));
+  EXPECT_GT(p.f3(0.3), 1.0);
+  FluidProfile q{0.5, 1.0, 5.0};
+  q.f_max = 2.0;
+  EXPECT_EQ(q.f<2>(0.0), 2.0);
+  EXPECT_NEAR(q.f<2>(0.82), std::exp(-1.6), 1e-15);
+  // No cap by default.
+  const FluidProfile r{0.5, 1.0, 5.0};
+  EXPECT_NEAR(r.f<2>(0.0), std::exp(2.5), 1e-12);
+}

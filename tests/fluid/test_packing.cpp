@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "core/rng.hpp"
 #include "fluid/geometry.hpp"
 #include "fluid/packing.hpp"
 #include "helpers.hpp"
@@ -17,11 +18,11 @@ namespace {
 constexpr double kDl = 1.2;  // the probe adds D_l to the grain radius
 
 template <int D>
-void compute(Grains<D>& g, const Box<D>& box, bool lift = false) {
+void compute(Grains<D>& g, const Box<D>& box, bool lift = false, PhiMode mode = PhiMode::kLocal) {
   NeighborLists<D> nl(kDl, probe_reach(kDl, lift), 0.3);
   nl.build(g, box);
   PackingScratch s;
-  local_packing(g, nl, kDl, lift, s);
+  local_packing(g, nl, kDl, lift, s, 1, mode);
 }
 
 // Closed forms for the lens of two balls/disks, written out independently of
@@ -189,4 +190,117 @@ TEST(LayerPacking, ProfileHoldsAllTheSolid) {
   double solid = 0.0;
   for (double p : prof) solid += p * box.area() * 0.25;
   EXPECT_NEAR(solid, 50 * measure<3>(0.5), 1e-10);
+}
+
+TEST(LocalPacking, OthersLeavesTheGrainItselfOut) {
+  // fluid.phi = "others": the same lenses, without the grain's own volume.
+  Grains<3> alone;
+  alone.add({5, 5, 20}, 1.0, Species::kSmall);
+  compute(alone, testkit::cube<3>(10.0), false, PhiMode::kOthers);
+  EXPECT_EQ(alone.phi[0], 0.0);
+  for (double d : {0.9, 1.5, 2.0}) {
+    Grains<3> g;
+    g.add({5, 5, 20}, 1.0, Species::kSmall);
+    g.add({5 + d, 5, 20}, 1.2, Species::kLarge);
+    compute(g, testkit::cube<3>(12.0), false, PhiMode::kOthers);
+    const double P0 = 0.5 + kDl, P1 = 0.6 + kDl;
+    EXPECT_NEAR(g.phi[0], lens3(P0, 0.6, d) / measure<3>(P0), 1e-13) << d;
+    EXPECT_NEAR(g.phi[1], lens3(P1, 0.5, d) / measure<3>(P1), 1e-13) << d;
+  }
+  // The floor's part still counts as covered.
+  Grains<2> f;
+  f.add({5, 0.5}, 1.0, Species::kSmall);
+  compute(f, testkit::cube<2>(10.0), false, PhiMode::kOthers);
+  const double P = 0.5 + kDl;
+  EXPECT_NEAR(f.phi[0], (P * P * std::acos(0.5 / P) - 0.5 * std::sqrt(P * P - 0.25)) / measure<2>(P), 1e-14);
+}
+
+TEST(LocalPacking, CentresCountsWholeGrainsWhoseCentreIsInTheProbe) {
+  // fluid.phi = "centres": grain j counts with its whole volume exactly when its centre
+  // lies within grain i's probe radius, and not at all otherwise, though part of it is in.
+  const double P0 = 0.5 + kDl, P1 = 0.6 + kDl;  // 1.7 and 1.8
+  for (double d : {0.9, 1.69, 1.75, 2.0}) {
+    Grains<3> g;
+    g.add({5, 5, 20}, 1.0, Species::kSmall);
+    g.add({5 + d, 5, 20}, 1.2, Species::kLarge);
+    compute(g, testkit::cube<3>(12.0), false, PhiMode::kCentres);
+    EXPECT_NEAR(g.phi[0], (measure<3>(0.5) + (d < P0 ? measure<3>(0.6) : 0.0)) / measure<3>(P0), 1e-14) << d;
+    EXPECT_NEAR(g.phi[1], (measure<3>(0.6) + (d < P1 ? measure<3>(0.5) : 0.0)) / measure<3>(P1), 1e-14) << d;
+    Grains<2> h;
+    h.add({5, 20}, 1.0, Species::kSmall);
+    h.add({5 + d, 20}, 1.2, Species::kLarge);
+    compute(h, testkit::cube<2>(12.0), false, PhiMode::kCentres);
+    EXPECT_NEAR(h.phi[0], (measure<2>(0.5) + (d < P0 ? measure<2>(0.6) : 0.0)) / measure<2>(P0), 1e-14) << d;
+  }
+}
+
+namespace {
+/// The horizontal average of the exact probe coverage at height zc, by brute force: the
+/// probe placed at every node of a fine periodic grid, Σ_j |grain_j ∩ P| over the nearest
+/// images plus the part below the floor, averaged. Independent of the slab profile.
+template <int D>
+double brute_layer_phi(const Grains<D>& g, const Box<D>& box, double P, double zc, int nodes) {
+  double sum = 0.0;
+  long count = 0;
+  const int ny = D == 3 ? nodes : 1;
+  for (int a = 0; a < nodes; ++a)
+    for (int b = 0; b < ny; ++b) {
+      Vec<D> c{};
+      c[0] = (a + 0.5) * box.length[0] / nodes;
+      if constexpr (D == 3) c[1] = (b + 0.5) * box.length[1] / nodes;
+      c[kZ<D>] = zc;
+      double cov = geometry::below_plane<D>(P, zc);
+      for (std::size_t j = 0; j < g.size(); ++j) {
+        Vec<D> d = g.x[j] - c;
+        for (int k = 0; k < kZ<D>; ++k) d[k] -= box.length[k] * std::round(d[k] / box.length[k]);
+        cov += geometry::overlap<D>(P, 0.5 * g.diameter[j], norm(d));
+      }
+      sum += std::min(1.0, cov / geometry::measure<D>(P));
+      ++count;
+    }
+  return sum / static_cast<double>(count);
+}
+}  // namespace
+
+TEST(LayerPacking, IsTheHorizontalAverageOfTheProbePhi) {
+  // fluid.phi = "layer" against the brute-force average over probe positions, at heights
+  // inside, at the surface of and above a random bed. With 0.01 D bins the profile's
+  // binning error is below 1e-4; the 3D grid of 60² nodes over 4 D averages to ~1e-4
+  // (the coverage is smooth in the position); 2D uses 4000 nodes.
+  // Grains on a jittered lattice of spacing 1.25 (diameters 0.9 and 1.2, jitter ±0.02):
+  // no two overlap and none crosses the floor, so no clamp at 1 acts on either side.
+  Rng rng(7);
+  Grains<3> g;
+  const Box<3> box = testkit::cube<3>(5.0);
+  auto jit = [&] { return 0.04 * (rng.uniform() - 0.5); };
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 4; ++i) {
+        const bool large = (i + j + k) % 2;
+        g.add({1.25 * (i + 0.5) + jit(), 1.25 * (j + 0.5) + jit(), 0.62 + 1.25 * k + jit()}, large ? 1.2 : 0.9,
+              large ? Species::kLarge : Species::kSmall);
+      }
+  std::vector<double> prof;
+  layer_profile(g, box, 0.01, prof);
+  for (double z : {0.3, 1.0, 2.2, 3.4, 4.5}) {
+    const double P = 0.45 + kDl;
+    EXPECT_NEAR(layer_probe_phi<3>(prof, 0.01, P, z), brute_layer_phi(g, box, P, z, 60), 3e-4) << z;
+  }
+  Grains<2> h;
+  const Box<2> b2 = testkit::cube<2>(5.0);
+  for (int k = 0; k < 3; ++k)
+    for (int i = 0; i < 4; ++i) {
+      const bool large = (i + k) % 2;
+      h.add({1.25 * (i + 0.5) + jit(), 0.62 + 1.25 * k + jit()}, large ? 1.2 : 0.9,
+            large ? Species::kLarge : Species::kSmall);
+    }
+  layer_profile(h, b2, 0.01, prof);
+  for (double z : {0.4, 1.5, 3.0, 4.2}) {
+    const double P = 0.6 + kDl;
+    EXPECT_NEAR(layer_probe_phi<2>(prof, 0.01, P, z), brute_layer_phi(h, b2, P, z, 4000), 3e-4) << z;
+  }
+  // Far above everything only nothing is covered; deep below the floor everything is.
+  layer_profile(g, box, 0.25, prof);
+  EXPECT_EQ(layer_probe_phi<3>(prof, 0.25, 1.5, 10.0), 0.0);
+  EXPECT_EQ(layer_probe_phi<3>(prof, 0.25, 1.5, -2.0), 1.0);
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -122,6 +123,20 @@ u_star = 0.02
   EXPECT_NEAR(r.plan->fluid_inputs.theta, 0.0247120, 1e-7);
   EXPECT_NEAR(r.plan->fluid_inputs.re_star, 20.0, 1e-12);
   EXPECT_NEAR(r.plan->fluid_inputs.density_ratio, 2.65, 1e-15);
+  // Physical input gets the grain's own Stokes drag, B1 = 3πρ_f ν D, which in reduced
+  // units is B1 = 18 sqrt(Θ)/(√s Re*) (SPEC §4).
+  EXPECT_EQ(r.plan->fluid_inputs.convention, ReStarConvention::kStokes);
+  EXPECT_NEAR(r.plan->coeffs.B1, 18.0 * std::sqrt(0.0247120) / (std::sqrt(2.65) * 20.0), 1e-6);
+  EXPECT_NEAR(r.plan->coeffs.re_star_stokes, 20.0, 1e-9);
+  // The resolved config says so, and reads back to the same plan.
+  EXPECT_NE(resolved_toml(*r.plan).find("re_star_convention = \"stokes\""), std::string::npos);
+  // A config that names its convention keeps it.
+  const PlanResult s = plan_from_text(
+      "[physical]\ndiameter = 1e-3\ngrain_density = 2650.0\nfluid_density = 1000.0\nviscosity = 1e-6\n"
+      "u_star = 0.02\n[fluid]\nre_star_convention = \"study\"\n",
+      "t", {});
+  ASSERT_TRUE(s.plan) << s.errors.front();
+  EXPECT_EQ(s.plan->fluid_inputs.convention, ReStarConvention::kStudy);
 
   const auto e = errors_of("[physical]\ndiameter = 1e-3\n[fluid]\ntheta = 0.1\nre_star = 1.0\n");
   EXPECT_TRUE(any_contains(e, "physical.u_star: missing"));
@@ -139,8 +154,36 @@ TEST(Config, CrossFieldRules) {
   ASSERT_EQ(f.size(), 1u);
   EXPECT_TRUE(any_contains(f, "run.steps_per_collision = 30: dt = ")) << f[0];
   EXPECT_TRUE(any_contains(f, "raise run.steps_per_collision to at least"));
+  const auto h = errors_of(kMinimal, {"contact.damping=relative", "contact.friction=cundall-strack"});
+  EXPECT_TRUE(any_contains(h, "contact.damping = \"relative\": needs contact.friction = \"none\""));
   const auto g = errors_of(kMinimal, {"system.lx=1.0"});
   EXPECT_TRUE(any_contains(g, "system.lx = 1: must be at least the large diameter"));
+}
+
+TEST(Config, AdvectiveFloorRaisesTheRunLengthWhereTheFluidIsSlow) {
+  // S-1 physics at Re* = 0.05, Θ = 0.14: v0 = 1.5 Θ/B1 to first order in B2, about
+  // 0.016 sqrt(g'D), so 100 D/v0 is about 6000 t0, far above run.t_max = 150.
+  const std::vector<std::string> low = {"fluid.theta=0.14", "fluid.re_star=0.05", "run.t_max=150"};
+  std::vector<std::string> o = low;
+  o.push_back("run.t_max_advective=100");
+  const PlanResult r = plan_from_text(kMinimal, "t", o);
+  ASSERT_TRUE(r.plan) << r.errors.front();
+  EXPECT_DOUBLE_EQ(r.plan->cessation.t_max, 100.0 / r.plan->coeffs.v0);
+  EXPECT_GT(r.plan->cessation.t_max, 5000.0);
+  // Off (the default), the run lasts run.t_max.
+  const PlanResult off = plan_from_text(kMinimal, "t", low);
+  ASSERT_TRUE(off.plan);
+  EXPECT_DOUBLE_EQ(off.plan->cessation.t_max, 150.0);
+  // At Re* = 1000 the fluid is fast (v0 ≈ 0.8) and run.t_max is the longer one.
+  const PlanResult high = plan_from_text(kMinimal, "t", {"fluid.re_star=1000", "run.t_max=150", "run.t_max_advective=100"});
+  ASSERT_TRUE(high.plan);
+  EXPECT_DOUBLE_EQ(high.plan->cessation.t_max, 150.0);
+  // Without a moving fluid there is no v0: the floor does nothing.
+  const PlanResult still =
+      plan_from_text(kMinimal, "t", {"fluid.flow=still", "fluid.re_star=0.05", "run.t_max=150", "run.t_max_advective=100"});
+  ASSERT_TRUE(still.plan);
+  EXPECT_DOUBLE_EQ(still.plan->cessation.t_max, 150.0);
+  EXPECT_NE(resolved_toml(*r.plan).find("t_run_max = "), std::string::npos);
 }
 
 TEST(Config, OverridesParseAsTomlValuesOrBareWords) {

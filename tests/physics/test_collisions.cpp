@@ -89,3 +89,52 @@ TEST(Collision, FloorBounce3D) {
 TEST(Collision, FloorBounce2D) {
   for (double e : {0.1, 0.5, 0.9}) off_the_floor<2>(e);
 }
+
+namespace {
+/// A nearly head-on collision of two mean grains, u_n = 0.05, u_t = 0.01 u_n. Returns
+/// the (normal, tangential) relative-velocity ratios out/in. The normal turns by
+/// u_t t/D during the contact, so the normal force feeds ~u_n τ_c/D ≈ 1.5e-3 of u_t
+/// into the tangential ratio whatever u_t is: u_n is kept small for that.
+template <int D>
+std::pair<double, double> glancing(double e_n, bool relative) {
+  EngineParams p = testkit::bare_params(e_n);
+  p.relative_damping = relative;
+  Grains<D> g;
+  Vec<D> a{}, b{};
+  a[0] = 4.4995;  // 0.001 apart
+  b[0] = 5.5005;
+  a[kZ<D>] = b[kZ<D>] = 5.0;
+  g.add(a, 1.0, Species::kSmall);
+  g.add(b, 1.0, Species::kSmall);
+  g.v[0][0] = 0.025;
+  g.v[1][0] = -0.025;
+  g.v[0][kZ<D>] = 0.00025;
+  g.v[1][kZ<D>] = -0.00025;
+  Engine<D> e(std::move(g), testkit::cube<D>(20.0), p);
+  const Vec<D> p_in = e.momentum();
+  for (int k = 0; k < 600; ++k) e.step();  // 0.02 t0 to contact, 30 steps in it, then free flight
+  EXPECT_NEAR(norm(e.momentum() - p_in), 0.0, 1e-16);  // pair forces: momentum exact
+  const Vec<D> dv = e.grains().v[0] - e.grains().v[1];
+  return {-dv[0] / 0.05, dv[kZ<D>] / 0.0005};
+}
+}  // namespace
+
+TEST(Collision, RelativeDampingAlsoDampsSliding) {
+  // contact.damping = "relative": F^d = −γ m_ij (v_i − v_j). Its tangential part obeys
+  // u_t' = −γ u_t during the contact, so u_t leaves at exp(−γ τ_c) = e_n² of its value
+  // (e_n = exp(−γ τ_c/2)); the normal motion is the usual one, e_n (1 %, as head-on).
+  // The turn of the normal adds 1.3e-3 … 3.3e-3 to the tangential ratio (measured with
+  // normal damping, where it is the whole change): hence 5e-3 on u_t.
+  for (double e : {0.1, 0.5, 0.9}) {
+    const auto [n3, t3] = glancing<3>(e, true);
+    EXPECT_NEAR(n3 / e, 1.0, 0.01) << e;
+    EXPECT_NEAR(t3, e * e, 5e-3) << e;
+    const auto [n2, t2] = glancing<2>(e, true);
+    EXPECT_NEAR(n2 / e, 1.0, 0.01) << e;
+    EXPECT_NEAR(t2, e * e, 5e-3) << e;
+    // The default normal damping leaves sliding alone (to the turn of the normal).
+    const auto [nn, tn] = glancing<3>(e, false);
+    EXPECT_NEAR(nn / e, 1.0, 0.01) << e;
+    EXPECT_NEAR(tn, 1.0, 5e-3) << e;
+  }
+}

@@ -125,7 +125,12 @@ TEST(Lift, ForceIsLambdaTimesTheDragScaleTimesL) {
   EXPECT_GT(a.lift.back(), 0.5);  // the top grain is lifted
 }
 
-TEST(LayerPhi, GrainsSeeTheHorizontallyAveragedProfile) {
+TEST(LayerPhi, GrainsSeeTheHorizontallyAveragedProbe) {
+  // A simple cubic lattice of unit spheres, 4 planes touching the floor and each other:
+  // the slab profile is φ(z) = π(1/4 − t²) per unit area, t the distance to the nearest
+  // plane centre. A grain's φ is that profile, binned, convolved with its probe's
+  // cross-section π(P² − (z − z_i)²), P = R + D_l = 1.5, plus the probe's cap below the
+  // floor, over |P| — here by a midpoint rule of 20 000 points, not by slab formulas.
   Grains<3> g;
   for (int k = 0; k < 4; ++k)
     for (int j = 0; j < 4; ++j)
@@ -138,15 +143,32 @@ TEST(LayerPhi, GrainsSeeTheHorizontallyAveragedProfile) {
   p.fluid.layer_dz = 0.25;
   p.fluid.profile = {0.42, 0.70, 5.0};
   const Engine<3> e(g, testkit::cube<3>(4.0), p);
-  // Grain centres sit on bin edges z = 0.5 + k: the interpolated φ there is the mean of
-  // the two adjacent bins, each holding a slab 0.25 thick at the grain's equator:
-  // π ∫_0^0.25 (R² − t²) dt per grain, 16 grains over an area of 16.
-  const double slab = M_PI * (0.25 * 0.25 - std::pow(0.25, 3) / 3.0);
-  const double phi = slab / 0.25;
-  for (std::size_t i = 0; i < e.grains().size(); ++i) {
-    EXPECT_NEAR(e.grains().phi[i], phi, 1e-12) << i;
-    EXPECT_NEAR(e.grains().u_fluid[i], p.fluid.profile.f3(phi), 1e-12);
+  const double dz = 0.25, P = 1.5;
+  auto binned = [&](double z) {  // the slab average of φ over z's bin
+    if (z < 0 || z >= 4.0) return 0.0;
+    const double z0 = std::floor(z / dz) * dz;
+    double s = 0;
+    for (int q = 0; q < 1000; ++q) {
+      const double t = std::fmod(z0 + (q + 0.5) * dz / 1000, 1.0) - 0.5;
+      s += M_PI * (0.25 - t * t);
+    }
+    return s / 1000;
+  };
+  for (std::size_t i = 0; i < e.grains().size(); i += 5) {
+    const double zc = e.grains().x[i][2];
+    const double h = P - zc;
+    double cov = zc < P ? M_PI * h * h * (3 * P - h) / 3 : 0.0;  // cap below the floor
+    const int n = 20000;
+    for (int q = 0; q < n; ++q) {
+      const double t = -P + (q + 0.5) * 2 * P / n;
+      cov += binned(zc + t) * M_PI * (P * P - t * t) * 2 * P / n;
+    }
+    const double phi = std::min(1.0, cov / (4.0 / 3.0 * M_PI * P * P * P));
+    EXPECT_NEAR(e.grains().phi[i], phi, 2e-4) << i;  // midpoint rule across bin edges
+    EXPECT_NEAR(e.grains().u_fluid[i], p.fluid.profile.f3(e.grains().phi[i]), 1e-12);
   }
+  // The top plane sees a half-empty probe, the bottom one a probe partly under the floor.
+  EXPECT_LT(e.grains().phi.back(), e.grains().phi.front());
 }
 
 TEST(Drag, NewCoefficientsActFromTheNextStep) {

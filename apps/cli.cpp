@@ -27,6 +27,7 @@
 #include "study/onset_study.hpp"
 #include "study/plots.hpp"
 #include "study/threshold_study.hpp"
+#include "study/vary.hpp"
 
 namespace sedonset {
 
@@ -227,6 +228,7 @@ struct StudyArgs {
   std::vector<std::string> set;
   std::vector<double> re_star, theta, mu;
   std::vector<std::string> materials;
+  std::vector<std::string> vary;     // threshold: KEY=v1,v2,… (repeatable; the cartesian product)
   std::vector<double> sizes;         // onset: W or H values (default study.size_*)
   std::vector<std::string> beds;     // onset: prepared beds, one per member
   double theta_c = -1.0;             // onset: Θc of the Weibull excess (< 0: fitted)
@@ -558,6 +560,25 @@ int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostr
       }
       return run_hysteresis(*ec.executor, in, h, &g_interrupted, out, err);
     }
+    if (!a.vary.empty()) {
+      // One search per (combination of the varied values, Re*), as groups of one study.
+      const std::vector<VaryAxis> axes = parse_vary(a.vary, errors);
+      if (errors.empty())
+        for (const std::string& e : vary_errors(axes, text, a.config, a.set)) errors.push_back(e);
+      if (!errors.empty()) {
+        print_errors(a.config, errors, err);
+        return 2;
+      }
+      for (const VaryAxis& ax : axes) o.columns.push_back(ax.key);
+      for (const VaryGroup& g : vary_groups(axes))
+        for (double r : re) {
+          o.re_stars.push_back(r);
+          o.labels.push_back(g.label);
+          o.overrides.push_back(g.overrides);
+          o.column_values.push_back(g.values);
+        }
+      return run_threshold(*ec.executor, in, o, &g_interrupted, out, err);
+    }
     o.re_stars = re;
     return run_threshold(*ec.executor, in, o, &g_interrupted, out, err);
   }
@@ -585,6 +606,12 @@ void add_study_options(CLI::App* cmd, StudyArgs& a, const std::string& kind) {
                         : "Re* values, comma-separated (default: study.re_star_min … max)")
       ->delimiter(',')
       ->allow_extra_args(false);
+  if (kind == "threshold")
+    cmd->add_option("--vary", a.vary,
+                    "KEY=v1,v2,…: one search per value and Re*, as groups of one study (repeatable: the cartesian "
+                    "product); threshold.csv, levels.csv and runs.csv get a column per key, shields.png a curve per "
+                    "group")
+        ->allow_extra_args(false);
   if (kind == "lift")
     cmd->add_option("--lambda", a.lambdas, "lift/drag ratios λ, comma-separated, with 0 (default 0,1,2,3)")
         ->delimiter(',')

@@ -78,16 +78,32 @@ def plot_shields(out_dir, convention):
     lo = np.array([num(r, "theta_lo") for r in rows])
     hi = np.array([num(r, "theta_hi") for r in rows])
     state = [r["state"] for r in rows]
-    ok = np.array([s == "bracketed" for s in state])
-    if ok.any():
-        ax.errorbar(re[ok], tc[ok], yerr=[tc[ok] - lo[ok], hi[ok] - tc[ok]], fmt="o", color="C3", ms=6, capsize=3,
-                    label="sedonset: Θc (bracket)", zorder=5)
-    for flag, marker, text in (("below_range", "v", "Θc below search range"), ("above_range", "^", "Θc above search range")):
-        sel = np.array([s == flag for s in state])
-        if sel.any():
-            ax.plot(re[sel], tc[sel], marker, color="C3", ms=7, ls="none", label=text)
+    # A --vary study (threshold.csv with a group column) gets one curve per group; the
+    # independent fit estimates are drawn for a single curve only, to keep it legible.
+    groups = []
+    for r in rows:
+        if r.get("group", "") not in groups:
+            groups.append(r.get("group", ""))
+    for gi, g in enumerate(groups):
+        in_g = np.array([r.get("group", "") == g for r in rows])
+        color = "C3" if len(groups) == 1 else plt.cm.tab10(gi % 10)
+        name = "sedonset: Θc (bracket)" if len(groups) == 1 else g.replace("_", ", ")
+        ok = in_g & np.array([s == "bracketed" for s in state])
+        # Groups at the same Re* are set a little apart so that every bracket shows.
+        shift = 1.0 + 0.04 * (gi - 0.5 * (len(groups) - 1))
+        if ok.any():
+            ax.errorbar(re[ok] * shift, tc[ok], yerr=[tc[ok] - lo[ok], hi[ok] - tc[ok]], fmt="o", color=color, ms=6,
+                        capsize=3, label=name, zorder=5, ls="-" if len(groups) > 1 else "none", lw=1)
+        for flag, marker, text in (("below_range", "v", "Θc below search range"),
+                                   ("above_range", "^", "Θc above search range")):
+            sel = in_g & np.array([s == flag for s in state])
+            if sel.any():
+                ax.plot(re[sel] * shift, tc[sel], marker, color=color, ms=7, ls="none",
+                        label=text if len(groups) == 1 else None)
     for key, err, marker, text in (("theta_c_flux", "theta_c_flux_err", "s", "fit of q → 0"),
                                    ("theta_c_tstop", "theta_c_tstop_err", "D", "fit of t_s divergence")):
+        if len(groups) > 1:
+            break
         v = np.array([num(r, key) for r in rows])
         e = np.array([num(r, err) for r in rows])
         sel = np.isfinite(v)

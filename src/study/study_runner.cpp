@@ -127,13 +127,11 @@ std::vector<MemberResult> StudyRunner::results() const {
 }
 
 void StudyRunner::write_runs_csv() const {
-  const bool grouped = !labels_.empty();
   if (onset_) {
-    std::string csv =
-        std::string(grouped ? "group," : "") + "re_star,member,seed,status,theta_f,t_m,t_end,wall_seconds,dir\n";
+    std::string csv = group_header() + "re_star,member,seed,status,theta_f,t_m,t_end,wall_seconds,dir\n";
     for (const auto& [k, m] : done_) {
       const RunRecord& r = m.record;
-      if (grouped) csv += labels_[m.key.group] + ",";
+      csv += group_cells(m.key.group);
       csv += fmt::format("{:.10g},{},{},{},{},{},{:.10g},{:.3f},{}\n", m.key.re_star, m.key.member, m.key.seed,
                          r.status, csv_number(r.theta_f), csv_number(r.t_m), r.t_end, r.wall_seconds,
                          std::filesystem::relative(run_dir(m.key), input_.out).string());
@@ -141,17 +139,31 @@ void StudyRunner::write_runs_csv() const {
     write_file_atomic(input_.out / "runs.csv", csv);
     return;
   }
-  std::string csv = std::string(grouped ? "group," : "") +
-                    "re_star,theta,member,seed,status,stopped,t_stop,t_end,q_star,wall_seconds,dir\n";
+  std::string csv = group_header() + "re_star,theta,member,seed,status,stopped,t_stop,t_end,q_star,wall_seconds,dir\n";
   for (const auto& [k, m] : done_) {
     const RunRecord& r = m.record;
-    if (grouped) csv += labels_[m.key.group] + ",";
+    csv += group_cells(m.key.group);
     const std::string t_stop = r.t_stop >= 0 ? fmt::format("{:.10g}", r.t_stop) : "";
     csv += fmt::format("{:.10g},{:.10g},{},{},{},{},{},{:.10g},{:.10g},{:.3f},{}\n", m.key.re_star, m.key.theta,
                        m.key.member, m.key.seed, r.status, r.status == "stopped" ? "true" : "false", t_stop, r.t_end,
                        r.q_star, r.wall_seconds, std::filesystem::relative(run_dir(m.key), input_.out).string());
   }
   write_file_atomic(input_.out / "runs.csv", csv);
+}
+
+std::string StudyRunner::group_header() const {
+  if (labels_.empty()) return "";
+  std::string h = "group,";
+  for (const std::string& c : columns_) h += c + ",";
+  return h;
+}
+
+std::string StudyRunner::group_cells(std::size_t g) const {
+  if (labels_.empty()) return "";
+  std::string row = labels_[g] + ",";
+  if (g < column_values_.size())
+    for (const std::string& v : column_values_[g]) row += v + ",";
+  return row;
 }
 
 void write_study_header(const StudyInput& in, const nlohmann::ordered_json& settings) {

@@ -76,10 +76,18 @@ class StudyRunner {
 
   /// Named groups (e.g. friction settings of the plateau study): group g's runs get
   /// overrides[g] after the study's own and live under runs/labels[g]/.
-  void set_groups(std::vector<std::string> labels, std::vector<std::vector<std::string>> overrides) {
+  /// `columns` (optional) name extra runs.csv columns after `group`, with each group's
+  /// values in `values` (--vary: one column per varied key).
+  void set_groups(std::vector<std::string> labels, std::vector<std::vector<std::string>> overrides,
+                  std::vector<std::string> columns = {}, std::vector<std::vector<std::string>> values = {}) {
     labels_ = std::move(labels);
     group_overrides_ = std::move(overrides);
+    columns_ = std::move(columns);
+    column_values_ = std::move(values);
   }
+  /// "group,col1,col2," for a grouped study ("" otherwise), and group g's cells.
+  std::string group_header() const;
+  std::string group_cells(std::size_t g) const;
   /// Onset members: run.protocol = "onset", no fluid.theta, folders runs/[label/]re_R/mNN.
   void set_onset() { onset_ = true; }
 
@@ -99,6 +107,8 @@ class StudyRunner {
   std::function<std::size_t()> remaining_;
   std::vector<std::string> labels_;
   std::vector<std::vector<std::string>> group_overrides_;
+  std::vector<std::string> columns_;
+  std::vector<std::vector<std::string>> column_values_;
   double started_ = 0.0;
   bool drawn_ = false;
   bool onset_ = false;

@@ -55,7 +55,7 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
 
   StudyRunner runner(ex, in, interrupt, log);
   const bool grouped = !opt.labels.empty();
-  if (grouped) runner.set_groups(opt.labels, opt.overrides);
+  if (grouped) runner.set_groups(opt.labels, opt.overrides, opt.columns, opt.column_values);
   runner.set_remaining_estimate([&] {
     std::size_t n = 0;
     for (const Group& g : groups) n += static_cast<std::size_t>(g.search.levels_left()) * opt.members;
@@ -120,13 +120,12 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
   runner.finish_progress();
 
   // levels.csv: every level, per Re* in the order the search chose them.
-  std::string levels_csv = std::string(grouped ? "group," : "") + level_csv_header();
+  std::string levels_csv = runner.group_header() + level_csv_header();
   for (std::size_t gi = 0; gi < groups.size(); ++gi)
-    for (const Level& l : groups[gi].levels)
-      levels_csv += (grouped ? opt.labels[gi] + "," : "") + level_csv_row(l.summary);
+    for (const Level& l : groups[gi].levels) levels_csv += runner.group_cells(gi) + level_csv_row(l.summary);
   write_file_atomic(in.out / "levels.csv", levels_csv);
 
-  std::string csv = std::string(grouped ? "group," : "") +
+  std::string csv = runner.group_header() +
                     "re_star,re_star_study,re_star_stokes,theta_c,theta_lo,theta_hi,state,members,levels,runs,"
                     "theta_c_flux,theta_c_flux_err,beta_flux,theta_c_tstop,theta_c_tstop_err,gamma_tstop,t_stop0\n";
   out << fmt::format("{}{:>9} {:>9} {:>21} {:>11} {:>5} {:>18} {:>18}\n", grouped ? fmt::format("{:<18}", "group") : "",
@@ -154,7 +153,7 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
     }());
     if (pr.plan) re_study = pr.plan->coeffs.re_star_study, re_stokes = pr.plan->coeffs.re_star_stokes;
     const double lo = g.search.theta_lo(), hi = g.search.theta_hi();
-    if (grouped) csv += opt.labels[gi] + ",";
+    csv += runner.group_cells(gi);
     csv += fmt::format("{:.10g},{},{},{:.10g},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", g.re_star,
                        csv_number(re_study), csv_number(re_stokes), g.search.theta_c(), lo > 0 ? csv_number(lo) : "",
                        hi > 0 ? csv_number(hi) : "", to_string(g.search.state()), opt.members, g.levels.size(), runs,
@@ -179,7 +178,9 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
   write_file_atomic(in.out / "shields_fits.csv",
                     shields_fits_csv(std::max(0.01, re_lo / 3.0), std::min(1e4, std::max(re_hi * 3.0, 10.0))));
   out << fmt::format("{} runs ({} reused); outputs in {}\n", runner.results().size(), runner.reused(), in.out.string());
-  if (in.plot && !grouped) {
+  // The plateau and lift studies draw their own figures; a --vary study draws one
+  // Shields curve per group.
+  if (in.plot && (!grouped || !opt.columns.empty())) {
     const std::string conv = [&] {
       PlanResult pr = plan_from_text(in.config_text, in.source, in.overrides);
       return pr.plan && pr.plan->fluid_inputs.convention == ReStarConvention::kStokes ? "stokes" : "study";

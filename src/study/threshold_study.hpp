@@ -22,6 +22,10 @@ struct ThresholdOptions {
   /// `group` column.
   std::vector<std::string> labels;
   std::vector<std::vector<std::string>> overrides;
+  /// Optional, with labels (--vary): named columns after `group` in threshold.csv,
+  /// levels.csv and runs.csv, and each entry's values for them.
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::string>> column_values;
   int members = 10;
   SearchSettings search;
   std::uint64_t base_seed = 1;

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <fstream>
+#include <set>
 
 #include "helpers.hpp"
 #include "io/files.hpp"
@@ -136,4 +137,77 @@ TEST(StudyPlots, TheNewStudiesDrawTheirFigures) {
   ASSERT_EQ(cli({"weibull", (dir / "h" / "onset").string()}).code, 0);
   EXPECT_GT(std::filesystem::file_size(dir / "h" / "onset" / "weibull.png"), 1000u);
   for (const char* kind : {"lift", "profiles"}) EXPECT_EQ(cli({"plot", kind, (dir / "l").string()}).code, 0) << kind;
+}
+
+TEST(VaryStudy, EachGroupIsTheStudyWithThatSetting) {
+  // threshold --vary: the cartesian product of two keys' values, each (combination, Re*)
+  // searched as one group of one study. A group must give what a plain threshold study
+  // with the same keys --set gives (same seeds, same verdicts), and every CSV must carry
+  // a column per varied key.
+  const auto dir = testkit::temp_dir("vary_study");
+  const auto cfg = write_config(dir, "tiny.toml", kTiny).string();
+  const auto r = cli({"threshold", cfg, "--re-star", "10", "--vary", "contact.restitution=0.2,0.8", "--vary",
+                      "fluid.phi=local,layer", "--out", (dir / "v").string(), "--quiet", "--no-plot", "--jobs", "2"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Table th = read_csv_table(dir / "v" / "threshold.csv");
+  ASSERT_EQ(th.size(), 4u);
+  const std::vector<std::string> labels = {
+      "contact.restitution=0.2_fluid.phi=local", "contact.restitution=0.2_fluid.phi=layer",
+      "contact.restitution=0.8_fluid.phi=local", "contact.restitution=0.8_fluid.phi=layer"};
+  for (std::size_t k = 0; k < th.size(); ++k) {
+    EXPECT_EQ(th[k].at("group"), labels[k]);  // the first axis varies slowest
+    EXPECT_EQ(th[k].at("contact.restitution"), k < 2 ? "0.2" : "0.8");
+    EXPECT_EQ(th[k].at("fluid.phi"), k % 2 ? "layer" : "local");
+  }
+  for (const char* f : {"levels.csv", "runs.csv"}) {
+    const Table t = read_csv_table(dir / "v" / f);
+    ASSERT_FALSE(t.empty()) << f;
+    EXPECT_TRUE(t.front().count("contact.restitution") && t.front().count("fluid.phi")) << f;
+  }
+  const auto plain = cli({"threshold", cfg, "--re-star", "10", "--set", "contact.restitution=0.8", "--set",
+                          "fluid.phi=\"layer\"", "--out", (dir / "p").string(), "--quiet", "--no-plot"});
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  const Table one = read_csv_table(dir / "p" / "threshold.csv");
+  ASSERT_EQ(one.size(), 1u);
+  for (const char* k : {"theta_c", "theta_lo", "theta_hi", "state", "levels", "runs"})
+    EXPECT_EQ(th[3].at(k), one[0].at(k)) << k;
+  // The layer φ and e_n change the physics: not every group can share one bracket.
+  std::set<std::string> brackets;
+  for (const auto& row : th) brackets.insert(row.at("theta_lo") + "," + row.at("theta_hi"));
+  EXPECT_GT(brackets.size(), 1u);
+  // A second start reuses every run.
+  const auto again = cli({"threshold", cfg, "--re-star", "10", "--vary", "contact.restitution=0.2,0.8", "--vary",
+                          "fluid.phi=local,layer", "--out", (dir / "v").string(), "--quiet", "--no-plot"});
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_NE(again.out.find("reused"), std::string::npos);
+  const Table th2 = read_csv_table(dir / "v" / "threshold.csv");
+  EXPECT_EQ(th2, th);
+  // One Shields curve per group.
+  if (!std::string(SEDONSET_PYTHON).empty()) {
+    EXPECT_EQ(cli({"plot", "shields", (dir / "v").string()}).code, 0);
+    EXPECT_TRUE(std::filesystem::exists(dir / "v" / "shields.png"));
+  }
+}
+
+TEST(VaryStudy, BadVaryArgumentsReadLikeConfigErrors) {
+  const auto dir = testkit::temp_dir("vary_bad");
+  const auto cfg = write_config(dir, "tiny.toml", kTiny).string();
+  auto err_of = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = {"threshold", cfg, "--out", (dir / "x").string(), "--quiet", "--no-plot"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    const auto r = cli(a);
+    EXPECT_EQ(r.code, 2);
+    return r.err;
+  };
+  EXPECT_NE(err_of({"--vary", "contact.restitution=0.5,1.5"})
+                .find("--vary contact.restitution=1.5: contact.restitution = 1.5: must be in (0, 1]"),
+            std::string::npos);
+  EXPECT_NE(err_of({"--vary", "contact.restitutio=0.5"}).find("did you mean contact.restitution?"), std::string::npos);
+  EXPECT_NE(err_of({"--vary", "fluid.re_star=1,10"}).find("use --re-star"), std::string::npos);
+  EXPECT_NE(err_of({"--vary", "study.members=3,5"}).find("set by the study itself"), std::string::npos);
+  EXPECT_NE(err_of({"--vary", "fluid.b"}).find("expected KEY=v1,v2"), std::string::npos);
+  EXPECT_NE(err_of({"--vary", "fluid.b=2,2"}).find("value 2 given twice"), std::string::npos);
+  EXPECT_NE(err_of({"--vary", "fluid.b=2", "--vary", "fluid.b=3"}).find("varied twice"), std::string::npos);
+  EXPECT_NE(err_of({"--vary", "fluid.b=2,3", "--set", "fluid.b=4"}).find("also given with --set"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir / "x" / "runs"));  // nothing started
 }

@@ -208,6 +208,8 @@ PlanResult make_plan(Config cfg) {
     if (cfg.real(k) < p.engine.dt)
       err.push_back(fmt::format("{} = {:g}: must be at least one time step dt = {:.3g}", k, cfg.real(k), p.engine.dt));
   p.v_init = cfg.real("run.v_init");
+  p.lattice_spacing = cfg.real("system.lattice_spacing");
+  p.lattice_z0 = cfg.real("system.lattice_z0");
   p.seed = static_cast<std::uint64_t>(cfg.integer("run.seed"));
 
   p.config = std::move(cfg);
@@ -266,7 +268,8 @@ Engine<D> build_engine(const RunPlan& plan, int threads) {
   const AsperityModel& am = plan.engine.asperity;
   const bool clusters = plan.engine.friction == Friction::kAsperity;
   Grains<D> g = lattice_start<D>(plan.n, plan.sizes, box, rng, plan.v_init,
-                                 clusters ? plan.sizes.large * (2.0 * am.a + am.d) * 1.01 : 0.0);
+                                 clusters ? plan.sizes.large * (2.0 * am.a + am.d) * 1.01 : 0.0, plan.lattice_spacing,
+                                 plan.lattice_z0);
   if (clusters)
     for (std::size_t i = 0; i < g.size(); ++i) {
       g.inertia[i] = g.mass[i] * plan.asperity_inertia_per_mass * g.diameter[i] * g.diameter[i];

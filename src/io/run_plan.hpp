@@ -36,6 +36,8 @@ struct RunPlan {
   double asperity_inertia_per_mass = 0.0;  ///< D_i² units; asperity clusters only
   double tau_c_asperity = 0.0;             ///< collision time of two mean clusters' asperities, t0
   double v_init = 0.0;                     ///< sqrt(g'D)
+  double lattice_spacing = 1.0;            ///< factor on the smallest lattice spacing
+  double lattice_z0 = 0.0;                 ///< D, gap under the initial lattice
   std::uint64_t seed = 1;
 };
 

@@ -34,11 +34,11 @@ Box<D> box_for_bed(std::size_t n, Bidisperse sizes, double fill_height, double p
 
 template <int D>
 Grains<D> lattice_start(std::size_t n, Bidisperse sizes, const Box<D>& box, Rng& rng, double v_init,
-                        double spacing_diameter) {
+                        double spacing_diameter, double spacing_factor, double z0) {
   constexpr int P = Box<D>::kPeriodic;
   int per_axis[2] = {1, 1};
   double spacing[2] = {0.0, 0.0};
-  const double reach = std::max(sizes.large, spacing_diameter);
+  const double reach = std::max(sizes.large, spacing_diameter) * spacing_factor;
   double az = reach;
   for (int k = 0; k < P; ++k) {
     per_axis[k] = std::max(1, static_cast<int>(std::floor(box.length[k] / reach)));
@@ -59,7 +59,7 @@ Grains<D> lattice_start(std::size_t n, Bidisperse sizes, const Box<D>& box, Rng&
     x[0] = (static_cast<double>(in_layer % static_cast<std::size_t>(per_axis[0])) + 0.5) * spacing[0];
     if constexpr (D == 3)
       x[1] = (static_cast<double>(in_layer / static_cast<std::size_t>(per_axis[0])) + 0.5) * spacing[1];
-    x[kZ<D>] = (static_cast<double>(layer) + 0.5) * az;
+    x[kZ<D>] = z0 + (static_cast<double>(layer) + 0.5) * az;
     g.add(x, order[s] == Species::kSmall ? sizes.small : sizes.large, order[s]);
   }
   for (std::size_t i = 0; i < n; ++i)
@@ -69,7 +69,7 @@ Grains<D> lattice_start(std::size_t n, Bidisperse sizes, const Box<D>& box, Rng&
 
 template Box<2> box_for_bed<2>(std::size_t, Bidisperse, double, double, double, double);
 template Box<3> box_for_bed<3>(std::size_t, Bidisperse, double, double, double, double);
-template Grains<2> lattice_start<2>(std::size_t, Bidisperse, const Box<2>&, Rng&, double, double);
-template Grains<3> lattice_start<3>(std::size_t, Bidisperse, const Box<3>&, Rng&, double, double);
+template Grains<2> lattice_start<2>(std::size_t, Bidisperse, const Box<2>&, Rng&, double, double, double, double);
+template Grains<3> lattice_start<3>(std::size_t, Bidisperse, const Box<3>&, Rng&, double, double, double, double);
 
 }  // namespace sedonset

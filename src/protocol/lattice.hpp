@@ -19,9 +19,11 @@ Box<D> box_for_bed(std::size_t n, Bidisperse sizes, double fill_height, double p
 
 /// N/2 small and N/2 large grains (the odd one large) in shuffled order on the lattice;
 /// each velocity component v_init × a standard normal draw. The lattice spacing is at
-/// least max(D_l, spacing_diameter): asperity clusters reach beyond their effective disk.
+/// least max(D_l, spacing_diameter) × spacing_factor (system.lattice_spacing ≥ 1):
+/// asperity clusters reach beyond their effective disk. The lowest row's centres sit at
+/// z0 + a_z/2 (system.lattice_z0: a gap under the lattice), a_z the vertical spacing.
 template <int D>
 Grains<D> lattice_start(std::size_t n, Bidisperse sizes, const Box<D>& box, Rng& rng, double v_init,
-                        double spacing_diameter = 0.0);
+                        double spacing_diameter = 0.0, double spacing_factor = 1.0, double z0 = 0.0);
 
 }  // namespace sedonset

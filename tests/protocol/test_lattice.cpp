@@ -56,3 +56,20 @@ TEST(LatticeStart, SeedDecidesOrderAndVelocities) {
   EXPECT_EQ(ga.v, gb.v);
   EXPECT_NE(ga.species, gc.species);
 }
+
+TEST(LatticeStart, SpacingFactorAndGapUnderTheLattice) {
+  // system.lattice_spacing = 1.5, system.lattice_z0 = 2: a horizontal spacing of
+  // L/floor(L/(1.5 D_l)) ≥ 1.5 D_l, the same vertical spacing, the lowest centres at 2 + a_z/2.
+  const auto s = Bidisperse::from_ratio(1.2);
+  const Box<3> box = box_for_bed<3>(100, s, 5.0, 0.6, 0, 0);
+  Rng rng(9);
+  const Grains<3> g = lattice_start<3>(100, s, box, rng, 0.05, 0.0, 1.5, 2.0);
+  const int per = static_cast<int>(std::floor(box.length[0] / (1.5 * s.large)));
+  const double a = box.length[0] / per;
+  double zmin = 1e9, zmax = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) zmin = std::min(zmin, g.x[i][2]), zmax = std::max(zmax, g.x[i][2]);
+  EXPECT_NEAR(zmin, 2.0 + 0.5 * a, 1e-12);
+  const int layers = (100 + per * per - 1) / (per * per);
+  EXPECT_NEAR(zmax, 2.0 + (layers - 0.5) * a, 1e-12);
+  EXPECT_GE(a, 1.5 * s.large);
+}

@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# The numbers of docs/VALIDATION.md. Each row is one complete threshold study (S-1
+# physics from S-1-quick: N = 200, 5 members, tol 0.1, runs of max(150 t0, 100 D/v0)) at
+# the low and the high Re* of the section, with one setting changed. Every study lives in
+# OUT/<section>/<row>/re_<Re*>; rerunning reuses every finished run, so an interrupted
+# section resumes where it stopped. Prints a Markdown table per section: Θc, bracket,
+# runs, and the runs' summed wall time (core-seconds on this machine).
+#
+#   bench/validation.sh SECTION [OUT]        OUT defaults to runs/validation
+#   SECTION: convergence (VALIDATION.md §a) | sensitivity (§b) | table SECTION (print only)
+#   RE_LOW / RE_HIGH (environment) change the two Re* values (default 0.3 and 190).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+section=${1:?usage: bench/validation.sh convergence|sensitivity|table SECTION [OUT]}
+print_only=0
+if [ "$section" = table ]; then
+  print_only=1
+  section=${2:?usage: bench/validation.sh table SECTION [OUT]}
+  shift
+fi
+out=${2:-runs/validation}
+re_low=${RE_LOW:-0.3}
+re_high=${RE_HIGH:-190}
+bin=build/sedonset
+[ -x "$bin" ] || make build >/dev/null
+
+# name|arguments after `threshold S-1-quick` (the base preset)
+case "$section" in
+  convergence)
+    rows=(
+      "base|"
+      "run length ÷4|--set run.t_max=37.5 --set run.t_max_advective=25"
+      "run length ×4|--set run.t_max=600 --set run.t_max_advective=400"
+      "N = 400|--set system.n=400"
+      "N = 800|--set system.n=800"
+      "members 10|--members 10"
+      "dt ÷2 (60 steps per collision)|--set run.steps_per_collision=60"
+      "K = 20 000|--set contact.stiffness=20000"
+    )
+    ;;
+  sensitivity)
+    rows=(
+      "base|"
+      "e_n = 0.5|--set contact.restitution=0.5"
+      "e_n = 0.1|--set contact.restitution=0.1"
+      "s = 1.73|--set fluid.density_ratio=1.73"
+      "s = 2.65|--set fluid.density_ratio=2.65"
+      "b = 2|--set fluid.b=2"
+      "φ_m = 0.62|--set fluid.phi_m=0.62"
+      "f_max = 4|--set fluid.f_max=4"
+      "f_max = 2|--set fluid.f_max=2"
+      "φ: layer|--set fluid.phi=layer"
+      "φ: others|--set fluid.phi=others"
+      "φ: centres|--set fluid.phi=centres"
+      "damping: relative|--set contact.damping=relative"
+      "stop thresholds ÷10|--set run.a_thresh=0.01 --set run.v_thresh=1e-4"
+      "lattice spacing ×1.3|--set system.lattice_spacing=1.3"
+      "lattice 5 D above the floor|--set system.lattice_z0=5"
+    )
+    ;;
+  *)
+    echo "bench/validation.sh: unknown section $section (convergence, sensitivity)" >&2
+    exit 2
+    ;;
+esac
+
+echo "| setting | Re* | Θc | bracket | state | runs | core-s |"
+echo "|---|---|---|---|---|---|---|"
+for row in "${rows[@]}"; do
+  name=${row%%|*} extra=${row#*|}
+  slug=$(echo "$name" | tr -c 'a-zA-Z0-9_\n' '_')
+  for re in "$re_low" "$re_high"; do
+    dir="$out/$section/$slug/re_$re"
+    if [ "$print_only" = 0 ]; then
+      # shellcheck disable=SC2086
+      "$bin" threshold S-1-quick --re-star "$re" --out "$dir" --quiet --no-plot $extra >/dev/null
+    fi
+    [ -f "$dir/threshold.csv" ] || { echo "| $name | $re | (not run) | | | | |"; continue; }
+    core=$(awk -F, 'NR > 1 { s += $10 } END { printf "%.0f", s }' "$dir/runs.csv")
+    tail -n +2 "$dir/threshold.csv" | while IFS=, read -r r _ _ tc lo hi state _ _ runs _; do
+      printf "| %s | %s | %.4g | [%.4g, %.4g] | %s | %s | %s |\n" "$name" "$r" "$tc" "$lo" "$hi" "$state" "$runs" "$core"
+    done
+  done
+done

@@ -482,6 +482,7 @@ int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostr
   if (kind == "threshold" || kind == "plateaus" || kind == "lift" || kind == "hysteresis") {
     ThresholdOptions o;
     o.members = static_cast<int>(c.integer("study.members"));
+    o.mobile_fraction = c.real("study.mobile_fraction");
     o.search = ss;
     o.base_seed = base_seed;
     if (kind == "plateaus") {

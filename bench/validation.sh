@@ -56,6 +56,7 @@ case "$section" in
       "stop thresholds ÷10|--set run.a_thresh=0.01 --set run.v_thresh=1e-4"
       "lattice spacing ×1.3|--set system.lattice_spacing=1.3"
       "lattice 5 D above the floor|--set system.lattice_z0=5"
+      "verdict: four in five move|--set study.mobile_fraction=0.8 --fit-levels 3"
     )
     ;;
   *)

@@ -183,6 +183,8 @@ const std::vector<KeySpec>& schema() {
 
       // Study settings (SPEC §8): read by the study commands, ignored by `run`.
       integer("study.members", 10, 1, 10000, "", "runs per (Θ, Re*) level; seeds run.seed + 0 … members − 1"),
+      real1("study.mobile_fraction", 0.5, 0.0, 1.0, true, false, "",
+            "a level is mobile when at least this fraction of its members (not blown up) still move (SPEC §8: 0.5)"),
       real1("study.tol", 0.05, 1e-3, 1.0, false, false, "",
             "relative bracket width Θ_hi/Θ_lo − 1 at which bisection stops"),
       real1("study.theta_lo", 0.05, 0.0, 100.0, true, false, "", "first guess of a static Θ (bracket start)"),

@@ -17,7 +17,7 @@ void mean_sem(const std::vector<double>& v, double& mean, double& sem) {
   sem = std::sqrt(ss / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()));
 }
 
-LevelSummary summarise_level(const std::vector<MemberResult>& members) {
+LevelSummary summarise_level(const std::vector<MemberResult>& members, double mobile_fraction) {
   LevelSummary s;
   std::vector<double> ts, q;
   for (const MemberResult& m : members) {
@@ -30,7 +30,8 @@ LevelSummary summarise_level(const std::vector<MemberResult>& members) {
   }
   const int valid = s.moving + s.stopped;
   s.fraction_moving = valid > 0 ? static_cast<double>(s.moving) / valid : NAN;
-  s.mobile = valid > 0 && 2 * s.moving >= valid;
+  // moving ≥ f·valid, with a margin far below one member for the rounding of f·valid.
+  s.mobile = valid > 0 && static_cast<double>(s.moving) >= mobile_fraction * valid - 1e-9;
   mean_sem(ts, s.mean_t_stop, s.sem_t_stop);
   mean_sem(q, s.mean_q, s.sem_q);
   return s;

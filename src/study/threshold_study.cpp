@@ -43,7 +43,10 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
                           {"theta_min", ss.theta_min},
                           {"theta_max", ss.theta_max},
                           {"fit_levels", ss.fit_levels},
-                          {"rule", "Θ is mobile if at least half of the members still move at t_max"}});
+                          {"mobile_fraction", opt.mobile_fraction},
+                          {"rule", fmt::format("Θ is mobile if at least {:g} of the members that did not blow up still "
+                                               "move at the end of their run",
+                                               opt.mobile_fraction)}});
 
   struct Group {
     double re_star;
@@ -89,7 +92,7 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
       std::sort(l.members.begin(), l.members.end(),
                 [](const MemberResult& a, const MemberResult& b) { return a.key.member < b.key.member; });
       l.decided = true;
-      l.summary = summarise_level(l.members);
+      l.summary = summarise_level(l.members, opt.mobile_fraction);
       if (l.summary.moving + l.summary.stopped == 0) {
         interrupt->store(true);
         return error_exit(runner,

@@ -27,6 +27,7 @@ struct ThresholdOptions {
   std::vector<std::string> columns;
   std::vector<std::vector<std::string>> column_values;
   int members = 10;
+  double mobile_fraction = 0.5;  ///< study.mobile_fraction: the verdict of a level
   SearchSettings search;
   std::uint64_t base_seed = 1;
 };

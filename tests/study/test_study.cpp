@@ -11,6 +11,7 @@
 
 #include "helpers.hpp"
 #include "io/files.hpp"
+#include "study/levels.hpp"
 
 using namespace sedonset;
 using testkit::cli;
@@ -174,4 +175,26 @@ TEST(Study, PlateausRunOneSearchPerFrictionSettingAndReStar) {
   const auto bad = cli({"plateaus", cfg, "--materials", "3:2.5", "--out", (dir / "q").string()});
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("--materials 3:2.5: --a-over-d 2.5: for n = 3"), std::string::npos) << bad.err;
+}
+
+TEST(Study, MobileFractionSetsTheVerdict) {
+  // study.mobile_fraction: a level is mobile when moving ≥ f (moving + stopped); blown-up
+  // members are left out of the count.
+  auto level = [](int moving, int stopped, int failed) {
+    std::vector<MemberResult> m;
+    for (int k = 0; k < moving + stopped + failed; ++k) {
+      MemberResult r;
+      r.key.member = k;
+      r.record.status = k < moving ? "moving" : k < moving + stopped ? "stopped" : "failed";
+      m.push_back(r);
+    }
+    return m;
+  };
+  EXPECT_TRUE(summarise_level(level(3, 2, 0)).mobile);  // the default: half
+  EXPECT_FALSE(summarise_level(level(2, 3, 0)).mobile);
+  EXPECT_FALSE(summarise_level(level(3, 2, 0), 0.8).mobile);  // four in five
+  EXPECT_TRUE(summarise_level(level(4, 1, 0), 0.8).mobile);
+  EXPECT_TRUE(summarise_level(level(4, 1, 3), 0.8).mobile);  // failed members do not vote
+  EXPECT_TRUE(summarise_level(level(2, 2, 0)).mobile);        // a tie is mobile (SPEC: "at least half")
+  EXPECT_FALSE(summarise_level(level(0, 0, 5)).mobile);
 }

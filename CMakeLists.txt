@@ -80,7 +80,7 @@ endif()
 # Threshold search, fits of Θc, published Shields curves: pure functions of numbers.
 sedonset_library(sedonset_analysis src/analysis/shields_fits.cpp src/analysis/threshold_search.cpp
                  src/analysis/power_fits.cpp src/analysis/weibull.cpp
-                 src/analysis/lift_fit.cpp src/analysis/bed_profiles.cpp)
+                 src/analysis/lift_fit.cpp src/analysis/bed_profiles.cpp src/analysis/phi_layers.cpp)
 target_link_libraries(sedonset_analysis PUBLIC sedonset_core fmt::fmt)
 
 # Studies: ensembles of runs on worker threads, or on MPI ranks (Open MPI from Debian).
@@ -111,7 +111,7 @@ if(SEDONSET_MPI)
   target_link_libraries(sedonset_study PUBLIC MPI::MPI_CXX)
 endif()
 
-sedonset_library(sedonset_cli apps/cli.cpp)
+sedonset_library(sedonset_cli apps/cli.cpp apps/cmd_phi_layers.cpp)
 target_link_libraries(sedonset_cli PUBLIC sedonset_study CLI11::CLI11)
 add_executable(sedonset apps/main.cpp)
 target_link_libraries(sedonset PRIVATE sedonset_cli)

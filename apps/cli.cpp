@@ -1,4 +1,5 @@
 #include "cli.hpp"
+#include "cmd_phi_layers.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -751,6 +752,12 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
   config->add_option("config", ca.config, "TOML file or preset name")->required();
   config->add_option("--set", ca.set, "override a key: section.key=value (repeatable)")->allow_extra_args(false);
 
+  std::string phi_dir;
+  double phi_dz = 0.5;
+  auto* phil = app.add_subcommand(
+      "phi-layers", "φ seen by a run's grains per layer: slab, local probe, without self, layer average (CSV)");
+  phil->add_option("run_dir", phi_dir, "a run folder (config.toml and final.xyz)")->required();
+  phil->add_option("--dz", phi_dz, "layer height, D (default 0.5)")->check(CLI::Range(0.01, 10.0));
   auto* keys = app.add_subcommand("keys", "print the configuration reference (Markdown)");
   MuEffArgs ma;
   auto* mueff =
@@ -842,6 +849,7 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
       return cmd_mu_eff(ma, out, err);
     }
     if (threshold->parsed()) return cmd_study("threshold", ta, out, err);
+    if (phil->parsed()) return cmd_phi_layers(phi_dir, phi_dz, out, err);
     if (sweep->parsed()) return cmd_study("sweep", sa, out, err);
     if (plateaus->parsed()) return cmd_study("plateaus", pl, out, err);
     if (onset->parsed()) return cmd_study("onset", oa, out, err);

@@ -8,7 +8,8 @@
 #
 #   bench/validation.sh SECTION [OUT]        OUT defaults to runs/validation
 #   SECTION: convergence (VALIDATION.md §a) | sensitivity (§b) | table SECTION (print only)
-#   RE_LOW / RE_HIGH (environment) change the two Re* values (default 0.3 and 190).
+#   RE_LOW / RE_HIGH (environment) change the two Re* values (default 0.3 and 190);
+#   RUN_RE=190 runs the rows at that Re* only (the table still shows both).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 section=${1:?usage: bench/validation.sh convergence|sensitivity|table SECTION [OUT]}
@@ -72,7 +73,7 @@ for row in "${rows[@]}"; do
   slug=$(echo "$name" | tr -c 'a-zA-Z0-9_\n' '_')
   for re in "$re_low" "$re_high"; do
     dir="$out/$section/$slug/re_$re"
-    if [ "$print_only" = 0 ]; then
+    if [ "$print_only" = 0 ] && { [ -z "${RUN_RE:-}" ] || [ "$RUN_RE" = "$re" ]; }; then
       # shellcheck disable=SC2086
       "$bin" threshold S-1-quick --re-star "$re" --out "$dir" --quiet --no-plot $extra >/dev/null
     fi

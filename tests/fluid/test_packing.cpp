@@ -7,6 +7,7 @@
 
 #include "core/rng.hpp"
 #include "fluid/geometry.hpp"
+#include "analysis/phi_layers.hpp"
 #include "fluid/packing.hpp"
 #include "helpers.hpp"
 
@@ -303,4 +304,35 @@ TEST(LayerPacking, IsTheHorizontalAverageOfTheProbePhi) {
   layer_profile(g, box, 0.25, prof);
   EXPECT_EQ(layer_probe_phi<3>(prof, 0.25, 1.5, 10.0), 0.0);
   EXPECT_EQ(layer_probe_phi<3>(prof, 0.25, 1.5, -2.0), 1.0);
+}
+
+TEST(PhiLayers, EachColumnIsTheMeanOverTheGrainsOfItsLayer) {
+  // analysis/phi_layers: the local, others and layer columns are the means, over the
+  // grains centred in each layer, of local_packing (both modes) and of layer_probe_phi at
+  // the grain's height; "others" lies below "local" by each grain's own volume over its
+  // probe, (R/(R + D_l))³.
+  Rng rng(3);
+  Grains<3> g;
+  const Box<3> box = testkit::cube<3>(5.0);
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 4; ++i)
+        g.add({1.25 * (i + 0.5) + 0.02 * rng.uniform(), 1.25 * (j + 0.5), 0.6 + 1.25 * k}, 1.0, Species::kSmall);
+  const std::vector<PhiLayerRow> rows = phi_layers<3>(g, box, kDl, 0.25, 1.25);
+  ASSERT_EQ(rows.size(), 3u);
+  Grains<3> h = g;
+  compute(h, box);
+  std::vector<double> prof;
+  layer_profile(g, box, 0.25, prof);
+  for (int k = 0; k < 3; ++k) {
+    double local = 0, layer = 0;
+    for (int q = 0; q < 16; ++q) {
+      local += h.phi[16 * k + q] / 16;
+      layer += layer_probe_phi<3>(prof, 0.25, 0.5 + kDl, g.x[16 * k + q][2]) / 16;
+    }
+    EXPECT_EQ(rows[k].grains, 16);
+    EXPECT_NEAR(rows[k].local, local, 1e-14);
+    EXPECT_NEAR(rows[k].layer, layer, 1e-14);
+    EXPECT_NEAR(rows[k].local - rows[k].others, std::pow(0.5 / (0.5 + kDl), 3), 1e-14);
+  }
 }

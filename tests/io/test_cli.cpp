@@ -83,6 +83,17 @@ TEST(Cli, RunWritesEveryFileAndRefusesToOverwrite) {
   const auto out2 = dir / "out2";
   ASSERT_EQ(cli({"run", (out / "config.toml").string(), "--out", out2.string(), "--quiet"}).code, 0);
   EXPECT_EQ(read_file(out / "timeseries.csv"), read_file(out2 / "timeseries.csv"));
+  // phi-layers reads the folder back: one row per layer, the columns of the header.
+  const Result pl = cli({"phi-layers", out.string(), "--dz", "1"});
+  ASSERT_EQ(pl.code, 0) << pl.err;
+  const auto rows = read_csv_table(out / "phi_layers.csv");
+  ASSERT_FALSE(rows.empty());
+  int grains = 0;
+  for (const auto& row : rows) grains += std::stoi(row.at("grains"));
+  EXPECT_EQ(grains, std::stoi(read_file(out / "final.xyz")));  // the xyz starts with N
+  const Result bad = cli({"phi-layers", dir.string()});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("not a run folder"), std::string::npos);
 }
 
 TEST(Cli, SetMayComeBeforeTheConfig) {

@@ -827,6 +827,11 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
       ->check(CLI::ExistingPath);
   plot->add_option("--convention", plot_convention, "Re* axis: study or stokes")
       ->check(CLI::IsMember({"study", "stokes"}));
+  std::vector<std::string> plot_compare;
+  plot->add_option("--compare", plot_compare,
+                   "shields: more threshold study folders on the same axes (repeatable); writes shields-compare.png")
+      ->check(CLI::ExistingDirectory)
+      ->allow_extra_args(false);
 
   try {
     app.parse(argc, argv);
@@ -875,6 +880,11 @@ int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream&
     }
     if (plot->parsed()) {
       std::string extra = plot_kind == "shields" ? "--convention " + plot_convention : "";
+      if (!plot_compare.empty() && plot_kind != "shields") {
+        err << "sedonset: plot --compare: only the shields plot compares studies\n";
+        return 2;
+      }
+      for (const std::string& c : plot_compare) extra += " --compare " + shell_quote(c);
       if (plot_kind == "bed") extra = "'" + (std::filesystem::path(plot_dir).parent_path() / "bed").string() + "'";
       return draw_plot(plot_kind, plot_dir, extra, err) ? 0 : 1;
     }

@@ -30,6 +30,7 @@ copy); `sedonset plot shields|sweep DIR` redraws from the CSV files.
 """
 import argparse
 import csv
+import json
 import math
 import os
 import sys
@@ -60,8 +61,28 @@ def save(fig, out_dir, stem):
         os.replace(tmp, path)  # never a half-written plot
 
 
-def plot_shields(out_dir, convention):
+def study_name(d):
+    """A study folder's name for a legend: its source preset or config, else the folder."""
+    try:
+        with open(os.path.join(d, "study.json")) as f:
+            src = json.load(f).get("source", "")
+        if src:
+            return os.path.splitext(os.path.basename(src))[0]
+    except (OSError, ValueError):
+        pass
+    return os.path.basename(os.path.normpath(d))
+
+
+def plot_shields(out_dir, convention, compare=()):
     rows = read_csv(os.path.join(out_dir, "threshold.csv"))
+    if compare:
+        # One curve per study folder (each of its groups prefixed by the study's name).
+        for r in rows:
+            r["group"] = study_name(out_dir) + (": " + r["group"] if r.get("group") else "")
+        for d in compare:
+            for r in read_csv(os.path.join(d, "threshold.csv")):
+                r["group"] = study_name(d) + (": " + r["group"] if r.get("group") else "")
+                rows.append(r)
     fits = read_csv(os.path.join(out_dir, "shields_fits.csv"))
     fig, ax = plt.subplots(figsize=(7, 4.8))
     styles = ["-", "--", "-.", ":", (0, (5, 1)), (0, (3, 1, 1, 1))]
@@ -122,7 +143,7 @@ def plot_shields(out_dir, convention):
     ax.set_title("Critical Shields number: cessation threshold of the model")
     ax.grid(True, which="both", alpha=0.25)
     ax.legend(fontsize=7, loc="best")
-    save(fig, out_dir, "shields")
+    save(fig, out_dir, "shields-compare" if compare else "shields")
 
 
 def plot_sweep(out_dir):
@@ -464,6 +485,7 @@ def main(argv):
     p.add_argument("dir")
     p.add_argument("stem", nargs="?", default=None)
     p.add_argument("--convention", choices=["study", "stokes"], default="study")
+    p.add_argument("--compare", action="append", default=[], help="shields: more threshold study folders")
     a = p.parse_args(argv)
     if a.kind == "bed":
         plot_bed(a.dir, a.stem or os.path.splitext(a.dir)[0])
@@ -474,7 +496,7 @@ def main(argv):
     elif a.kind in ("lift", "hysteresis", "profiles"):
         {"lift": plot_lift, "hysteresis": plot_hysteresis, "profiles": plot_profiles}[a.kind](a.dir)
     elif a.kind == "shields":
-        plot_shields(a.dir, a.convention)
+        plot_shields(a.dir, a.convention, a.compare)
     else:
         plot_sweep(a.dir)
     return 0

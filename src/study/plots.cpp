@@ -16,20 +16,18 @@ namespace sedonset {
 
 extern const char* const kPlotScript;  // python/sedonset_plots.py, embedded at build time
 
-namespace {
-std::string quote(const std::string& s) {
+std::string shell_quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
 }
-}  // namespace
 
 std::string find_plot_python() {
   const char* env = std::getenv("SEDONSET_PYTHON");
   for (const std::string& py : {std::string(env ? env : ""), std::string(SEDONSET_BUILD_PYTHON),
                                 std::string("/usr/bin/python3"), std::string("python3")}) {
     if (py.empty()) continue;
-    const std::string cmd = quote(py) + " -c 'import matplotlib, numpy' >/dev/null 2>&1";
+    const std::string cmd = shell_quote(py) + " -c 'import matplotlib, numpy' >/dev/null 2>&1";
     if (std::system(cmd.c_str()) == 0) return py;
   }
   return "";
@@ -49,7 +47,7 @@ bool draw_plot(const std::string& kind, const std::filesystem::path& dir, const 
       std::filesystem::temp_directory_path() / fmt::format("sedonset_plots_{}.py", static_cast<long>(getpid()));
   write_file_atomic(script, kPlotScript);
   const std::string cmd =
-      fmt::format("{} {} {} {} {}", quote(py), quote(script.string()), kind, quote(dir.string()), extra);
+      fmt::format("{} {} {} {} {}", shell_quote(py), shell_quote(script.string()), kind, shell_quote(dir.string()), extra);
   const int rc = std::system(cmd.c_str());
   std::filesystem::remove(script);
   if (rc != 0) {

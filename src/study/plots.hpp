@@ -9,6 +9,9 @@
 
 namespace sedonset {
 
+/// s in single quotes for /bin/sh (a ' inside becomes '\'').
+std::string shell_quote(const std::string& s);
+
 /// The interpreter, or "" if none imports matplotlib and numpy.
 std::string find_plot_python();
 

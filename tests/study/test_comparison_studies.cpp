@@ -186,6 +186,9 @@ TEST(VaryStudy, EachGroupIsTheStudyWithThatSetting) {
   if (!std::string(SEDONSET_PYTHON).empty()) {
     EXPECT_EQ(cli({"plot", "shields", (dir / "v").string()}).code, 0);
     EXPECT_TRUE(std::filesystem::exists(dir / "v" / "shields.png"));
+    // Two studies on one figure (S-1 against S-2 in VALIDATION.md).
+    EXPECT_EQ(cli({"plot", "shields", (dir / "v").string(), "--compare", (dir / "p").string()}).code, 0);
+    EXPECT_TRUE(std::filesystem::exists(dir / "v" / "shields-compare.png"));
   }
 }
 

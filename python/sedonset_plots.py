@@ -137,6 +137,10 @@ def plot_shields(out_dir, convention, compare=()):
     vals = np.concatenate([tc[np.isfinite(tc)], lo[np.isfinite(lo) & (lo > 0)], hi[np.isfinite(hi) & (hi > 0)]])
     if vals.size:
         ax.set_ylim(min(0.02, vals.min() / 1.5), max(0.4, vals.max() * 1.5))
+    # Θc spans one decade: label it at 0.02, 0.05, 0.1, 0.2 … rather than at 10^-1 alone.
+    ax.yaxis.set_major_locator(matplotlib.ticker.LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    ax.yaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+    ax.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     name = {"study": "study convention, √3 τ_ν/τ_Θ", "stokes": "u*D/ν for the grain's Stokes drag"}[convention]
     ax.set_xlabel(f"Re* ({name})")
     ax.set_ylabel("Θc")

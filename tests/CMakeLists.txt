@@ -25,6 +25,7 @@ sedonset_test(test_physics physics
 target_compile_definitions(test_physics PRIVATE SEDONSET_PYTHON="${SEDONSET_PYTHON}")
 target_compile_definitions(test_unit PRIVATE SEDONSET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sedonset_test(test_validation validation physics/test_validation.cpp)
+target_compile_definitions(test_validation PRIVATE SEDONSET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # A small threshold study under `mpirun -np 2` must equal the local one.
 if(SEDONSET_MPI AND MPIEXEC_EXECUTABLE)

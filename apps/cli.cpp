@@ -237,7 +237,7 @@ struct StudyArgs {
   std::vector<double> restitutions;  // hysteresis: e_n values
   std::string reference;             // hysteresis: a second config (S-1 against S-3)
   int onset_members = 0;             // hysteresis: ramps per (e_n, Re*) (0: study.members)
-  double onset_size = 0.0;           // hysteresis: W or H of the onset beds (0: the config's box)
+  std::vector<double> onset_sizes;   // hysteresis: W or H of the onset beds (empty: the config's box)
   int members = 0;                   // 0: study.members
   double tol = 0;                    // 0: study.tol
   int fit_levels = -1;               // < 0: study.fit_levels
@@ -537,11 +537,13 @@ int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostr
       h.restitutions = a.restitutions.empty() ? std::vector<double>{0.1, 0.2, 0.5, 0.8, 0.9} : a.restitutions;
       for (double e : h.restitutions)
         if (!(e > 0.0 && e <= 1.0)) errors.push_back(fmt::format("--restitution {:g}: every e_n must be in (0, 1]", e));
-      if (a.onset_size != 0.0 && !(a.onset_size >= 1.0 && a.onset_size <= 1e5))
-        errors.push_back(fmt::format("--onset-size {:g}: must be in [1, 1e5] D", a.onset_size));
+      for (double v : a.onset_sizes)
+        if (!(v >= 1.0 && v <= 1e5)) errors.push_back(fmt::format("--onset-sizes {:g}: every size must be in [1, 1e5] D", v));
       h.threshold = o;
       h.onset_members = a.onset_members > 0 ? a.onset_members : o.members;
-      if (a.onset_size > 0) h.onset_sizes = {a.onset_size};
+      h.onset_sizes = a.onset_sizes;
+      std::sort(h.onset_sizes.begin(), h.onset_sizes.end());
+      h.onset_sizes.erase(std::unique(h.onset_sizes.begin(), h.onset_sizes.end()), h.onset_sizes.end());
       h.axis = c.text("study.size_axis") == "fill" ? SizeAxis::kFill : SizeAxis::kLength;
       h.bootstrap = static_cast<int>(c.integer("study.bootstrap"));
       if (!a.reference.empty()) {
@@ -626,8 +628,11 @@ void add_study_options(CLI::App* cmd, StudyArgs& a, const std::string& kind) {
                     "a second config or preset searched and ramped at its own e_n (e.g. S-1-quick against S-3-quick)");
     cmd->add_option("--onset-members", a.onset_members, "onset ramps per (e_n, Re*) (default study.members)")
         ->check(CLI::Range(1, 10000));
-    cmd->add_option("--onset-size", a.onset_size,
-                    "size of the onset beds in D (W or fill height per study.size_axis; default the config's box)");
+    cmd->add_option("--onset-sizes,--onset-size", a.onset_sizes,
+                    "sizes of the onset beds in D, comma-separated (W or fill height per study.size_axis; default "
+                    "the config's box); two or more add the joint Weibull fit's Θc, the large-bed limit of onset")
+        ->delimiter(',')
+        ->allow_extra_args(false);
   }
   if (onset) {
     cmd->add_option("--sizes", a.sizes,

@@ -350,10 +350,17 @@ def plot_hysteresis(out_dir):
         if ok.any():
             ax.errorbar(re[ok], om[ok], yerr=np.where(np.isfinite(oe[ok]), oe[ok], 0), fmt="s--", color=col,
                         mfc="none", capsize=3, label=f"onset ⟨Θ_f⟩: {name}")
+        wc = np.array([num(r, "onset_theta_c") for r in rr])
+        wl = np.array([num(r, "onset_theta_c_lo") for r in rr])
+        wh = np.array([num(r, "onset_theta_c_hi") for r in rr])
+        ok = np.isfinite(wc)
+        if ok.any():  # the large-bed limit of onset: joint Weibull Θc over the sizes
+            ax.errorbar(re[ok] * 1.05, wc[ok], yerr=[np.nan_to_num(wc[ok] - wl[ok]), np.nan_to_num(wh[ok] - wc[ok])],
+                        fmt="D:", color=col, mfc="none", capsize=3, label=f"onset Θc (Weibull, all sizes): {name}")
     ax.set_xscale("log")
     ax.set_xlabel("Re*")
     ax.set_ylabel("Θ")
-    ax.set_title("cessation Θc (filled, bracket) and onset ⟨Θ_f⟩ (open, ± s.e.)")
+    ax.set_title("cessation Θc (filled, bracket), onset ⟨Θ_f⟩ (squares, ± s.e.), onset Θc of the Weibull fit (diamonds)")
     ax.legend(fontsize=6.5, ncol=1)
     ax.grid(True, which="both", alpha=0.25)
     ax.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))

@@ -116,7 +116,8 @@ int run_hysteresis(Executor& ex, const StudyInput& in, const HysteresisOptions& 
   if (opt.reference) sets.push_back({"reference", *opt.reference, {}});
   std::string csv =
       "set,config,drag,e_n,re_star,theta_c,theta_c_lo,theta_c_hi,state,onset_members,onset_mobilised,"
-      "onset_censored,onset_failed,onset_theta_f_mean,onset_theta_f_sem,onset_theta_f_min,onset_over_cessation\n";
+      "onset_censored,onset_failed,onset_theta_f_mean,onset_theta_f_sem,onset_theta_f_min,onset_over_cessation,"
+      "onset_sizes,onset_theta_c,onset_theta_c_lo,onset_theta_c_hi,onset_theta_c_over_cessation\n";
   std::filesystem::create_directories(in.out);
   for (const Set& set : sets) {
     const std::filesystem::path base = set.name == "main" ? in.out : in.out / "reference";
@@ -173,6 +174,7 @@ int run_hysteresis(Executor& ex, const StudyInput& in, const HysteresisOptions& 
         oo.re_stars.push_back(re), oo.labels.push_back(en.label), oo.overrides.push_back(o);
       }
     std::vector<OnsetRow> rows;
+    std::map<std::pair<std::string, std::string>, Row> weibull;  // (label, re_star text) → joint-fit row
     if (!oo.re_stars.empty()) {
       StudyInput oi = set.input;
       oi.out = base / "onset";
@@ -183,16 +185,29 @@ int run_hysteresis(Executor& ex, const StudyInput& in, const HysteresisOptions& 
                            set.input.source, oo.re_stars.size(), oo.members);
       if (const int rc = run_onset(ex, oi, oo, interrupt, out, log); rc != 0) return rc;
       rows = read_onset_csv(oi.out / "onset.csv");
+      // The large-bed limit of onset (SPEC §8): the Θc of the joint Weibull fit over the
+      // sizes, which run_onset wrote (one row per size, the fit's Θc on each).
+      if (std::filesystem::exists(oi.out / "weibull.csv"))
+        for (const Row& w : table(oi.out / "weibull.csv", "written by the onset step"))
+          weibull[{text(w, "group"), text(w, "re_star")}] = w;
     }
     for (const Entry& en : entries)
       for (double re : opt.re_stars) {
         const Row& r = tc[{en.label, fmt::format("{:.10g}", re)}];
         const OnsetStats s = onset_stats(rows, en.label, re);
         const double theta_c = text(r, "state") == "bracketed" ? number(r, "theta_c") : NAN;
-        csv += fmt::format("{},{},{},{:g},{:.10g},{},{},{},{},{},{},{},{},{},{},{},{}\n", set.name, set.input.source,
-                           drag, en.e_n, re, csv_number(theta_c), text(r, "theta_lo"), text(r, "theta_hi"),
-                           text(r, "state"), s.members, s.mobilised, s.censored, s.failed, csv_number(s.mean),
-                           csv_number(s.sem), csv_number(s.min), csv_number(s.mean / theta_c));
+        const std::size_t sizes = opt.onset_sizes.empty() ? 1 : opt.onset_sizes.size();
+        const auto w = weibull.find({en.label, fmt::format("{:.10g}", re)});
+        // The joint fit's Θc is a limit over sizes: with one size it is a three-parameter
+        // fit of one bed, not that limit, so it is reported only for two sizes or more.
+        const bool joint = w != weibull.end() && sizes >= 2;
+        const double wc = joint ? number(w->second, "theta_c") : NAN;
+        csv += fmt::format("{},{},{},{:g},{:.10g},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", set.name,
+                           set.input.source, drag, en.e_n, re, csv_number(theta_c), text(r, "theta_lo"),
+                           text(r, "theta_hi"), text(r, "state"), s.members, s.mobilised, s.censored, s.failed,
+                           csv_number(s.mean), csv_number(s.sem), csv_number(s.min), csv_number(s.mean / theta_c),
+                           sizes, csv_number(wc), joint ? text(w->second, "theta_c_lo") : "",
+                           joint ? text(w->second, "theta_c_hi") : "", csv_number(wc / theta_c));
       }
   }
   write_file_atomic(in.out / "hysteresis.csv", csv);

@@ -34,7 +34,9 @@ struct HysteresisOptions {
   std::vector<double> restitutions;  ///< e_n values of the main config
   ThresholdOptions threshold;        ///< members, search, seed (re_stars and labels are filled in)
   int onset_members = 10;
-  std::vector<double> onset_sizes;  ///< one size (W or H, the config's study.size_axis), or empty: the box
+  /// Sizes of the onset beds (W or H, the config's study.size_axis), or empty: the box.
+  /// Two or more give the large-bed limit: the joint Weibull fit's Θc (onset_theta_c).
+  std::vector<double> onset_sizes;
   SizeAxis axis = SizeAxis::kLength;
   int bootstrap = 200;
   /// A second configuration (S-1 against S-3) searched and ramped at its own e_n.

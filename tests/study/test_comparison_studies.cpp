@@ -116,6 +116,27 @@ TEST(HysteresisStudy, OnsetAboveCessationForBothConfigs) {
   EXPECT_NE(member.find(fmt::format("theta_prep = {}", 0.5 * num(h[0], "theta_c_lo"))), std::string::npos) << member;
 }
 
+TEST(HysteresisStudy, SeveralOnsetSizesGiveTheJointWeibullThreshold) {
+  // --onset-sizes W1,W2: the onset part ramps beds of both lengths, and hysteresis.csv
+  // carries the joint Weibull fit's Θc over them (the large-bed limit of onset, SPEC §8),
+  // the same number as the onset step's own weibull.csv; with one size it stays empty.
+  const auto dir = testkit::temp_dir("hysteresis_sizes");
+  const auto cfg = write_config(dir, "tiny.toml", kTiny).string();
+  const auto r = cli({"hysteresis", cfg, "--re-star", "10", "--restitution", "0.5", "--onset-members", "4",
+                      "--onset-sizes", "6,12", "--out", (dir / "h").string(), "--quiet", "--no-plot", "--jobs", "2"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Table h = read_csv_table(dir / "h" / "hysteresis.csv");
+  ASSERT_EQ(h.size(), 1u);
+  EXPECT_EQ(num(h[0], "onset_sizes"), 2);
+  EXPECT_EQ(num(h[0], "onset_members"), 8);  // 4 per size
+  const Table w = read_csv_table(dir / "h" / "onset" / "weibull.csv");
+  ASSERT_FALSE(w.empty());
+  EXPECT_EQ(h[0].at("onset_theta_c"), w[0].at("theta_c"));
+  EXPECT_GT(num(h[0], "onset_theta_c"), 0.0);
+  EXPECT_LE(num(h[0], "onset_theta_c"), num(h[0], "onset_theta_f_min"));  // Θc lies below every Θ_f
+  EXPECT_NEAR(num(h[0], "onset_theta_c_over_cessation"), num(h[0], "onset_theta_c") / num(h[0], "theta_c"), 1e-8);
+}
+
 TEST(StudyPlots, TheNewStudiesDrawTheirFigures) {
   // Every plot kind of the onset, lift, hysteresis and profiles studies renders from the
   // files its study wrote (the study tests above run with --no-plot).

@@ -538,7 +538,8 @@ int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostr
       for (double e : h.restitutions)
         if (!(e > 0.0 && e <= 1.0)) errors.push_back(fmt::format("--restitution {:g}: every e_n must be in (0, 1]", e));
       for (double v : a.onset_sizes)
-        if (!(v >= 1.0 && v <= 1e5)) errors.push_back(fmt::format("--onset-sizes {:g}: every size must be in [1, 1e5] D", v));
+        if (!(v >= 1.0 && v <= 1e5))
+          errors.push_back(fmt::format("--onset-sizes {:g}: every size must be in [1, 1e5] D", v));
       h.threshold = o;
       h.onset_members = a.onset_members > 0 ? a.onset_members : o.members;
       h.onset_sizes = a.onset_sizes;

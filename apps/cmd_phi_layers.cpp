@@ -56,8 +56,8 @@ int cmd_phi_layers(const std::string& run_dir, double dz, std::ostream& out, std
                      "φ layer");
   for (const PhiLayerRow& r : rows) {
     if (r.grains == 0) continue;
-    out << fmt::format("{:>7.3g} {:>6} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f}\n", r.z, r.grains, r.slab, r.local,
-                       r.others, r.layer);
+    out << fmt::format("{:>7.3g} {:>6} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f}\n", r.z, r.grains, r.slab, r.local, r.others,
+                       r.layer);
   }
   out << fmt::format("written: {}\n", (dir / "phi_layers.csv").string());
   return 0;

@@ -56,8 +56,8 @@ std::string phi_layers_csv(const std::vector<PhiLayerRow>& rows) {
   std::string csv = "z,grains,phi_slab,phi_local,phi_others,phi_layer\n";
   auto num = [](double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : std::string(); };
   for (const PhiLayerRow& r : rows)
-    csv += fmt::format("{:.10g},{},{},{},{},{}\n", r.z, r.grains, num(r.slab), num(r.local), num(r.others),
-                       num(r.layer));
+    csv +=
+        fmt::format("{:.10g},{},{},{},{},{}\n", r.z, r.grains, num(r.slab), num(r.local), num(r.others), num(r.layer));
   return csv;
 }
 

@@ -16,12 +16,12 @@
 namespace sedonset {
 
 struct PhiLayerRow {
-  double z = 0.0;      ///< bin centre, D
-  int grains = 0;      ///< grains whose centre lies in the bin
-  double slab = 0.0;   ///< slab φ(z) of the bin
-  double local = 0.0;  ///< mean local φ of those grains (NaN if none)
-  double others = 0.0; ///< the same without each grain's own volume
-  double layer = 0.0;  ///< mean layer φ (horizontal probe average) at their heights
+  double z = 0.0;       ///< bin centre, D
+  int grains = 0;       ///< grains whose centre lies in the bin
+  double slab = 0.0;    ///< slab φ(z) of the bin
+  double local = 0.0;   ///< mean local φ of those grains (NaN if none)
+  double others = 0.0;  ///< the same without each grain's own volume
+  double layer = 0.0;   ///< mean layer φ (horizontal probe average) at their heights
 };
 
 /// Bins of height dz from the floor to the highest grain centre. d_large: the probe

@@ -158,8 +158,8 @@ double layer_probe_phi(const std::vector<double>& profile, double dz, double pro
   const double lo = std::max(0.0, zc - probe_r), hi = zc + probe_r;
   const auto k0 = static_cast<std::size_t>(lo / dz);
   for (std::size_t k = k0; k < profile.size() && static_cast<double>(k) * dz < hi; ++k)
-    covered += profile[k] * geometry::in_slab<D>(probe_r, zc, static_cast<double>(k) * dz,
-                                                 static_cast<double>(k + 1) * dz);
+    covered +=
+        profile[k] * geometry::in_slab<D>(probe_r, zc, static_cast<double>(k) * dz, static_cast<double>(k + 1) * dz);
   return std::min(1.0, covered / geometry::measure<D>(probe_r));
 }
 

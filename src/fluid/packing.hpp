@@ -60,7 +60,6 @@ double layer_probe_phi(const std::vector<double>& profile, double dz, double pro
 /// Fills g.phi (and g.lift) with layer_probe_phi at each grain's height, for its own
 /// probe radius R_i + D_l; Δφ_i from the same average R_i below and above.
 template <int D>
-void layer_packing(Grains<D>& g, const Box<D>& box, double dz, double d_large, bool lift,
-                   std::vector<double>& scratch);
+void layer_packing(Grains<D>& g, const Box<D>& box, double dz, double d_large, bool lift, std::vector<double>& scratch);
 
 }  // namespace sedonset

@@ -138,7 +138,8 @@ RunOutcome onset_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& l
     if (oo.prep_t_stop < 0) {
       oo.ramp.status = OnsetStatus::kFailed;
       oo.ramp.message = fmt::format(
-          "no static bed: {} preparation runs at onset.theta_prep = {:g} were still moving at t = {:g} (run.t_max, run.t_max_advective) "
+          "no static bed: {} preparation runs at onset.theta_prep = {:g} were still moving at t = {:g} (run.t_max, "
+          "run.t_max_advective) "
           "(raise run.t_max or onset.prep_attempts, or lower onset.theta_prep)",
           oo.prep_runs, plan.onset.theta_prep, plan.cessation.t_max);
     }

@@ -91,9 +91,10 @@ PlanResult make_plan(Config cfg) {
   }
   p.engine.relative_damping = cfg.text("contact.damping") == "relative";
   if (p.engine.relative_damping && p.engine.friction != Friction::kNone)
-    err.push_back(fmt::format("contact.damping = \"relative\": needs contact.friction = \"none\" (here \"{}\"); with "
-                              "tangential forces the damping of sliding is theirs",
-                              friction));
+    err.push_back(
+        fmt::format("contact.damping = \"relative\": needs contact.friction = \"none\" (here \"{}\"); with "
+                    "tangential forces the damping of sliding is theirs",
+                    friction));
   p.engine.tangential.mu = cfg.real("contact.mu");
   p.engine.integrator = cfg.text("run.integrator") == "gear6" ? Integrator::kGear6 : Integrator::kVerlet;
   p.tau_c = p.engine.normal.collision_time();

@@ -46,8 +46,8 @@ bool draw_plot(const std::string& kind, const std::filesystem::path& dir, const 
   const std::filesystem::path script =
       std::filesystem::temp_directory_path() / fmt::format("sedonset_plots_{}.py", static_cast<long>(getpid()));
   write_file_atomic(script, kPlotScript);
-  const std::string cmd =
-      fmt::format("{} {} {} {} {}", shell_quote(py), shell_quote(script.string()), kind, shell_quote(dir.string()), extra);
+  const std::string cmd = fmt::format("{} {} {} {} {}", shell_quote(py), shell_quote(script.string()), kind,
+                                      shell_quote(dir.string()), extra);
   const int rc = std::system(cmd.c_str());
   std::filesystem::remove(script);
   if (rc != 0) {

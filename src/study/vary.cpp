@@ -46,8 +46,8 @@ std::vector<VaryAxis> parse_vary(const std::vector<std::string>& args, std::vect
         ax.key == "run.seed") {
       errors.push_back(fmt::format("--vary {}: {} is set by the study itself ({})", a, ax.key,
                                    ax.key == "fluid.re_star" ? "use --re-star"
-                                   : study_key              ? "give it with --set or the [study] table"
-                                                            : "Θ is searched, seeds are run.seed + member"));
+                                   : study_key               ? "give it with --set or the [study] table"
+                                                             : "Θ is searched, seeds are run.seed + member"));
       continue;
     }
     if (std::any_of(axes.begin(), axes.end(), [&](const VaryAxis& o) { return o.key == ax.key; })) {

@@ -97,8 +97,8 @@ TEST(FluidProfile, CapLimitsOnlyTheClearFluid) {
   // fluid.f_max: f = min(f(φ), f_max); below the cap the profile is untouched.
   FluidProfile p{0.42, 0.70, 5.0};
   p.f_max = 4.0;
-  EXPECT_EQ(p.f<3>(0.0), 4.0);            // f(0) = 10.6 is capped
-  EXPECT_DOUBLE_EQ(p.f<3>(0.42), 1.0);    // f(φ_t) = 1 < 4
+  EXPECT_EQ(p.f<3>(0.0), 4.0);          // f(0) = 10.6 is capped
+  EXPECT_DOUBLE_EQ(p.f<3>(0.42), 1.0);  // f(φ_t) = 1 < 4
   EXPECT_EQ(p.f<3>(0.3), std::min(4.0, p.f3(0.3)));
   EXPECT_GT(p.f3(0.3), 1.0);
   FluidProfile q{0.5, 1.0, 5.0};

@@ -5,9 +5,9 @@
 
 #include <cmath>
 
+#include "analysis/phi_layers.hpp"
 #include "core/rng.hpp"
 #include "fluid/geometry.hpp"
-#include "analysis/phi_layers.hpp"
 #include "fluid/packing.hpp"
 #include "helpers.hpp"
 

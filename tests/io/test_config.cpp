@@ -175,12 +175,13 @@ TEST(Config, AdvectiveFloorRaisesTheRunLengthWhereTheFluidIsSlow) {
   ASSERT_TRUE(off.plan);
   EXPECT_DOUBLE_EQ(off.plan->cessation.t_max, 150.0);
   // At Re* = 1000 the fluid is fast (v0 ≈ 0.8) and run.t_max is the longer one.
-  const PlanResult high = plan_from_text(kMinimal, "t", {"fluid.re_star=1000", "run.t_max=150", "run.t_max_advective=100"});
+  const PlanResult high =
+      plan_from_text(kMinimal, "t", {"fluid.re_star=1000", "run.t_max=150", "run.t_max_advective=100"});
   ASSERT_TRUE(high.plan);
   EXPECT_DOUBLE_EQ(high.plan->cessation.t_max, 150.0);
   // Without a moving fluid there is no v0: the floor does nothing.
-  const PlanResult still =
-      plan_from_text(kMinimal, "t", {"fluid.flow=still", "fluid.re_star=0.05", "run.t_max=150", "run.t_max_advective=100"});
+  const PlanResult still = plan_from_text(
+      kMinimal, "t", {"fluid.flow=still", "fluid.re_star=0.05", "run.t_max=150", "run.t_max_advective=100"});
   ASSERT_TRUE(still.plan);
   EXPECT_DOUBLE_EQ(still.plan->cessation.t_max, 150.0);
   EXPECT_NE(resolved_toml(*r.plan).find("t_run_max = "), std::string::npos);

@@ -112,7 +112,7 @@ std::pair<double, double> glancing(double e_n, bool relative) {
   g.v[1][kZ<D>] = -0.00025;
   Engine<D> e(std::move(g), testkit::cube<D>(20.0), p);
   const Vec<D> p_in = e.momentum();
-  for (int k = 0; k < 600; ++k) e.step();  // 0.02 t0 to contact, 30 steps in it, then free flight
+  for (int k = 0; k < 600; ++k) e.step();              // 0.02 t0 to contact, 30 steps in it, then free flight
   EXPECT_NEAR(norm(e.momentum() - p_in), 0.0, 1e-16);  // pair forces: momentum exact
   const Vec<D> dv = e.grains().v[0] - e.grains().v[1];
   return {-dv[0] / 0.05, dv[kZ<D>] / 0.0005};

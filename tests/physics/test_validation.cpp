@@ -67,8 +67,8 @@ TEST(Validation, HighReStarPlateauRowOfValidationMd) {
   double tc = 0, lo = 0, hi = 0;
   ASSERT_EQ(std::sscanf(row.c_str(), "| base | 190 | %lf | [%lf, %lf]", &tc, &lo, &hi), 3) << row;
   const auto dir = testkit::temp_dir("validation_row");
-  const auto r = testkit::cli({"threshold", "S-1-quick", "--re-star", "190", "--out", (dir / "t").string(), "--quiet",
-                               "--no-plot"});
+  const auto r = testkit::cli(
+      {"threshold", "S-1-quick", "--re-star", "190", "--out", (dir / "t").string(), "--quiet", "--no-plot"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto rows = read_csv_table(dir / "t" / "threshold.csv");
   ASSERT_EQ(rows.size(), 1u);

@@ -195,6 +195,6 @@ TEST(Study, MobileFractionSetsTheVerdict) {
   EXPECT_FALSE(summarise_level(level(3, 2, 0), 0.8).mobile);  // four in five
   EXPECT_TRUE(summarise_level(level(4, 1, 0), 0.8).mobile);
   EXPECT_TRUE(summarise_level(level(4, 1, 3), 0.8).mobile);  // failed members do not vote
-  EXPECT_TRUE(summarise_level(level(2, 2, 0)).mobile);        // a tie is mobile (SPEC: "at least half")
+  EXPECT_TRUE(summarise_level(level(2, 2, 0)).mobile);       // a tie is mobile (SPEC: "at least half")
   EXPECT_FALSE(summarise_level(level(0, 0, 5)).mobile);
 }

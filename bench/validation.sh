@@ -68,6 +68,9 @@ esac
 
 echo "| setting | Re* | Θc | bracket | state | runs | core-s |"
 echo "|---|---|---|---|---|---|---|"
+csv="$out/$section.csv"  # the same table as CSV, for bench/validation_plot.py
+mkdir -p "$out"
+echo "setting,re_star,theta_c,theta_lo,theta_hi,state,runs,core_seconds" > "$csv.part"
 for row in "${rows[@]}"; do
   name=${row%%|*} extra=${row#*|}
   slug=$(echo "$name" | tr -c 'a-zA-Z0-9_\n' '_')
@@ -81,6 +84,8 @@ for row in "${rows[@]}"; do
     core=$(awk -F, 'NR > 1 { s += $10 } END { printf "%.0f", s }' "$dir/runs.csv")
     tail -n +2 "$dir/threshold.csv" | while IFS=, read -r r _ _ tc lo hi state _ _ runs _; do
       printf "| %s | %s | %.4g | [%.4g, %.4g] | %s | %s | %s |\n" "$name" "$r" "$tc" "$lo" "$hi" "$state" "$runs" "$core"
+      printf '"%s",%s,%s,%s,%s,%s,%s,%s\n' "$name" "$r" "$tc" "$lo" "$hi" "$state" "$runs" "$core" >> "$csv.part"
     done
   done
 done
+mv "$csv.part" "$csv"

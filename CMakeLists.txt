@@ -51,7 +51,7 @@ sedonset_library(sedonset_fluid src/fluid/fluid_params.cpp src/fluid/packing.cpp
 target_link_libraries(sedonset_fluid PUBLIC OpenMP::OpenMP_CXX)
 
 sedonset_library(sedonset_protocol src/protocol/lattice.cpp src/protocol/observables.cpp src/protocol/cessation.cpp
-                 src/protocol/onset.cpp)
+                 src/protocol/onset.cpp src/protocol/hops.cpp)
 target_link_libraries(sedonset_protocol PUBLIC sedonset_core)
 
 # Presets are TOML files in presets/, compiled into the binary so `sedonset preset`

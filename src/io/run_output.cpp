@@ -124,6 +124,13 @@ RunOutcome run_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& log
   j["mobile"] = r.mobile;
   j["z_max"] = r.z_max;
   j["phi_bulk"] = r.bed.phi_bulk;
+  // Hops in the final window (protocol/hops.hpp); the means are null without hops.
+  auto finite = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); };
+  j["hops"] = r.hops.hops;
+  j["hop_rate"] = r.hops.rate;
+  j["hop_duration"] = finite(r.hops.mean_duration);
+  j["hop_length"] = finite(r.hops.mean_length);
+  j["hop_height"] = finite(r.hops.mean_height);
   j["bed_surface"] = r.bed.surface;
   j["theta"] = plan.fluid_inputs.theta;
   add_run_fields(j, plan, r.steps);

@@ -37,6 +37,9 @@ CessationResult run_cessation(Engine<D>& e, const CessationSettings& s, const Ce
 
   CessationResult r;
   ProfileAccumulator profiles(s.profile_dz, s.profile_height, s.theta);
+  const bool track_hops = e.params().friction != Friction::kAsperity;
+  const long hop_every = every(s.hop_check, dt);
+  HopTracker<D> hops(s.hop_min);
   std::vector<Sample> samples;
   auto take_sample = [&]() {
     const Sample smp = measure(e, s.v_thresh);
@@ -58,6 +61,7 @@ CessationResult run_cessation(Engine<D>& e, const CessationSettings& s, const Ce
           e.time(), e.max_overlap(), s.max_overlap);
       break;
     }
+    if (track_hops && k % hop_every == 0) hops.update(e);
     const bool sample_now = k % sample_every == 0;
     const bool check_now = k % check_every == 0;
     if (!sample_now && !check_now) continue;
@@ -102,6 +106,7 @@ CessationResult run_cessation(Engine<D>& e, const CessationSettings& s, const Ce
   double solid = 0.0;
   for (double v : e.grains().volume) solid += v;
   r.bed = bed_shape(r.profiles, solid / e.box().area());
+  r.hops = hops.stats(t_from, r.t_end - t_from, e.grains().size());
   r.wall_seconds = std::chrono::duration<double>(clock::now() - start).count();
   return r;
 }

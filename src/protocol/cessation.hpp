@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/engine.hpp"
+#include "protocol/hops.hpp"
 #include "protocol/observables.hpp"
 
 namespace sedonset {
@@ -24,6 +25,10 @@ struct CessationSettings {
   double theta = 0.1;            ///< Θ, to normalise the acceleration profile
   double profile_dz = 0.25;      ///< D
   double profile_height = 12.0;  ///< D
+  /// Hop statistics (protocol/hops.hpp): contacts looked at every hop_check t0; a flight
+  /// counts as a hop from hop_min t0 on. Numerics of an observable, not of the model.
+  double hop_check = 0.05;
+  double hop_min = 0.5;
 };
 
 enum class RunStatus { kStopped, kMoving, kFailed, kInterrupted };
@@ -38,6 +43,7 @@ struct CessationResult {
   double z_max = 0.0;   ///< highest mobile-grain centre over the final window
   long mobile = 0;      ///< mobile grains at the end
   BedShape bed{0.0, 0.0};
+  HopStats hops;        ///< hops that landed in the final window (round grains; asperity clusters: none)
   Profiles profiles;
   std::string message;  ///< why a failed run failed
   double wall_seconds = 0.0;

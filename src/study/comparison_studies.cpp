@@ -223,7 +223,7 @@ bool write_profiles(const std::filesystem::path& study_dir, const std::filesyste
   const std::vector<Row> runs = table(study_dir / "runs.csv", "a threshold study folder holds it");
   std::string by_re =
       "group,re_star,theta,members_moving,z_max,z_max_sem,bed_surface,layer_lo,layer_hi,velocity_ratio,"
-      "ax_mobile\n";
+      "ax_mobile,hops,hop_rate,hop_duration,hop_length,hop_height,vx_depth1,vx_depth2\n";
   std::string at = "group,re_star,theta,z,phi,vx_grain,vx_fluid,ax_over_theta_g\n";
   int written = 0;
   for (const Row& t : thresholds) {
@@ -234,7 +234,8 @@ bool write_profiles(const std::filesystem::path& study_dir, const std::filesyste
       continue;
     }
     std::vector<ProfileTable> members;
-    std::vector<double> zmax, surface;
+    std::vector<double> zmax, surface, rate;
+    double hops = 0, dur = 0, len = 0, hgt = 0;  // pooled over the members' hops
     for (const Row& r : runs) {
       if (text(r, "group") != group || text(r, "re_star") != re || text(r, "theta") != theta ||
           text(r, "status") != "moving")
@@ -252,6 +253,16 @@ bool write_profiles(const std::filesystem::path& study_dir, const std::filesyste
       const nlohmann::json j = nlohmann::json::parse(read_file(d / "summary.json"));
       zmax.push_back(j.at("z_max").get<double>());
       surface.push_back(j.at("bed_surface").get<double>());
+      if (j.contains("hops")) {  // runs of sedonset before 2026-12-15 have none
+        const double h = j.at("hops").get<double>();
+        rate.push_back(j.at("hop_rate").get<double>());
+        if (h > 0) {
+          hops += h;
+          dur += h * j.at("hop_duration").get<double>();
+          len += h * j.at("hop_length").get<double>();
+          hgt += h * j.at("hop_height").get<double>();
+        }
+      }
     }
     if (members.empty()) continue;
     const ProfileTable m = mean_profiles(members);
@@ -259,9 +270,22 @@ bool write_profiles(const std::filesystem::path& study_dir, const std::filesyste
     double zm = NAN, sem = NAN, sf = NAN, unused = NAN;
     mean_sem(zmax, zm, sem);
     mean_sem(surface, sf, unused);
-    by_re += fmt::format("{},{},{},{},{:.10g},{},{:.10g},{},{},{},{}\n", group, re, theta, members.size(), zm,
-                         csv_number(sem), sf, l.ok ? csv_number(l.lo) : "", l.ok ? csv_number(l.hi) : "",
-                         l.ok ? csv_number(l.velocity_ratio) : "", l.ok ? csv_number(l.ax_mean) : "");
+    double hop_rate = NAN;
+    mean_sem(rate, hop_rate, unused);
+    const double inv = hops > 0 ? 1.0 / hops : NAN;
+    // Creep: the mean grain v_x one and two diameters below the bed surface.
+    auto vx_at = [&](double z) -> double {
+      for (std::size_t b = 0; b + 1 < m.z.size(); ++b)
+        if (m.z[b] <= z && z < m.z[b + 1])
+          return m.vx_grain[b] + (m.vx_grain[b + 1] - m.vx_grain[b]) * (z - m.z[b]) / (m.z[b + 1] - m.z[b]);
+      return NAN;
+    };
+    by_re += fmt::format("{},{},{},{},{:.10g},{},{:.10g},{},{},{},{},{},{},{},{},{},{},{}\n", group, re, theta,
+                         members.size(), zm, csv_number(sem), sf, l.ok ? csv_number(l.lo) : "",
+                         l.ok ? csv_number(l.hi) : "", l.ok ? csv_number(l.velocity_ratio) : "",
+                         l.ok ? csv_number(l.ax_mean) : "", rate.empty() ? "" : fmt::format("{:g}", hops),
+                         csv_number(hop_rate), csv_number(dur * inv), csv_number(len * inv), csv_number(hgt * inv),
+                         csv_number(vx_at(sf - 1.0)), csv_number(vx_at(sf - 2.0)));
     for (std::size_t b = 0; b < m.z.size(); ++b)
       at += fmt::format("{},{},{},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", group, re, theta, m.z[b], m.phi[b],
                         m.vx_grain[b], m.vx_fluid[b], m.ax_over_theta_g[b]);

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <fstream>
 #include <set>
 
@@ -69,7 +70,15 @@ TEST(LiftStudy, LiftLowersTheThresholdAndGivesAPositiveConstant) {
     EXPECT_GT(num(by[k], "z_max"), 0.5 * num(by[k], "bed_surface"));
     EXPECT_GT(num(by[k], "velocity_ratio"), 0.0);
     EXPECT_LT(num(by[k], "velocity_ratio"), 1.0);  // grains lag the fluid that drags them
+    // Hops: every counted flight lasts at least hop_min = 0.5 t0; creep below the surface.
+    EXPECT_GE(num(by[k], "hops"), 0);
+    if (num(by[k], "hops") > 0) {
+      EXPECT_GE(num(by[k], "hop_duration"), 0.5);
+    }
+    EXPECT_TRUE(std::isfinite(num(by[k], "vx_depth1")));
   }
+  // Inertial grains hop further: at Re* = 10 (λ = 0) the mean hop is longer than at 1.
+  EXPECT_GT(num(by[1], "hop_length"), num(by[0], "hop_length"));
   const Table at = read_csv_table(dir / "l" / "profiles_at_threshold.csv");
   EXPECT_EQ(at.size() % 4, 0u);
   EXPECT_GT(at.size(), 4u * 10u);

@@ -9,7 +9,8 @@
 #   bench/validation.sh SECTION [OUT]        OUT defaults to runs/validation
 #   SECTION: convergence (VALIDATION.md §a) | sensitivity (§b) | table SECTION (print only)
 #   RE_LOW / RE_HIGH (environment) change the two Re* values (default 0.3 and 190);
-#   RUN_RE=190 runs the rows at that Re* only (the table still shows both).
+#   RUN_RE=190 runs the rows at that Re* only (the table still shows both);
+#   ONLY='regex' keeps the rows whose name matches (e.g. ONLY='base|N = 400').
 set -euo pipefail
 cd "$(dirname "$0")/.."
 section=${1:?usage: bench/validation.sh convergence|sensitivity|table SECTION [OUT]}
@@ -35,6 +36,7 @@ case "$section" in
       "N = 400|--set system.n=400"
       "N = 800|--set system.n=800"
       "members 10|--members 10"
+      "N = 400, members 10|--set system.n=400 --members 10"
       "dt ÷2 (60 steps per collision)|--set run.steps_per_collision=60"
       "K = 20 000|--set contact.stiffness=20000"
     )
@@ -73,7 +75,9 @@ mkdir -p "$out"
 echo "setting,re_star,theta_c,theta_lo,theta_hi,state,runs,core_seconds" > "$csv.part"
 for row in "${rows[@]}"; do
   name=${row%%|*} extra=${row#*|}
-  slug=$(echo "$name" | tr -c 'a-zA-Z0-9_\n' '_')
+  # ASCII folder names that keep ÷ and × apart (a plain tr would map both to "_").
+  slug=$(echo "$name" | sed 's/÷/div/g; s/×/x/g; s/φ/phi/g' | tr -c 'a-zA-Z0-9_\n' '_')
+  if [ -n "${ONLY:-}" ] && ! echo "$name" | grep -Eq "$ONLY"; then continue; fi
   for re in "$re_low" "$re_high"; do
     dir="$out/$section/$slug/re_$re"
     if [ "$print_only" = 0 ] && { [ -z "${RUN_RE:-}" ] || [ "$RUN_RE" = "$re" ]; }; then

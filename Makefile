@@ -1,5 +1,5 @@
 # sedonset: the two entry points of the README, and a few helpers.
-#   make demo   maps Θc(Re*) with the S-1-quick study (7 Re* from 0.05 to 1000, every core),
+#   make demo   maps Θc(Re*) with the S-1-quick study (7 Re* from 0.3 to 1000, every core),
 #               prints the table and writes runs/S-1-quick-threshold/shields.png
 #   make test   builds and runs every test (release build, then an ASan/UBSan build)
 # Both install the Debian packages they need first (scripts/install-deps.sh).

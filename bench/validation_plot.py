@@ -30,14 +30,23 @@ def main(src, dst):
         base = at.get("base")
         if base:
             ax.axvspan(float(base["theta_lo"]), float(base["theta_hi"]), color="0.85", zorder=0)
+        bracketed = [r for r in at.values() if r["state"] == "bracketed"]
+        x0 = min(float(r["theta_lo"]) for r in bracketed) / 1.05
+        x1 = max(float(r["theta_hi"]) for r in bracketed) * 1.05
+        ax.set_xlim(x0, x1)
         for k, name in enumerate(settings):
             r = at.get(name)
             if not r:
+                ax.annotate("not run", (x0, k), xytext=(4, -3), textcoords="offset points", fontsize=7, color="0.5")
                 continue
-            tc, lo, hi = float(r["theta_c"]), float(r["theta_lo"]), float(r["theta_hi"])
-            if r["state"] != "bracketed":
-                ax.plot([tc], [k], "<" if r["state"] == "below_range" else ">", color="C3")
+            tc = float(r["theta_c"])
+            if r["state"] != "bracketed":  # the search left its range: an arrow at the panel's edge
+                below = r["state"] == "below_range"
+                ax.plot([x0 if below else x1], [k], "<" if below else ">", color="C3", clip_on=False)
+                ax.annotate(f"{r['state'].replace('_', ' ')} (Θc < {tc:.2g})" if below else "above range",
+                            (x0, k), xytext=(8, -3), textcoords="offset points", fontsize=7, color="C3")
                 continue
+            lo, hi = float(r["theta_lo"]), float(r["theta_hi"])
             ax.errorbar([tc], [k], xerr=[[tc - lo], [hi - tc]], fmt="o", color="C0", capsize=3)
         ax.set_yticks(range(len(settings)))
         ax.set_yticklabels(settings, fontsize=8)

@@ -43,7 +43,7 @@ struct CessationResult {
   double z_max = 0.0;   ///< highest mobile-grain centre over the final window
   long mobile = 0;      ///< mobile grains at the end
   BedShape bed{0.0, 0.0};
-  HopStats hops;        ///< hops that landed in the final window (round grains; asperity clusters: none)
+  HopStats hops;  ///< hops that landed in the final window (round grains; asperity clusters: none)
   Profiles profiles;
   std::string message;  ///< why a failed run failed
   double wall_seconds = 0.0;

@@ -1,5 +1,6 @@
 #include "protocol/hops.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace sedonset {

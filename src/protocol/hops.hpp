@@ -24,11 +24,11 @@ struct Hop {
 };
 
 struct HopStats {
-  long hops = 0;              ///< hops that landed in the window
-  double rate = 0.0;          ///< hops per grain per t0 in the window
-  double mean_duration = 0.0; ///< t0 (NaN without hops)
-  double mean_length = 0.0;   ///< D
-  double mean_height = 0.0;   ///< D
+  long hops = 0;               ///< hops that landed in the window
+  double rate = 0.0;           ///< hops per grain per t0 in the window
+  double mean_duration = 0.0;  ///< t0 (NaN without hops)
+  double mean_length = 0.0;    ///< D
+  double mean_height = 0.0;    ///< D
 };
 
 template <int D>
@@ -51,8 +51,8 @@ class HopTracker {
     double t0 = 0.0, x0 = 0.0, z0 = 0.0, z_top = 0.0;
   };
   double min_duration_;
-  std::vector<Flight> flight_;      ///< by grain id
-  std::vector<std::uint8_t> touch_; ///< scratch, by current index
+  std::vector<Flight> flight_;       ///< by grain id
+  std::vector<std::uint8_t> touch_;  ///< scratch, by current index
   std::vector<Hop> hops_;
 };
 

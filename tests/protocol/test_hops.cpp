@@ -23,7 +23,7 @@ void ballistic(double vx, double vz) {
   Grains<D> h = g;
   h.v[0][0] = vx;
   h.v[0][kZ<D>] = vz;
-  h.x[0][kZ<D>] = 0.5 + 1e-9;  // just off the floor, rising: the flight starts at once
+  h.x[0][kZ<D>] = 0.5 + 1e-9;                           // just off the floor, rising: the flight starts at once
   Engine<D> e(std::move(h), testkit::cube<D>(7.0), p);  // lands past the periodic edge
   HopTracker<D> hops(0.5);
   const int every = 10;  // looks every 10 steps: the times' resolution

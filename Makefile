@@ -31,7 +31,7 @@ test-release: build
 # The same tests under AddressSanitizer and UndefinedBehaviorSanitizer.
 test-asan: deps
 	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DSEDONSET_SANITIZE=ON \
-	  -DSEDONSET_BENCH=OFF -DSEDONSET_WERROR=ON >/dev/null
+	  -DSEDONSET_BENCH=OFF -DSEDONSET_NATIVE=OFF -DSEDONSET_WERROR=ON >/dev/null
 	@cmake --build $(ASAN_BUILD) -j $(JOBS)
 	cd $(ASAN_BUILD) && ctest --output-on-failure -j $(JOBS) -LE validation
 

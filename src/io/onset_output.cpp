@@ -10,6 +10,7 @@
 #include <optional>
 #include <ostream>
 
+#include "core/state_hash.hpp"
 #include "io/bed_file.hpp"
 #include "io/files.hpp"
 #include "io/run_output.hpp"
@@ -161,6 +162,7 @@ RunOutcome onset_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& l
     if (opt.progress) log << "\n";
     write_file_atomic(dir / "ramp.csv", ramp_csv(oo.ramp));
     write_file_atomic(dir / "final.xyz", xyz_frame(*engine));
+    oo.state_hash = hex64(state_hash(engine->grains()));
   }
   const OnsetResult& r = oo.ramp;
   oo.wall_seconds = std::chrono::duration<double>(clock::now() - start).count();
@@ -185,6 +187,7 @@ RunOutcome onset_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& l
   j["theta_prep"] = plan.onset.theta_prep;
   add_run_fields(j, plan, oo.steps);
   j["message"] = r.message;
+  if (!oo.state_hash.empty()) j["state_hash"] = oo.state_hash;
   j["wall_seconds"] = oo.wall_seconds;
   nlohmann::ordered_json levels = nlohmann::ordered_json::array();
   for (const RampLevel& l : r.levels)

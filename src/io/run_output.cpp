@@ -7,6 +7,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "core/state_hash.hpp"
 #include "io/files.hpp"
 
 namespace sedonset {
@@ -137,6 +138,7 @@ RunOutcome run_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& log
   for (const NamedValue& nv : named_values(c)) j[nv.name] = nv.value;
   j["neighbor_builds"] = engine.lists().builds();
   j["message"] = r.message;
+  j["state_hash"] = hex64(state_hash(engine.grains()));  // core/state_hash.hpp
   j["wall_seconds"] = r.wall_seconds;
   j["particle_steps_per_second"] =
       r.wall_seconds > 0 ? static_cast<double>(plan.n) * static_cast<double>(r.steps) / r.wall_seconds : 0.0;

@@ -37,6 +37,7 @@ struct OnsetOutcome {
   double prep_t_stop = -1.0;    ///< when that bed stopped
   long steps = 0;               ///< steps of the ramp
   double wall_seconds = 0.0;    ///< preparation and ramp
+  std::string state_hash;       ///< of the final state (core/state_hash.hpp); empty without a ramp
 };
 
 struct RunOutcome {

@@ -36,8 +36,8 @@ Engine<D>::Engine(Grains<D> grains, const Box<D>& box, const EngineParams& param
   set_grain_fluid_constants();
   rebuild_lists();
   history_.reset(lists_);
-  wp_ = g_.omega;
-  floor_touch_.assign(n, 0);
+  carried_.wp = g_.omega;
+  carried_.floor_touch.assign(n, 0);
   if (p_.floor)
     for (std::size_t i = 0; i < n; ++i)
       if (on_floor(i))
@@ -50,14 +50,15 @@ Engine<D>::Engine(Grains<D> grains, const Box<D>& box, const EngineParams& param
 template <int D>
 void Engine<D>::set_grain_fluid_constants() {
   const std::size_t n = g_.size();
-  b1_.resize(n);
-  b2_.resize(n);
-  lift_force_.resize(n);
+  carried_.b1.resize(n);
+  carried_.b2.resize(n);
+  carried_.lift_force.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double d = g_.diameter[i];
-    b1_[i] = p_.fluid.B1 * d;
-    b2_[i] = p_.fluid.B2 * d * d;
-    lift_force_[i] = p_.fluid.lambda * (b1_[i] * p_.fluid.v0 + b2_[i] * p_.fluid.v0 * p_.fluid.v0);
+    carried_.b1[i] = p_.fluid.B1 * d;
+    carried_.b2[i] = p_.fluid.B2 * d * d;
+    carried_.lift_force[i] =
+        p_.fluid.lambda * (carried_.b1[i] * p_.fluid.v0 + carried_.b2[i] * p_.fluid.v0 * p_.fluid.v0);
   }
 }
 
@@ -101,15 +102,15 @@ void Engine<D>::step_gear6() {
   const std::size_t n = g_.size();
   const double dt = p_.dt, inv_dt = 1.0 / dt, half_dt2 = 0.5 * dt * dt;
   const bool spin = p_.friction != Friction::kNone;
-  auto& [r2, r3, r4, r5] = gear_;
-  auto& [s2, s3, s4, s5] = gear_spin_;
+  auto& [r2, r3, r4, r5] = carried_.gear;
+  auto& [s2, s3, s4, s5] = carried_.gear_spin;
   if (!gear_started_) {
     // Start from the forces of the initial state; higher derivatives zero.
     for (auto* a : {&r2, &r3, &r4, &r5}) a->assign(n, Vec<D>{});
     for (auto* a : {&s2, &s3, &s4, &s5}) a->assign(n, Spin<D>{});
-    angle_.assign(n, Spin<D>{});
+    carried_.angle.assign(n, Spin<D>{});
     if constexpr (D == 2)
-      for (std::size_t i = 0; i < n; ++i) angle_[i] = g_.orientation[i];
+      for (std::size_t i = 0; i < n; ++i) carried_.angle[i] = g_.orientation[i];
     for (std::size_t i = 0; i < n; ++i) {
       r2[i] = g_.f[i] * (half_dt2 * g_.inv_mass[i]);
       if (spin) s2[i] = g_.torque[i] * (half_dt2 / g_.inertia[i]);
@@ -124,13 +125,13 @@ void Engine<D>::step_gear6() {
     r4[i] += r5[i] * 5.0;
     g_.vp[i] = g_.v[i];
     if (spin) {
-      angle_[i] += g_.omega[i] * dt + s2[i] + s3[i] + s4[i] + s5[i];
+      carried_.angle[i] += g_.omega[i] * dt + s2[i] + s3[i] + s4[i] + s5[i];
       g_.omega[i] += (s2[i] * 2.0 + s3[i] * 3.0 + s4[i] * 4.0 + s5[i] * 5.0) * inv_dt;
       s2[i] += s3[i] * 3.0 + s4[i] * 6.0 + s5[i] * 10.0;
       s3[i] += s4[i] * 4.0 + s5[i] * 10.0;
       s4[i] += s5[i] * 5.0;
-      wp_[i] = g_.omega[i];
-      if constexpr (D == 2) g_.orientation[i] = angle_[i];  // the forces see the predicted shape
+      carried_.wp[i] = g_.omega[i];
+      if constexpr (D == 2) g_.orientation[i] = carried_.angle[i];  // the forces see the predicted shape
     }
   });
   if (lists_.needs_rebuild(g_)) rebuild();
@@ -148,13 +149,13 @@ void Engine<D>::step_gear6() {
     r5[i] += delta * c5;
     if (spin) {
       const Spin<D> ds = g_.torque[i] * (half_dt2 / g_.inertia[i]) - s2[i];
-      angle_[i] += ds * c0;
+      carried_.angle[i] += ds * c0;
       g_.omega[i] += ds * (c1 * inv_dt);
       s2[i] += ds;
       s3[i] += ds * c3;
       s4[i] += ds * c4;
       s5[i] += ds * c5;
-      if constexpr (D == 2) g_.orientation[i] = angle_[i];
+      if constexpr (D == 2) g_.orientation[i] = carried_.angle[i];
     }
     if (p_.floor && on_floor(i)) {  // the floor's infinite friction, as in step_verlet
       for (int k = 0; k < kZ<D>; ++k) {
@@ -185,7 +186,7 @@ void Engine<D>::step_verlet() {
   // Predicted velocity v(t) + a(t) dt for the dissipative, frictional and fluid forces.
   parallel_for(team_, n, [&](std::size_t i) {
     g_.vp[i] = g_.v[i] + g_.f[i] * (h * g_.inv_mass[i]);
-    if (spin) wp_[i] = g_.omega[i] + g_.torque[i] * (h / g_.inertia[i]);
+    if (spin) carried_.wp[i] = g_.omega[i] + g_.torque[i] * (h / g_.inertia[i]);
   });
   ++steps_;
   time_ += dt;
@@ -230,22 +231,7 @@ void Engine<D>::rebuild() {
     // state, so a seed still fixes the trajectory.
     const std::vector<std::uint32_t> order = lists_.cell_order();
     g_.reorder(order);
-    for (auto* a : {&b1_, &b2_, &lift_force_}) {
-      const std::vector<double> copy = *a;
-      for (std::size_t k = 0; k < order.size(); ++k) (*a)[k] = copy[order[k]];
-    }
-    const std::vector<Spin<D>> w = wp_;
-    for (std::size_t k = 0; k < order.size(); ++k) wp_[k] = w[order[k]];
-    auto carry = [&](auto& a) {
-      if (a.empty()) return;
-      const auto copy = a;
-      for (std::size_t k = 0; k < order.size(); ++k) a[k] = copy[order[k]];
-    };
-    carry(external_);
-    for (auto& a : gear_) carry(a);
-    for (auto& a : gear_spin_) carry(a);
-    carry(angle_);
-    carry(floor_touch_);
+    carried_.for_each_array([&](auto& a) { permute(a, order); });
     ++sorts_;
   }
   rebuild_lists();
@@ -339,7 +325,7 @@ void Engine<D>::compute_forces_with() {
         // conserve angular momentum to round-off). Its relative velocity is
         // v_c = v_i − v_j − (a_i ω_i + a_j ω_j) × n, and v_t its tangential part.
         const double ai = ri * (1.0 - xi), aj = rj * (1.0 - xi);
-        const Vec<D> vc = dv - spin_cross(wp_[i] * ai + wp_[j] * aj, nrm);
+        const Vec<D> vc = dv - spin_cross(carried_.wp[i] * ai + carried_.wp[j] * aj, nrm);
         const Vec<D> vt = vc - nrm * dot(vc, nrm);
         const double k_t = TangentialLaw::stiffness(K, pair_inv_dij_[q]);
         const Vec<D> Ft = p_.tangential.update(springs[q], nrm, vt, p_.dt, k_t, K * std::max(xi, 0.0));
@@ -367,7 +353,7 @@ void Engine<D>::compute_forces_with() {
     double max_xi = 0.0;
     Vec<D> f = own_force_[i];
     f[Z] -= g_.mass[i] * p_.gravity;
-    if (!external_.empty()) f += external_[i];
+    if (!carried_.external.empty()) f += carried_.external[i];
     for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) f += pair_force_[k];
     if constexpr (kFriction) {
       Spin<D> t = own_torque_[i];
@@ -377,9 +363,9 @@ void Engine<D>::compute_forces_with() {
     if (fluid) {
       Vec<D> w = -g_.vp[i];
       w[0] += g_.u_fluid[i];
-      const double coef = b1_[i] + b2_[i] * norm(w);
+      const double coef = carried_.b1[i] + carried_.b2[i] * norm(w);
       f += w * coef;
-      f[Z] += lift_force_[i] * g_.lift[i];
+      f[Z] += carried_.lift_force[i] * g_.lift[i];
     }
     if (p_.floor) {
       const double z = g_.x[i][Z];
@@ -435,7 +421,7 @@ void Engine<D>::compute_forces_asperity() {
         Spin<D> tj{};
         for (int k = 0; k < na; ++k) {
           const Vec<D>& oi = asp_off_[i * na + k];
-          const Vec<D> vi = g_.vp[i] + spin_cross(wp_[i], oi);
+          const Vec<D> vi = g_.vp[i] + spin_cross(carried_.wp[i], oi);
           for (int l = 0; l < na; ++l) {
             const Vec<D>& oj = asp_off_[j * na + l];
             const Vec<D> r = d + oi - oj;
@@ -445,7 +431,7 @@ void Engine<D>::compute_forces_asperity() {
             const Vec<D> nrm = r * (1.0 / rr);
             const double xi = 1.0 - rr / dij;
             max_xi = std::max(max_xi, xi);
-            const double vn = dot(vi - g_.vp[j] - spin_cross(wp_[j], oj), nrm);
+            const double vn = dot(vi - g_.vp[j] - spin_cross(carried_.wp[j], oj), nrm);
             const Vec<D> F = nrm * p_.normal.force(xi, pair_mass_[q], vn);
             fi += F;
             ti += cross(oi, F);
@@ -466,15 +452,15 @@ void Engine<D>::compute_forces_asperity() {
       Vec<D> f = own_force_[i];
       Spin<D> t = own_torque_[i];
       f[Z] -= g_.mass[i] * p_.gravity;
-      if (!external_.empty()) f += external_[i];
+      if (!carried_.external.empty()) f += carried_.external[i];
       for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) f += pair_force_[k], t += pair_torque_[k];
       if (fluid) {  // drag and lift on the effective disk (SPEC §3)
         Vec<D> w = -g_.vp[i];
         w[0] += g_.u_fluid[i];
-        f += w * (b1_[i] + b2_[i] * norm(w));
-        f[Z] += lift_force_[i] * g_.lift[i];
+        f += w * (carried_.b1[i] + carried_.b2[i] * norm(w));
+        f[Z] += carried_.lift_force[i] * g_.lift[i];
       }
-      floor_touch_[i] = 0;
+      carried_.floor_touch[i] = 0;
       if (p_.floor) {
         const double ri = 0.5 * p_.asperity.d * g_.diameter[i];
         for (int k = 0; k < na; ++k) {
@@ -483,15 +469,15 @@ void Engine<D>::compute_forces_asperity() {
           if (z >= ri) continue;
           const double xi = 1.0 - z / ri;
           max_xi = std::max(max_xi, xi);
-          const double vz = g_.vp[i][Z] + spin_cross(wp_[i], o)[Z];
+          const double vz = g_.vp[i][Z] + spin_cross(carried_.wp[i], o)[Z];
           Vec<D> F{};
           F[Z] = K * xi - gamma * g_.mass[i] * vz;
           f += F;
           t += cross(o, F);
-          floor_touch_[i] = 1;
+          carried_.floor_touch[i] = 1;
         }
         // The floor's infinite friction, as for round grains: no sliding, no spin.
-        if (floor_touch_[i]) f[0] = 0.0, t = Spin<D>{};
+        if (carried_.floor_touch[i]) f[0] = 0.0, t = Spin<D>{};
       }
       g_.f[i] = f;
       g_.torque[i] = t;

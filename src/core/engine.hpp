@@ -4,6 +4,7 @@
 // Reduced units throughout (SPEC §1).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -55,6 +56,33 @@ struct EngineParams {
   FluidModel fluid;
 };
 
+/// The engine's own per-grain arrays that outlive a step, in the grains' memory order.
+/// A re-sort permutes every one of them together with Grains (for_each_array: the one
+/// list; tests/core/test_grains.cpp fails when a member is missing from it). Arrays of
+/// features that are off stay empty.
+template <int D>
+struct CarriedArrays {
+  std::vector<double> b1, b2, lift_force;  ///< fluid constants B1 D_i, B2 D_i², λ (B1_i v0 + B2_i v0²)
+  std::vector<Spin<D>> wp;                 ///< predicted spin ω + τ/I dt/2 (friction)
+  std::vector<Vec<D>> external;            ///< set_external_force (verification)
+  /// Gear-6: scaled derivatives r_k = x^(k) dt^k / k!, k = 2 … 5 (x and v are the
+  /// grains' own), and the same for the rotation angle (ω is the grains' own; 3D spheres
+  /// carry an angle only as the integral of ω).
+  std::array<std::vector<Vec<D>>, 4> gear;
+  std::array<std::vector<Spin<D>>, 4> gear_spin;
+  std::vector<Spin<D>> angle;              ///< 2D: mirrors Grains::orientation; 3D: ∫ω dt
+  std::vector<unsigned char> floor_touch;  ///< asperity clusters: an asperity touches the floor
+
+  template <class Visit>
+  void for_each_array(Visit&& visit) {
+    visit(b1), visit(b2), visit(lift_force), visit(wp), visit(external);
+    for (auto& a : gear) visit(a);
+    for (auto& a : gear_spin) visit(a);
+    visit(angle), visit(floor_touch);
+  }
+  static constexpr std::size_t kArrays = 15;
+};
+
 template <int D>
 class Engine {
  public:
@@ -67,7 +95,7 @@ class Engine {
 
   /// A constant force on each grain (in the grains' current order; re-sorts carry it),
   /// for verification set-ups: a grain pressed and pushed by a known load. Empty: none.
-  void set_external_force(std::vector<Vec<D>> f) { external_ = std::move(f); }
+  void set_external_force(std::vector<Vec<D>> f) { carried_.external = std::move(f); }
 
   /// Recomputes φ_i, l_i and u_i now (also done on the φ schedule inside step()).
   void refresh_fluid();
@@ -107,7 +135,7 @@ class Engine {
   /// Asperity clusters: whether any of its asperities touched the floor at the last force
   /// evaluation.
   bool on_floor(std::size_t i) const {
-    if (p_.friction == Friction::kAsperity) return p_.floor && floor_touch_[i] != 0;
+    if (p_.friction == Friction::kAsperity) return p_.floor && carried_.floor_touch[i] != 0;
     return p_.floor && g_.x[i][kZ<D>] < 0.5 * g_.diameter[i];
   }
   /// Asperity k of grain i relative to the grain centre, at the last force evaluation.
@@ -115,7 +143,7 @@ class Engine {
 
  private:
   void compute_forces();
-  void set_grain_fluid_constants();  ///< b1_, b2_, lift_force_ from p_.fluid
+  void set_grain_fluid_constants();  ///< carried_.b1, b2, lift_force from p_.fluid
   void step_verlet();
   void step_gear6();
   template <bool kFriction, bool kRelativeDamping = false>
@@ -131,22 +159,14 @@ class Engine {
   Box<D> box_;
   EngineParams p_;
   NeighborLists<D> lists_;
-  // Per-grain fluid constants: B1 D_i, B2 D_i², λ (B1_i v0 + B2_i v0²).
-  std::vector<double> b1_, b2_, lift_force_;
   PackingScratch packing_scratch_;
   ContactHistory<D, Vec<D>> history_;              // Cundall–Strack u_t, one per contact pair
-  std::vector<Spin<D>> wp_;                        // predicted spin ω + τ/I dt/2 (friction)
   std::vector<Spin<D>> pair_torque_, own_torque_;  // as pair_force_, own_force_ (friction)
-  std::vector<Vec<D>> external_;                   // set_external_force (verification)
-  // Gear-6: scaled derivatives r_k = x^(k) dt^k / k!, k = 2 … 5 (x and v are the grains'
-  // own), and the same for the rotation angle (ω is the grains' own; 3D spheres carry an
-  // angle only as the integral of ω).
-  std::vector<Vec<D>> gear_[4];
-  std::vector<Spin<D>> gear_spin_[4];
-  std::vector<Spin<D>> angle_;  // 2D: mirrors grains().orientation; 3D: ∫ω dt
+  CarriedArrays<D> carried_;                       // b1, b2, …: re-sorted with the grains
   bool gear_started_ = false;
+  // Scratch, rewritten at every force evaluation before it is read, so re-sorts need
+  // not carry it: asperity offsets (n per grain), per-grain sums over own pairs.
   std::vector<Vec<D>> asp_off_;                   // asperity offsets, n per grain (Friction::kAsperity)
-  std::vector<unsigned char> floor_touch_;        // per grain: an asperity touches the floor
   std::vector<Vec<D>> pair_force_;                // one per contact-list slot
   std::vector<Vec<D>> own_force_;                 // per grain: the sum over its own pairs
   std::vector<double> pair_inv_dij_, pair_mass_;  // one per contact pair: 1/D_ij, m_ij

@@ -14,6 +14,15 @@
 
 namespace sedonset {
 
+/// a[k] = a[order[k]] for every k (a permutation: order holds each index once); empty
+/// arrays (features that are off) stay empty.
+template <class T>
+void permute(std::vector<T>& a, const std::vector<std::uint32_t>& order) {
+  if (a.empty()) return;
+  const std::vector<T> copy = a;
+  for (std::size_t k = 0; k < order.size(); ++k) a[k] = copy[order[k]];
+}
+
 enum class Species : std::uint8_t { kSmall = 0, kLarge = 1 };
 
 template <int D>
@@ -49,16 +58,22 @@ struct Grains {
 
   std::size_t size() const { return x.size(); }
 
+  /// Calls visit(array) on every array above, in declaration order: the one list of them
+  /// that every permutation (reorder, the engine's re-sort) goes through. Grains holds
+  /// nothing else, and tests/core/test_grains.cpp fails when a member is added to the
+  /// struct but not here (its size must be kArrays vectors).
+  template <class Visit>
+  void for_each_array(Visit&& visit) {
+    visit(x), visit(v), visit(vp), visit(f), visit(omega), visit(torque), visit(orientation);
+    visit(diameter), visit(mass), visit(inv_mass), visit(inertia), visit(volume), visit(species), visit(id);
+    visit(image), visit(phi), visit(u_fluid), visit(lift);
+  }
+  static constexpr std::size_t kArrays = 18;
+
   /// Puts grain order[k] at position k, in every array (spatial sorting, tests of
   /// order independence). Grain identity travels in `id`.
   void reorder(const std::vector<std::uint32_t>& order) {
-    auto apply = [&](auto& a) {
-      auto copy = a;
-      for (std::size_t k = 0; k < order.size(); ++k) a[k] = copy[order[k]];
-    };
-    apply(x), apply(v), apply(vp), apply(f), apply(omega), apply(torque), apply(orientation);
-    apply(diameter), apply(mass), apply(inv_mass), apply(inertia), apply(volume), apply(species);
-    apply(id), apply(image), apply(phi), apply(u_fluid), apply(lift);
+    for_each_array([&](auto& a) { permute(a, order); });
   }
 
   /// Appends a grain at rest; diameter in units of the mean diameter.

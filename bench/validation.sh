@@ -7,13 +7,14 @@
 # runs, and the runs' summed wall time (core-seconds on this machine).
 #
 #   bench/validation.sh SECTION [OUT]        OUT defaults to runs/validation
-#   SECTION: convergence (VALIDATION.md §a) | sensitivity (§b) | table SECTION (print only)
+#   SECTION: convergence (VALIDATION.md §a) | sensitivity (§b) | noise (seed replicates of
+#   the base row) | table SECTION (print only)
 #   RE_LOW / RE_HIGH (environment) change the two Re* values (default 0.3 and 190);
 #   RUN_RE=190 runs the rows at that Re* only (the table still shows both);
 #   ONLY='regex' keeps the rows whose name matches (e.g. ONLY='base|N = 400').
 set -euo pipefail
 cd "$(dirname "$0")/.."
-section=${1:?usage: bench/validation.sh convergence|sensitivity|table SECTION [OUT]}
+section=${1:?usage: bench/validation.sh convergence|sensitivity|noise|table SECTION [OUT]}
 print_only=0
 if [ "$section" = table ]; then
   print_only=1
@@ -62,8 +63,19 @@ case "$section" in
       "verdict: four in five move|--set study.mobile_fraction=0.8 --fit-levels 3"
     )
     ;;
+  noise)
+    # The base row again with other seeds: how far a 5-member Θc moves by chance alone,
+    # the yardstick for the other sections' differences.
+    rows=(
+      "base|"
+      "seeds 6–10|--seed 6"
+      "seeds 11–15|--seed 11"
+      "seeds 16–20|--seed 16"
+      "seeds 21–25|--seed 21"
+    )
+    ;;
   *)
-    echo "bench/validation.sh: unknown section $section (convergence, sensitivity)" >&2
+    echo "bench/validation.sh: unknown section $section (convergence, sensitivity, noise)" >&2
     exit 2
     ;;
 esac
@@ -76,7 +88,7 @@ echo "setting,re_star,theta_c,theta_lo,theta_hi,state,runs,core_seconds" > "$csv
 for row in "${rows[@]}"; do
   name=${row%%|*} extra=${row#*|}
   # ASCII folder names that keep ÷ and × apart (a plain tr would map both to "_").
-  slug=$(echo "$name" | sed 's/÷/div/g; s/×/x/g; s/φ/phi/g' | tr -c 'a-zA-Z0-9_\n' '_')
+  slug=$(echo "$name" | sed 's/÷/div/g; s/×/x/g; s/φ/phi/g; s/–/-/g' | tr -c 'a-zA-Z0-9_\n' '_')
   if [ -n "${ONLY:-}" ] && ! echo "$name" | grep -Eq "$ONLY"; then continue; fi
   for re in "$re_low" "$re_high"; do
     dir="$out/$section/$slug/re_$re"

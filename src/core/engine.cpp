@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/one_grain_forces.hpp"
 #include "core/parallel.hpp"
 
 namespace sedonset {
@@ -157,13 +158,10 @@ void Engine<D>::step_gear6() {
       s5[i] += ds * c5;
       if constexpr (D == 2) g_.orientation[i] = carried_.angle[i];
     }
-    if (p_.floor && on_floor(i)) {  // the floor's infinite friction, as in step_verlet
-      for (int k = 0; k < kZ<D>; ++k) {
-        g_.v[i][k] = 0.0;
-        r2[i][k] = r3[i][k] = r4[i][k] = r5[i][k] = 0.0;
-      }
-      g_.omega[i] = Spin<D>{};
-      s2[i] = s3[i] = s4[i] = s5[i] = Spin<D>{};
+    if (p_.floor && on_floor(i)) {  // the floor's infinite friction, with the higher derivatives
+      hold_on_floor(g_.v[i], g_.omega[i]);
+      hold_on_floor(r2[i], s2[i]), hold_on_floor(r3[i], s3[i]), hold_on_floor(r4[i], s4[i]);
+      hold_on_floor(r5[i], s5[i]);
     }
   });
 }
@@ -198,10 +196,7 @@ void Engine<D>::step_verlet() {
   parallel_for(team_, n, [&](std::size_t i) {
     g_.v[i] += g_.f[i] * (h * g_.inv_mass[i]);
     if (spin) g_.omega[i] += g_.torque[i] * (h / g_.inertia[i]);
-    if (p_.floor && on_floor(i)) {
-      for (int k = 0; k < kZ<D>; ++k) g_.v[i][k] = 0.0;
-      g_.omega[i] = Spin<D>{};
-    }
+    if (p_.floor && on_floor(i)) hold_on_floor(g_.v[i], g_.omega[i]);
   });
 }
 
@@ -360,21 +355,16 @@ void Engine<D>::compute_forces_with() {
       for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) t += pair_torque_[k];
       g_.torque[i] = t;
     }
-    if (fluid) {
-      Vec<D> w = -g_.vp[i];
-      w[0] += g_.u_fluid[i];
-      const double coef = carried_.b1[i] + carried_.b2[i] * norm(w);
-      f += w * coef;
-      f[Z] += carried_.lift_force[i] * g_.lift[i];
-    }
+    if (fluid)
+      add_fluid_force(f, g_.vp[i], g_.u_fluid[i], carried_.b1[i], carried_.b2[i], carried_.lift_force[i], g_.lift[i]);
     if (p_.floor) {
       const double z = g_.x[i][Z];
       const double ri = 0.5 * g_.diameter[i];
       if (z < ri) {
-        const double xi = 1.0 - z / ri;
+        const double xi = floor_overlap(z, ri);
         max_xi = std::max(max_xi, xi);
-        f[Z] += K * xi - gamma * g_.mass[i] * g_.vp[i][Z];
-        for (int k = 0; k < Z; ++k) f[k] = 0.0;
+        f[Z] += floor_normal_force(xi, g_.vp[i][Z], K, gamma, g_.mass[i]);
+        hold_force_on_floor(f);
       }
     }
     g_.f[i] = f;
@@ -454,12 +444,8 @@ void Engine<D>::compute_forces_asperity() {
       f[Z] -= g_.mass[i] * p_.gravity;
       if (!carried_.external.empty()) f += carried_.external[i];
       for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) f += pair_force_[k], t += pair_torque_[k];
-      if (fluid) {  // drag and lift on the effective disk (SPEC §3)
-        Vec<D> w = -g_.vp[i];
-        w[0] += g_.u_fluid[i];
-        f += w * (carried_.b1[i] + carried_.b2[i] * norm(w));
-        f[Z] += carried_.lift_force[i] * g_.lift[i];
-      }
+      if (fluid)  // drag and lift on the effective disk (SPEC §3)
+        add_fluid_force(f, g_.vp[i], g_.u_fluid[i], carried_.b1[i], carried_.b2[i], carried_.lift_force[i], g_.lift[i]);
       carried_.floor_touch[i] = 0;
       if (p_.floor) {
         const double ri = 0.5 * p_.asperity.d * g_.diameter[i];
@@ -467,17 +453,17 @@ void Engine<D>::compute_forces_asperity() {
           const Vec<D>& o = asp_off_[i * na + k];
           const double z = g_.x[i][Z] + o[Z];
           if (z >= ri) continue;
-          const double xi = 1.0 - z / ri;
+          const double xi = floor_overlap(z, ri);
           max_xi = std::max(max_xi, xi);
           const double vz = g_.vp[i][Z] + spin_cross(carried_.wp[i], o)[Z];
           Vec<D> F{};
-          F[Z] = K * xi - gamma * g_.mass[i] * vz;
+          F[Z] = floor_normal_force(xi, vz, K, gamma, g_.mass[i]);
           f += F;
           t += cross(o, F);
           carried_.floor_touch[i] = 1;
         }
         // The floor's infinite friction, as for round grains: no sliding, no spin.
-        if (carried_.floor_touch[i]) f[0] = 0.0, t = Spin<D>{};
+        if (carried_.floor_touch[i]) hold_force_on_floor(f), t = Spin<D>{};
       }
       g_.f[i] = f;
       g_.torque[i] = t;

@@ -1,0 +1,48 @@
+// The forces on one grain that do not come from another grain, each written once and
+// called from every pass that needs it (round grains, asperity clusters, both
+// integrators). SPEC §2 (the floor) and §4 (the fluid); reduced units (README "Units").
+// Each adds to an accumulator in a fixed order, so that every caller gets the same bits.
+#pragma once
+
+#include "core/vec.hpp"
+
+namespace sedonset {
+
+/// Adds the fluid force F_f = B1_i w + B2_i |w| w + λ (B1_i v0 + B2_i v0²) l_i ẑ to f,
+/// w = u_i x̂ − v_i: drag on the grain's velocity v relative to the stream-wise fluid
+/// velocity u at the grain, and lift along z. b1 = B1 D_i, b2 = B2 D_i², lift_force =
+/// λ (B1_i v0 + B2_i v0²), lift = l_i = Δφ_i / 0.3.
+template <int D>
+inline void add_fluid_force(Vec<D>& f, const Vec<D>& v, double u, double b1, double b2, double lift_force,
+                            double lift) {
+  Vec<D> w = -v;
+  w[0] += u;
+  f += w * (b1 + b2 * norm(w));
+  f[kZ<D>] += lift_force * lift;
+}
+
+/// Overlap ξ = 1 − z/r of a sphere (or asperity) of radius r whose centre is at height z
+/// with the floor's mirror image; ≤ 0 when it does not touch.
+inline double floor_overlap(double z, double r) { return 1.0 - z / r; }
+
+/// Normal force of the floor on a touching grain (mirror image, SPEC §2): K ξ − γ m v_z,
+/// with the grain's own mass as the reduced mass of the pair with its image.
+inline double floor_normal_force(double xi, double vz, double stiffness, double gamma, double mass) {
+  return stiffness * xi - gamma * mass * vz;
+}
+
+/// The floor's infinite friction on the force: the horizontal part on a touching grain
+/// is taken up by the floor.
+template <int D>
+inline void hold_force_on_floor(Vec<D>& f) {
+  for (int k = 0; k < kZ<D>; ++k) f[k] = 0.0;
+}
+
+/// The floor's infinite friction on the motion: a touching grain neither slides nor spins.
+template <int D>
+inline void hold_on_floor(Vec<D>& v, Spin<D>& omega) {
+  for (int k = 0; k < kZ<D>; ++k) v[k] = 0.0;
+  omega = Spin<D>{};
+}
+
+}  // namespace sedonset

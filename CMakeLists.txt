@@ -45,10 +45,11 @@ function(sedonset_library name)
   target_compile_options(${name} PRIVATE ${SEDONSET_WARNINGS})
 endfunction()
 
-sedonset_library(sedonset_core src/core/neighbor_list.cpp src/core/engine.cpp src/core/asperity.cpp)
+# The fluid model as pure math (geometry of overlaps, (Θ, Re*) → coefficients, f(φ)),
+# below the engine: core uses it, it uses nothing of core.
+sedonset_library(sedonset_fluid src/fluid/fluid_params.cpp)
+sedonset_library(sedonset_core src/core/neighbor_list.cpp src/core/packing.cpp src/core/engine.cpp src/core/asperity.cpp)
 target_link_libraries(sedonset_core PUBLIC sedonset_fluid OpenMP::OpenMP_CXX fmt::fmt)
-sedonset_library(sedonset_fluid src/fluid/fluid_params.cpp src/fluid/packing.cpp)
-target_link_libraries(sedonset_fluid PUBLIC OpenMP::OpenMP_CXX)
 
 sedonset_library(sedonset_protocol src/protocol/lattice.cpp src/protocol/observables.cpp src/protocol/cessation.cpp
                  src/protocol/onset.cpp src/protocol/hops.cpp)

@@ -14,7 +14,7 @@ endfunction()
 
 sedonset_test(test_unit unit
   core/test_contact_law.cpp core/test_grains.cpp core/test_one_grain_forces.cpp core/test_neighbor_list.cpp core/test_asperity.cpp core/test_rng.cpp core/test_contact_history.cpp
-  fluid/test_geometry.cpp fluid/test_packing.cpp fluid/test_fluid_params.cpp
+  fluid/test_geometry.cpp core/test_packing.cpp fluid/test_fluid_params.cpp
   protocol/test_lattice.cpp protocol/test_observables.cpp
   io/test_config.cpp io/test_files.cpp
   analysis/test_shields_fits.cpp analysis/test_threshold_search.cpp analysis/test_power_fits.cpp analysis/test_weibull.cpp analysis/test_lift_fit.cpp analysis/test_bed_profiles.cpp
@@ -31,6 +31,11 @@ endif()
 target_compile_definitions(test_unit PRIVATE SEDONSET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sedonset_test(test_validation validation physics/test_validation.cpp)
 target_compile_definitions(test_validation PRIVATE SEDONSET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# docs/ARCHITECTURE.md's layers, on the include lines of src/.
+add_test(NAME Layering.IncludesFollowTheArchitecture
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.sh ${PROJECT_SOURCE_DIR}/src)
+set_tests_properties(Layering.IncludesFollowTheArchitecture PROPERTIES LABELS unit)
 
 # A small threshold study under `mpirun -np 2` must equal the local one.
 if(SEDONSET_MPI AND MPIEXEC_EXECUTABLE)

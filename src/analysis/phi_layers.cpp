@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "core/neighbor_list.hpp"
-#include "fluid/packing.hpp"
+#include "core/packing.hpp"
 
 namespace sedonset {
 

@@ -15,7 +15,7 @@
 #include "core/grains.hpp"
 #include "core/neighbor_list.hpp"
 #include "fluid/fluid_params.hpp"
-#include "fluid/packing.hpp"
+#include "core/packing.hpp"
 
 namespace sedonset {
 

@@ -1,4 +1,4 @@
-#include "fluid/packing.hpp"
+#include "core/packing.hpp"
 
 #include <algorithm>
 #include <cmath>

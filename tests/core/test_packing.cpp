@@ -6,9 +6,9 @@
 #include <cmath>
 
 #include "analysis/phi_layers.hpp"
+#include "core/packing.hpp"
 #include "core/rng.hpp"
 #include "fluid/geometry.hpp"
-#include "fluid/packing.hpp"
 #include "helpers.hpp"
 
 using namespace sedonset;

@@ -11,9 +11,9 @@
 
 #include <cmath>
 
-namespace sedonset {
+#include "fluid/geometry.hpp"  // kPi
 
-inline constexpr double kPi = 3.14159265358979323846;
+namespace sedonset {
 
 struct NormalLaw {
   double stiffness;  ///< K, in m g'

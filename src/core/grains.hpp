@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/vec.hpp"
+#include "fluid/geometry.hpp"  // kPi
 
 namespace sedonset {
 
@@ -78,7 +79,6 @@ struct Grains {
 
   /// Appends a grain at rest; diameter in units of the mean diameter.
   void add(const Vec<D>& pos, double d, Species s) {
-    constexpr double pi = 3.14159265358979323846;
     x.push_back(pos);
     v.push_back({});
     vp.push_back({});
@@ -91,7 +91,7 @@ struct Grains {
     mass.push_back(m);
     inv_mass.push_back(1.0 / m);
     inertia.push_back(m * d * d / (D == 2 ? 8.0 : 10.0));
-    volume.push_back(D == 2 ? pi * d * d / 4.0 : pi * d * d * d / 6.0);
+    volume.push_back(D == 2 ? kPi * d * d / 4.0 : kPi * d * d * d / 6.0);
     species.push_back(s);
     id.push_back(static_cast<std::uint32_t>(id.size()));
     image.push_back({0, 0});

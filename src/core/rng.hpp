@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "fluid/geometry.hpp"  // kPi
+
 namespace sedonset {
 
 class Rng {
@@ -46,7 +48,7 @@ class Rng {
   double normal() {
     const double u1 = 1.0 - uniform();  // in (0, 1]
     const double u2 = uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
   }
 
   /// Seed of ensemble member `index` derived from a study's base seed.

@@ -5,9 +5,14 @@
 #include <algorithm>
 #include <cmath>
 
-namespace sedonset::geometry {
+namespace sedonset {
 
+/// π, the one definition every part of sedonset uses.
 inline constexpr double kPi = 3.14159265358979323846;
+
+}  // namespace sedonset
+
+namespace sedonset::geometry {
 
 /// Area of a disk (d = 2) or volume of a ball (d = 3) of radius r.
 template <int Dim>

@@ -32,9 +32,11 @@ Box<D> cube(double L) {
   return b;
 }
 
-/// A fresh, empty temporary folder for one test.
+/// A fresh, empty temporary folder for one test, inside the build folder of the test
+/// binary (SEDONSET_TEST_TMP, tests/CMakeLists.txt): the tests of two builds (release
+/// and ASan) may run at the same time without wiping each other's files.
 inline std::filesystem::path temp_dir(const std::string& name) {
-  auto p = std::filesystem::temp_directory_path() / ("sedonset_test_" + name);
+  auto p = std::filesystem::path(SEDONSET_TEST_TMP) / ("sedonset_test_" + name);
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p;

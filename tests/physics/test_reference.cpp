@@ -88,11 +88,12 @@ struct Hashes {
   bool operator==(const Hashes&) const = default;
 };
 
-Hashes run_case(const Case& c, int threads) {
+/// `test` names the folder too: ctest runs the two tests below at the same time.
+Hashes run_case(const Case& c, int threads, const std::string& test) {
   PlanResult p = plan_from_text(c.toml, c.name, {});
   if (!p.plan) ADD_FAILURE() << c.name << ": " << p.errors.front();
   RunOptions opt;
-  opt.out_dir = testkit::temp_dir("reference_" + c.name + "_t" + std::to_string(threads));
+  opt.out_dir = testkit::temp_dir("reference_" + test + "_" + c.name + "_t" + std::to_string(threads));
   opt.threads = threads;
   std::ostringstream log;
   const RunOutcome out = execute_run(*p.plan, opt, log);
@@ -125,9 +126,10 @@ std::map<std::string, Hashes> read_stored() {
 // The same bits on 1, 2 and 4 threads (README "Reproducibility"), in every build.
 TEST(Reference, ThreadCountLeavesEveryCaseBitIdentical) {
   for (const Case& c : cases()) {
-    const Hashes one = run_case(c, 1);
+    const Hashes one = run_case(c, 1, "threads");
     EXPECT_NE(one.state, "(none)") << c.name << ": summary.json lacks state_hash";
-    for (int threads : {2, 4}) EXPECT_EQ(run_case(c, threads), one) << c.name << " on " << threads << " threads";
+    for (int threads : {2, 4})
+      EXPECT_EQ(run_case(c, threads, "threads"), one) << c.name << " on " << threads << " threads";
   }
 }
 
@@ -138,7 +140,7 @@ TEST(Reference, FinalStatesAndFilesMatchTheStoredHashes) {
         "# tests/physics/test_reference.cpp: case, hash of the final state, hash of the output files.\n"
         "# Made by a portable build (-DSEDONSET_NATIVE=OFF); update only for a change of physics.\n";
     for (const Case& c : cases()) {
-      const Hashes h = run_case(c, 1);
+      const Hashes h = run_case(c, 1, "stored");
       text += c.name + " " + h.state + " " + h.files + "\n";
     }
     write_file_atomic(stored_file(), text);
@@ -148,7 +150,7 @@ TEST(Reference, FinalStatesAndFilesMatchTheStoredHashes) {
   std::string seen;
   bool all_equal = true;
   for (const Case& c : cases()) {
-    const Hashes h = run_case(c, 1);
+    const Hashes h = run_case(c, 1, "stored");
     seen += c.name + " " + h.state + " " + h.files + "\n";
     const auto it = stored.find(c.name);
     all_equal = all_equal && it != stored.end() && it->second == h;

@@ -14,8 +14,8 @@
 #include "core/contact_law.hpp"
 #include "core/grains.hpp"
 #include "core/neighbor_list.hpp"
-#include "fluid/fluid_params.hpp"
 #include "core/packing.hpp"
+#include "fluid/fluid_params.hpp"
 
 namespace sedonset {
 

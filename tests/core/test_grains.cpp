@@ -59,7 +59,7 @@ TEST(Grains, ReorderPermutesEveryArray) {
   Grains<3> g;
   for (int k = 0; k < 5; ++k)
     g.add({{0.1 * k, 0.2 * k, 0.3 * k}}, 1.0 + 0.01 * k, k % 2 ? Species::kLarge : Species::kSmall);
-  // Give every array distinct entries: byte pattern k in grain k.
+  // Give every array distinct entries: byte pattern k + 1 in grain k.
   g.for_each_array([&](auto& a) {
     for (std::size_t k = 0; k < a.size(); ++k)
       std::memset(static_cast<void*>(&a[k]), static_cast<int>(k + 1), sizeof a[k]);

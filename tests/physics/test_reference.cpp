@@ -91,7 +91,10 @@ struct Hashes {
 /// `test` names the folder too: ctest runs the two tests below at the same time.
 Hashes run_case(const Case& c, int threads, const std::string& test) {
   PlanResult p = plan_from_text(c.toml, c.name, {});
-  if (!p.plan) ADD_FAILURE() << c.name << ": " << p.errors.front();
+  if (!p.plan) {
+    ADD_FAILURE() << c.name << ": " << (p.errors.empty() ? std::string("no plan") : p.errors.front());
+    return {"(no plan)", "(no plan)"};
+  }
   RunOptions opt;
   opt.out_dir = testkit::temp_dir("reference_" + test + "_" + c.name + "_t" + std::to_string(threads));
   opt.threads = threads;

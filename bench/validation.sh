@@ -11,7 +11,11 @@
 #   the base row) | table SECTION (print only)
 #   RE_LOW / RE_HIGH (environment) change the two Re* values (default 0.3 and 190);
 #   RUN_RE=190 runs the rows at that Re* only (the table still shows both);
-#   ONLY='regex' keeps the rows whose name matches (e.g. ONLY='base|N = 400').
+#   ONLY='regex' runs only the rows whose name matches (e.g. ONLY='base|N = 400').
+# The table is also kept in docs/data/validation/SECTION.csv, the record that
+# VALIDATION.md's tables are made from: a row whose study folder is absent (the folders
+# live outside the repository and may be gone) keeps its recorded line; a row that ran
+# replaces it. RUN_RE and ONLY limit what runs, never what the table shows.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 section=${1:?usage: bench/validation.sh convergence|sensitivity|noise|table SECTION [OUT]}
@@ -82,26 +86,45 @@ esac
 
 echo "| setting | Re* | Θc | bracket | state | runs | core-s |"
 echo "|---|---|---|---|---|---|---|"
+header="setting,re_star,theta_c,theta_lo,theta_hi,state,runs,core_seconds"
+record="docs/data/validation/$section.csv"
 csv="$out/$section.csv"  # the same table as CSV, for bench/validation_plot.py
-mkdir -p "$out"
-echo "setting,re_star,theta_c,theta_lo,theta_hi,state,runs,core_seconds" > "$csv.part"
+mkdir -p "$out" "$(dirname "$record")"
+echo "$header" > "$csv.part"
+# The line of row $name at Re* $re in a CSV file (names are quoted and may hold commas;
+# the Re* compared as numbers).
+row_of() {
+  awk -v prefix="\"$name\"," -v re="$re" 'index($0, prefix) == 1 {
+    split(substr($0, length(prefix) + 1), f, ","); if (f[1] + 0 == re + 0) print }' "$1"
+}
 for row in "${rows[@]}"; do
   name=${row%%|*} extra=${row#*|}
   # ASCII folder names that keep ÷ and × apart (a plain tr would map both to "_").
   slug=$(echo "$name" | sed 's/÷/div/g; s/×/x/g; s/φ/phi/g; s/–/-/g' | tr -c 'a-zA-Z0-9_\n' '_')
-  if [ -n "${ONLY:-}" ] && ! echo "$name" | grep -Eq "$ONLY"; then continue; fi
+  selected=1
+  if [ -n "${ONLY:-}" ] && ! echo "$name" | grep -Eq "$ONLY"; then selected=0; fi
   for re in "$re_low" "$re_high"; do
     dir="$out/$section/$slug/re_$re"
-    if [ "$print_only" = 0 ] && { [ -z "${RUN_RE:-}" ] || [ "$RUN_RE" = "$re" ]; }; then
+    if [ "$print_only" = 0 ] && [ "$selected" = 1 ] && { [ -z "${RUN_RE:-}" ] || [ "$RUN_RE" = "$re" ]; }; then
       # shellcheck disable=SC2086
       "$bin" threshold S-1-quick --re-star "$re" --out "$dir" --quiet --no-plot $extra >/dev/null
     fi
-    [ -f "$dir/threshold.csv" ] || { echo "| $name | $re | (not run) | | | | |"; continue; }
-    core=$(awk -F, 'NR > 1 { s += $10 } END { printf "%.0f", s }' "$dir/runs.csv")
-    tail -n +2 "$dir/threshold.csv" | while IFS=, read -r r _ _ tc lo hi state _ _ runs _; do
-      printf "| %s | %s | %.4g | [%.4g, %.4g] | %s | %s | %s |\n" "$name" "$r" "$tc" "$lo" "$hi" "$state" "$runs" "$core"
-      printf '"%s",%s,%s,%s,%s,%s,%s,%s\n' "$name" "$r" "$tc" "$lo" "$hi" "$state" "$runs" "$core" >> "$csv.part"
-    done
+    if [ -f "$dir/threshold.csv" ]; then
+      core=$(awk -F, 'NR > 1 { s += $10 } END { printf "%.0f", s }' "$dir/runs.csv")
+      tail -n +2 "$dir/threshold.csv" | while IFS=, read -r r _ _ tc lo hi state _ _ runs _; do
+        printf '"%s",%s,%s,%s,%s,%s,%s,%s\n' "$name" "$r" "$tc" "$lo" "$hi" "$state" "$runs" "$core" >> "$csv.part"
+      done
+    elif [ -f "$record" ]; then
+      # The recorded line of this row at this Re* (the Re* compared as numbers).
+      row_of "$record" >> "$csv.part"
+    fi
+    line=$(row_of "$csv.part" | tail -n 1)
+    if [ -z "$line" ]; then
+      echo "| $name | $re | (not run) | | | | |"
+    else
+      echo "${line#*\",}" | awk -F, -v name="$name" '{ printf "| %s | %s | %.4g | [%.4g, %.4g] | %s | %s | %s |\n", name, $1, $2, $3, $4, $5, $6, $7 }'
+    fi
   done
 done
 mv "$csv.part" "$csv"
+cp "$csv" "$record.part" && mv "$record.part" "$record"

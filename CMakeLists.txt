@@ -51,7 +51,7 @@ sedonset_library(sedonset_fluid src/fluid/fluid_params.cpp)
 sedonset_library(sedonset_core src/core/neighbor_list.cpp src/core/packing.cpp src/core/engine.cpp src/core/asperity.cpp)
 target_link_libraries(sedonset_core PUBLIC sedonset_fluid OpenMP::OpenMP_CXX fmt::fmt)
 
-sedonset_library(sedonset_protocol src/protocol/lattice.cpp src/protocol/observables.cpp src/protocol/cessation.cpp
+sedonset_library(sedonset_protocol src/protocol/lattice.cpp src/protocol/observables.cpp src/protocol/cessation.cpp src/protocol/blowup.cpp
                  src/protocol/onset.cpp src/protocol/hops.cpp)
 target_link_libraries(sedonset_protocol PUBLIC sedonset_core)
 

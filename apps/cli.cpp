@@ -261,6 +261,11 @@ struct StudyScope {
   }
 };
 
+/// study.mobile_fraction and study.blowup: how a level's members vote.
+VerdictRule verdict_rule(const Config& c) {
+  return {c.real("study.mobile_fraction"), c.text("study.blowup") == "mobile"};
+}
+
 std::vector<double> default_re_stars(const Config& c) {
   const double lo = c.real("study.re_star_min"), hi = c.real("study.re_star_max");
   const auto n = c.integer("study.re_star_points");
@@ -483,7 +488,7 @@ int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostr
   if (kind == "threshold" || kind == "plateaus" || kind == "lift" || kind == "hysteresis") {
     ThresholdOptions o;
     o.members = static_cast<int>(c.integer("study.members"));
-    o.mobile_fraction = c.real("study.mobile_fraction");
+    o.verdict = verdict_rule(c);
     o.search = ss;
     o.base_seed = base_seed;
     if (kind == "plateaus") {
@@ -590,7 +595,7 @@ int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostr
   std::vector<double> th = a.theta;
   std::sort(th.begin(), th.end());
   th.erase(std::unique(th.begin(), th.end()), th.end());
-  SweepOptions o{re, th, static_cast<int>(c.integer("study.members")), base_seed};
+  SweepOptions o{re, th, static_cast<int>(c.integer("study.members")), base_seed, verdict_rule(c)};
   return run_sweep(*ec.executor, in, o, &g_interrupted, out, err);
 }
 

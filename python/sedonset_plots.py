@@ -121,6 +121,13 @@ def plot_shields(out_dir, convention, compare=()):
             if sel.any():
                 ax.plot(re[sel] * shift, tc[sel], marker, color=color, ms=7, ls="none",
                         label=text if len(groups) == 1 else None)
+    # Points whose final bracket holds blown-up members (counted as moving, or left out,
+    # by study.blowup): the verdict there leaned on runs whose contacts were too soft.
+    failed = np.array([np.nansum([num(r, "failed_lo"), num(r, "failed_hi")]) for r in rows])
+    sel = failed > 0
+    if sel.any():
+        ax.plot(re[sel], tc[sel], "x", color="k", ms=11, mew=1.6, ls="none", zorder=6,
+                label="bracket holds blown-up runs")
     for key, err, marker, text in (("theta_c_flux", "theta_c_flux_err", "s", "fit of q → 0"),
                                    ("theta_c_tstop", "theta_c_tstop_err", "D", "fit of t_s divergence")):
         if len(groups) > 1:

@@ -47,6 +47,38 @@ struct NormalLaw {
   /// F = K ξ − γ m_ij v_n  (SPEC §3, F^r + F^d).
   double force(double xi, double m_ij, double v_n) const { return stiffness * xi - gamma * m_ij * v_n; }
 
+  /// Largest overlap fraction of a head-on impact at normal speed v of two grains of
+  /// reduced mass m_ij whose contact has diameter d_c (D_ij for round grains, the asperity
+  /// diameter for clusters): the exact maximum of the damped spring
+  /// m_ij δ'' = −K δ/d_c − γ m_ij δ', δ(0) = 0, δ'(0) = v, i.e. δ'' + γ δ' + ω0² δ = 0 with
+  /// ω0² = K/(m_ij d_c). Underdamped (γ/2 < ω0): δ = (v/ω_d) e^{−γt/2} sin(ω_d t), largest
+  /// at ω_d t* = atan2(ω_d, γ/2), where δ = (v/ω0) e^{−γ t*/2}; overdamped: the two real
+  /// roots r1 > r2, largest at t* = ln(r2/r1)/(r1 − r2).
+  double head_on_max_overlap(double v, double m_ij, double d_c) const {
+    const double w0 = std::sqrt(stiffness / (m_ij * d_c));
+    const double h = 0.5 * gamma;
+    double delta;
+    if (h < w0) {
+      const double wd = std::sqrt(w0 * w0 - h * h);
+      delta = v / w0 * std::exp(-h * std::atan2(wd, h) / wd);
+    } else if (h == w0) {
+      delta = v / (std::exp(1.0) * w0);
+    } else {
+      const double s = std::sqrt(h * h - w0 * w0), r1 = -h + s, r2 = -h - s;
+      const double t = std::log(r2 / r1) / (r1 - r2);
+      delta = v * (std::exp(r1 * t) - std::exp(r2 * t)) / (r1 - r2);
+    }
+    return delta / d_c;
+  }
+
+  /// The stiffness K at which a law of restitution e_n (γ from e_n, so γ ∝ √K) gives a
+  /// head-on impact at speed v a largest overlap fraction xi: the damping ratio of every
+  /// pair is then independent of K and ξ_max ∝ K^(−1/2), so K = (ξ_max at K = 1 / xi)².
+  static double stiffness_for_overlap(double e_n, double xi, double v, double m_ij, double d_c) {
+    const double xi1 = from_restitution(1.0, e_n).head_on_max_overlap(v, m_ij, d_c);
+    return (xi1 / xi) * (xi1 / xi);
+  }
+
   /// Elastic energy stored in a contact of overlap fraction ξ and diameter D_ij:
   /// U = ∫ K (1 − r/D_ij) dr = K D_ij ξ² / 2.
   double energy(double xi, double d_ij) const { return 0.5 * stiffness * d_ij * xi * xi; }

@@ -507,6 +507,40 @@ double Engine<D>::elastic_energy() const {
 }
 
 template <int D>
+typename Engine<D>::DeepestContact Engine<D>::deepest_contact() const {
+  DeepestContact c;
+  if (p_.friction == Friction::kAsperity) return c;
+  const double K = p_.normal.stiffness;
+  auto take = [&](double xi, double v_n, double m_ij, double d_c, bool floor) {
+    if (xi <= c.overlap) return;
+    const double delta = xi * d_c;
+    c = {true, floor, xi, std::sqrt(v_n * v_n + K / (m_ij * d_c) * delta * delta), m_ij, d_c};
+  };
+  const PairList& list = lists_.contact();
+  for (std::size_t i = 0; i < g_.size(); ++i) {
+    for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
+      const std::uint32_t j = list.j[q];
+      const double dij = 0.5 * (g_.diameter[i] + g_.diameter[j]);
+      const Vec<D> d = g_.x[i] - (g_.x[j] + lists_.shift(list.image[q]));
+      const double r = norm(d);
+      if (r >= dij || r <= 0.0) continue;
+      const double m_ij = g_.mass[i] * g_.mass[j] / (g_.mass[i] + g_.mass[j]);
+      take(1.0 - r / dij, dot(g_.v[i] - g_.v[j], d) / r, m_ij, dij, false);
+    }
+    const double R = 0.5 * g_.diameter[i];
+    if (p_.floor && g_.x[i][kZ<D>] < R) take(1.0 - g_.x[i][kZ<D>] / R, g_.v[i][kZ<D>], g_.mass[i], R, true);
+  }
+  return c;
+}
+
+template <int D>
+double Engine<D>::max_speed() const {
+  double v2 = 0.0;
+  for (const Vec<D>& v : g_.v) v2 = std::max(v2, norm2(v));
+  return std::sqrt(v2);
+}
+
+template <int D>
 Vec<D> Engine<D>::momentum() const {
   Vec<D> p{};
   for (std::size_t i = 0; i < g_.size(); ++i) p += g_.v[i] * g_.mass[i];

@@ -125,6 +125,20 @@ class Engine {
   /// Σ K D_ij ξ²/2 over contacts and the floor, + Σ k_t |u_t|²/2 (Cundall–Strack); for round
   /// grains only: asperity-cluster contacts are not included.
   double elastic_energy() const;
+  /// The deepest contact now (pair or floor; round grains: for asperity clusters, the
+  /// grains' own overlap is not the asperities', so `found` stays false), with the speed
+  /// of the impact that made it, from its approach speed and depth as if undamped:
+  /// v = sqrt(v_n² + ω0² δ²), ω0² = K/(m_ij d_c). For the summary of a blown-up run.
+  struct DeepestContact {
+    bool found = false;
+    bool floor = false;
+    double overlap = 0.0;       ///< ξ
+    double impact_speed = 0.0;  ///< sqrt(g'D)
+    double m_ij = 0.0, d_c = 0.0;
+  };
+  DeepestContact deepest_contact() const;
+  /// Largest |v_i| now.
+  double max_speed() const;
   Vec<D> momentum() const;
   /// Σ (x_i × m_i v_i + I_i ω_i), about the origin, with x unwrapped (no periodic wrap
   /// between list builds); exact only while no grain is wrapped.

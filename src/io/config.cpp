@@ -29,6 +29,10 @@ double Config::real(const std::string& key) const {
 std::int64_t Config::integer(const std::string& key) const { return std::get<std::int64_t>(values.at(key)); }
 const std::string& Config::text(const std::string& key) const { return std::get<std::string>(values.at(key)); }
 bool Config::flag(const std::string& key) const { return std::get<bool>(values.at(key)); }
+bool Config::is_auto(const std::string& key) const {
+  const auto* s = std::get_if<std::string>(&values.at(key));
+  return s && *s == "auto";
+}
 
 namespace {
 
@@ -73,8 +77,9 @@ std::string describe(const KeySpec& k) {
     }
     default: {
       auto num = [](double v) { return std::isinf(v) ? std::string("inf") : fmt::format("{:g}", v); };
-      return fmt::format("must be {}in {}{}, {}{}", k.kind == Kind::kInt ? "an integer " : "", k.lo_open ? "(" : "[",
-                         num(k.lo), num(k.hi), k.hi_open || std::isinf(k.hi) ? ")" : "]");
+      return fmt::format("must be {}{}in {}{}, {}{}", k.kind == Kind::kRealOrAuto ? "\"auto\" or a number " : "",
+                         k.kind == Kind::kInt ? "an integer " : "", k.lo_open ? "(" : "[", num(k.lo), num(k.hi),
+                         k.hi_open || std::isinf(k.hi) ? ")" : "]");
     }
   }
 }
@@ -103,6 +108,12 @@ std::optional<std::string> check(const KeySpec& k, Value& v) {
       if (x < k.lo || x > k.hi) return shown + ": " + describe(k);
       return std::nullopt;
     }
+    case Kind::kRealOrAuto:
+      if (const auto* s = std::get_if<std::string>(&v)) {
+        if (*s == "auto") return std::nullopt;
+        return shown + ": " + describe(k);
+      }
+      [[fallthrough]];
     case Kind::kReal: {
       if (const auto* i = std::get_if<std::int64_t>(&v)) v = static_cast<double>(*i);
       const double* d = std::get_if<double>(&v);

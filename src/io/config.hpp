@@ -17,7 +17,8 @@ namespace sedonset {
 
 using Value = std::variant<bool, std::int64_t, double, std::string>;
 
-enum class Kind { kBool, kInt, kReal, kChoice, kText };
+/// kRealOrAuto: a number in the key's range, or the string "auto" (the plan derives it).
+enum class Kind { kBool, kInt, kReal, kRealOrAuto, kChoice, kText };
 enum class Missing {
   kDefault,   ///< a default applies
   kRequired,  ///< must be given
@@ -54,6 +55,8 @@ class Config {
   std::int64_t integer(const std::string& key) const;
   const std::string& text(const std::string& key) const;
   bool flag(const std::string& key) const;
+  /// A kRealOrAuto key given as "auto".
+  bool is_auto(const std::string& key) const;
   bool has(const std::string& key) const { return values.count(key) != 0; }
 };
 

@@ -75,8 +75,25 @@ const std::vector<KeySpec>& schema() {
       real1("system.gravity", 1.0, 0.0, 100.0, false, false, "g'",
             "gravity (1 by definition of the units; 0 for verification)"),
 
-      real1("contact.stiffness", 5000.0, 0.0, 1e9, true, false, "m g'",
-            "normal stiffness K (results must not depend on it; paper: > 3000)"),
+      {"contact.stiffness",
+       Kind::kRealOrAuto,
+       Missing::kDefault,
+       Value{5000.0},
+       Value{5000.0},
+       0.0,
+       1e9,
+       true,
+       false,
+       {},
+       0,
+       "m g'",
+       "normal stiffness K (results must not depend on it; paper: > 3000), or \"auto\": the smallest K ≥ "
+       "contact.stiffness_floor at which a head-on impact of two large grains at the clear-fluid speed f(0) v0 "
+       "(an onset ramp: at its highest Θ) overlaps at most contact.auto_overlap (README \"Blow-ups\")"},
+      real1("contact.stiffness_floor", 5000.0, 0.0, 1e9, true, false, "m g'",
+            "the smallest K that contact.stiffness = \"auto\" picks"),
+      real1("contact.auto_overlap", 0.1, 0.0, 0.5, true, false, "",
+            "largest overlap fraction of that impact, for contact.stiffness = \"auto\""),
       real1("contact.restitution", 0.9, 0.0, 1.0, true, false, "",
             "normal restitution e_n of a head-on collision of mean grains"),
       choice("contact.friction", "none", {"none", "cundall-strack", "asperity"},
@@ -143,6 +160,9 @@ const std::vector<KeySpec>& schema() {
       real1("run.t_max_advective", 0.0, 0.0, 1e9, false, false, "D/v0",
             "floor on the run length in advective units: a run lasts up to max(run.t_max, this × D/v0) (low Re*: "
             "grains move at ≈ v0 ≪ sqrt(g'D); README \"Run length\"); 0 = off"),
+      real1("run.t_max_collisions", 0.0, 0.0, 1e12, false, false, "τ_c",
+            "floor on the run length in collision times, which follows K (the study ran about 10^6 τ_c whatever "
+            "its K): a run lasts up to max(run.t_max, run.t_max_advective D/v0, this × τ_c); 0 = off"),
       integer("run.seed", 1, 0, 9.2e18, "", "random seed of the lattice order and initial velocities"),
       choice("run.integrator", "verlet", {"verlet", "gear6"},
              "velocity Verlet with predicted velocity, or Gear's sixth-order predictor-corrector"),
@@ -184,7 +204,11 @@ const std::vector<KeySpec>& schema() {
       // Study settings (SPEC §8): read by the study commands, ignored by `run`.
       integer("study.members", 10, 1, 10000, "", "runs per (Θ, Re*) level; seeds run.seed + 0 … members − 1"),
       real1("study.mobile_fraction", 0.5, 0.0, 1.0, true, false, "",
-            "a level is mobile when at least this fraction of its members (not blown up) still move (SPEC §8: 0.5)"),
+            "a level is mobile when at least this fraction of its members still move, a blown-up member counting as "
+            "moving with study.blowup = \"mobile\" (SPEC §8: 0.5)"),
+      choice("study.blowup", "mobile", {"mobile", "error"},
+             "a run that blew up (contacts too soft for its grains' speed) is in motion and votes \"moving\" "
+             "(mobile), or does not vote and a level whose every member blew up stops the study (error)"),
       real1("study.tol", 0.05, 1e-3, 1.0, false, false, "",
             "relative bracket width Θ_hi/Θ_lo − 1 at which bisection stops"),
       real1("study.theta_lo", 0.05, 0.0, 100.0, true, false, "", "first guess of a static Θ (bracket start)"),
@@ -248,6 +272,7 @@ std::string schema_markdown() {
       allowed =
           fmt::format("{}{}, {}{}", k.lo_open ? "(" : "[", num(k.lo), num(k.hi), k.hi_open || k.hi == kInf ? ")" : "]");
       if (k.kind == Kind::kInt) allowed += " integer";
+      if (k.kind == Kind::kRealOrAuto) allowed = "`auto` or " + allowed;
     }
     if (k.only_dim) allowed += fmt::format("; {}D only", k.only_dim);
     out += fmt::format("| `{}` | {} | {} | {} | {} |\n", k.key, k.unit.empty() ? "–" : k.unit, def, allowed, k.doc);

@@ -14,6 +14,7 @@
 #include "io/bed_file.hpp"
 #include "io/files.hpp"
 #include "io/run_output.hpp"
+#include "protocol/blowup.hpp"
 
 namespace sedonset {
 
@@ -43,10 +44,7 @@ class EngineBed {
       e_.step();
       if (e_.max_overlap() > plan_.cessation.max_overlap) {
         c.ok = false;
-        c.message = fmt::format(
-            "numerical blow-up at t = {:.6g}: an overlap of {:.3g} of a diameter exceeds {:.3g} (raise "
-            "contact.stiffness or run.steps_per_collision, or lower onset.theta_max)",
-            e_.time(), e_.max_overlap(), plan_.cessation.max_overlap);
+        c.message = blowup_message(e_, plan_.cessation.max_overlap, 0.1, "lower onset.theta_max");
         break;
       }
     }

@@ -11,6 +11,77 @@
 
 namespace sedonset {
 
+namespace {
+
+FluidInputs fluid_inputs(const Config& cfg, double theta) {
+  FluidInputs fi;
+  fi.theta = theta;
+  fi.re_star = cfg.real("fluid.re_star");
+  fi.drag = cfg.text("fluid.drag") == "linear" ? Drag::kLinear : Drag::kQuadratic;
+  fi.density_ratio = cfg.real("fluid.density_ratio");
+  fi.lift = cfg.real("fluid.lift");
+  fi.convention =
+      cfg.text("fluid.re_star_convention") == "stokes" ? ReStarConvention::kStokes : ReStarConvention::kStudy;
+  return fi;
+}
+
+FluidProfile fluid_profile(const Config& cfg, int dim) {
+  FluidProfile f{cfg.real("fluid.phi_t"), dim == 3 ? cfg.real("fluid.phi_m") : 1.0, cfg.real("fluid.b")};
+  if (cfg.has("fluid.f_max")) f.f_max = cfg.real("fluid.f_max");
+  return f;
+}
+
+struct AutoStiffness {
+  double stiffness = 0.0;
+  double impact_speed = 0.0;
+  std::string error;
+};
+
+// contact.stiffness = "auto": the smallest K ≥ contact.stiffness_floor at which a head-on
+// impact of two large grains at the clear-fluid speed f(0) v0 overlaps at most
+// contact.auto_overlap of the contact's diameter (an asperity's, for clusters, with no
+// turning: the heaviest case). Large grains overlap most at a given speed (ξ ∝ √(m_ij/D_c)).
+// An onset ramp picks K for the highest Θ of its ramp; Θ must be known, and so must a
+// moving fluid.
+AutoStiffness auto_stiffness(const Config& cfg, const RunPlan& p) {
+  AutoStiffness a;
+  a.stiffness = cfg.real("contact.stiffness_floor");
+  const bool onset = cfg.text("run.protocol") == "onset";
+  if (!cfg.flag("fluid.enabled") || cfg.text("fluid.flow") == "still") {
+    a.error =
+        "contact.stiffness = \"auto\": needs a moving model fluid (fluid.enabled = true, fluid.flow = \"model\"), "
+        "whose clear-fluid speed f(0) v0 sets the impacts; give a number";
+    return a;
+  }
+  double theta = 0.0;
+  if (onset) {
+    theta = std::max(cfg.real("onset.theta_max"), cfg.real("onset.theta_prep"));
+  } else if (cfg.has("fluid.theta")) {
+    theta = cfg.real("fluid.theta");
+  } else {
+    a.error = "contact.stiffness = \"auto\": needs Θ (fluid.theta, or the [physical] form) to know the impact speed";
+    return a;
+  }
+  const double v0 = derive_coefficients(fluid_inputs(cfg, theta)).v0;
+  const FluidProfile f = fluid_profile(cfg, p.dim);
+  a.impact_speed = (p.dim == 2 ? f.f<2>(0.0) : f.f<3>(0.0)) * v0;
+  const double dl = p.sizes.large;
+  const double m_ij = 0.5 * std::pow(dl, p.dim);
+  const double d_c = p.engine.friction == Friction::kAsperity ? p.engine.asperity.d * dl : dl;
+  const double need = NormalLaw::stiffness_for_overlap(cfg.real("contact.restitution"),
+                                                       cfg.real("contact.auto_overlap"), a.impact_speed, m_ij, d_c);
+  a.stiffness = std::max(a.stiffness, need);
+  if (a.stiffness > 1e9)
+    a.error = fmt::format(
+        "contact.stiffness = \"auto\": an impact at the clear-fluid speed f(0) v0 = {:.4g} sqrt(g'D) (Θ = {:g}{}) "
+        "needs K = {:.3g} for an overlap of {:g}, above the limit 1e9 (raise contact.auto_overlap, up to 0.5, or "
+        "lower Θ)",
+        a.impact_speed, theta, onset ? ", the ramp's highest" : "", a.stiffness, cfg.real("contact.auto_overlap"));
+  return a;
+}
+
+}  // namespace
+
 PlanResult make_plan(Config cfg) {
   PlanResult out;
   auto& err = out.errors;
@@ -61,8 +132,6 @@ PlanResult make_plan(Config cfg) {
   if (!cfg.has("output.profile_height")) cfg.values["output.profile_height"] = 2.0 * fill + 2.0;
 
   // Contacts and time step.
-  const double K = cfg.real("contact.stiffness");
-  p.engine.normal = NormalLaw::from_restitution(K, cfg.real("contact.restitution"));
   const std::string& friction = cfg.text("contact.friction");
   p.engine.friction = friction == "cundall-strack" ? Friction::kCundallStrack
                       : friction == "asperity"     ? Friction::kAsperity
@@ -89,6 +158,17 @@ PlanResult make_plan(Config cfg) {
       }
     }
   }
+  const double e_n = cfg.real("contact.restitution");
+  double K = 0.0;
+  if (cfg.is_auto("contact.stiffness")) {
+    const AutoStiffness a = auto_stiffness(cfg, p);
+    if (!a.error.empty()) err.push_back(a.error);
+    K = a.stiffness;
+    p.auto_impact_speed = a.impact_speed;
+  } else {
+    K = cfg.real("contact.stiffness");
+  }
+  p.engine.normal = NormalLaw::from_restitution(K > 0.0 ? K : 5000.0, e_n);
   p.engine.relative_damping = cfg.text("contact.damping") == "relative";
   if (p.engine.relative_damping && p.engine.friction != Friction::kNone)
     err.push_back(
@@ -146,13 +226,7 @@ PlanResult make_plan(Config cfg) {
 
   // Fluid.
   FluidInputs& fi = p.fluid_inputs;
-  fi.theta = p.protocol == Protocol::kOnset ? p.onset.theta_prep : cfg.real("fluid.theta");
-  fi.re_star = cfg.real("fluid.re_star");
-  fi.drag = cfg.text("fluid.drag") == "linear" ? Drag::kLinear : Drag::kQuadratic;
-  fi.density_ratio = cfg.real("fluid.density_ratio");
-  fi.lift = cfg.real("fluid.lift");
-  fi.convention =
-      cfg.text("fluid.re_star_convention") == "stokes" ? ReStarConvention::kStokes : ReStarConvention::kStudy;
+  fi = fluid_inputs(cfg, p.protocol == Protocol::kOnset ? p.onset.theta_prep : cfg.real("fluid.theta"));
   p.coeffs = derive_coefficients(fi);
   FluidModel& fm = p.engine.fluid;
   fm.enabled = cfg.flag("fluid.enabled");
@@ -161,13 +235,12 @@ PlanResult make_plan(Config cfg) {
   fm.B2 = p.coeffs.B2;
   fm.v0 = p.coeffs.v0;
   fm.lambda = fi.lift;
-  fm.profile = {cfg.real("fluid.phi_t"), p.dim == 3 ? cfg.real("fluid.phi_m") : 1.0, cfg.real("fluid.b")};
+  fm.profile = fluid_profile(cfg, p.dim);
   const std::string& phi = cfg.text("fluid.phi");
   fm.phi_mode = phi == "layer"     ? PhiMode::kLayer
                 : phi == "others"  ? PhiMode::kOthers
                 : phi == "centres" ? PhiMode::kCentres
                                    : PhiMode::kLocal;
-  if (cfg.has("fluid.f_max")) fm.profile.f_max = cfg.real("fluid.f_max");
   fm.phi_interval = static_cast<int>(cfg.integer("fluid.phi_interval"));
   fm.layer_dz = cfg.real("fluid.layer_dz");
 
@@ -197,6 +270,7 @@ PlanResult make_plan(Config cfg) {
   cs.t_max = cfg.real("run.t_max");
   const double adv = cfg.real("run.t_max_advective");
   if (adv > 0.0 && fm.enabled && !fm.still && p.coeffs.v0 > 0.0) cs.t_max = std::max(cs.t_max, adv / p.coeffs.v0);
+  cs.t_max = std::max(cs.t_max, cfg.real("run.t_max_collisions") * p.tau_c);
   cs.check_interval = cfg.real("run.check_interval");
   cs.output_interval = cfg.real("output.interval");
   cs.average_window = cfg.real("output.average_window");
@@ -251,12 +325,17 @@ std::string resolved_toml(const RunPlan& p, bool with_study) {
   row("d_small", p.sizes.small, "D_s, D");
   row("d_large", p.sizes.large, "D_l, D");
   row("gamma", p.engine.normal.gamma, "normal damping γ, 1/t0");
+  row("stiffness", p.engine.normal.stiffness,
+      p.config.is_auto("contact.stiffness") ? "K chosen by contact.stiffness = \"auto\", m g'" : "K, m g'");
+  if (p.auto_impact_speed > 0.0)
+    row("auto_impact_speed", p.auto_impact_speed, "the impact speed f(0) v0 that K was chosen for, sqrt(g'D)");
   row("tau_c", p.tau_c, "collision time, t0");
   if (p.tau_c_asperity > 0.0) row("tau_c_asperity", p.tau_c_asperity, "collision time of two asperities, t0 (sets dt)");
   row("dt", p.engine.dt, "time step, t0");
   for (const NamedValue& nv : named_values(c)) row(nv.name, nv.value, nv.meaning);
   row("v_thresh_abs", p.cessation.v_thresh, "stop threshold on |v|, sqrt(g'D)");
-  row("t_run_max", p.cessation.t_max, "longest run time max(run.t_max, run.t_max_advective D/v0), t0");
+  row("t_run_max", p.cessation.t_max,
+      "longest run time max(run.t_max, run.t_max_advective D/v0, run.t_max_collisions τ_c), t0");
   return out;
 }
 

@@ -33,6 +33,7 @@ struct RunPlan {
   FluidInputs fluid_inputs;
   FluidCoefficients coeffs{};
   double tau_c = 0.0;                      ///< collision time, t0
+  double auto_impact_speed = 0.0;          ///< contact.stiffness = "auto": the speed f(0) v0 K is for
   double asperity_inertia_per_mass = 0.0;  ///< D_i² units; asperity clusters only
   double tau_c_asperity = 0.0;             ///< collision time of two mean clusters' asperities, t0
   double v_init = 0.0;                     ///< sqrt(g'D)

@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "protocol/blowup.hpp"
+
 namespace sedonset {
 
 std::string to_string(RunStatus s) {
@@ -55,10 +57,7 @@ CessationResult run_cessation(Engine<D>& e, const CessationSettings& s, const Ce
     const long k = e.steps();
     if (e.max_overlap() > s.max_overlap) {
       r.status = RunStatus::kFailed;
-      r.message = fmt::format(
-          "numerical blow-up at t = {:.6g}: an overlap of {:.3g} of a diameter exceeds {:.3g} "
-          "(contacts too soft or dt too large: raise contact.stiffness or run.steps_per_collision)",
-          e.time(), e.max_overlap(), s.max_overlap);
+      r.message = blowup_message(e, s.max_overlap);
       break;
     }
     if (track_hops && k % hop_every == 0) hops.update(e);

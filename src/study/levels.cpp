@@ -17,7 +17,7 @@ void mean_sem(const std::vector<double>& v, double& mean, double& sem) {
   sem = std::sqrt(ss / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()));
 }
 
-LevelSummary summarise_level(const std::vector<MemberResult>& members, double mobile_fraction) {
+LevelSummary summarise_level(const std::vector<MemberResult>& members, const VerdictRule& rule) {
   LevelSummary s;
   std::vector<double> ts, q;
   for (const MemberResult& m : members) {
@@ -28,13 +28,21 @@ LevelSummary summarise_level(const std::vector<MemberResult>& members, double mo
     if (m.record.status == "stopped") ++s.stopped, ts.push_back(m.record.t_stop);
     if (m.record.status == "failed") ++s.failed;
   }
-  const int valid = s.moving + s.stopped;
-  s.fraction_moving = valid > 0 ? static_cast<double>(s.moving) / valid : NAN;
-  // moving ≥ f·valid, with a margin far below one member for the rounding of f·valid.
-  s.mobile = valid > 0 && static_cast<double>(s.moving) >= mobile_fraction * valid - 1e-9;
+  const int in_motion = s.moving + (rule.blowup_mobile ? s.failed : 0);
+  const int voters = in_motion + s.stopped;
+  s.decided = voters > 0;
+  s.fraction_moving = s.decided ? static_cast<double>(in_motion) / voters : NAN;
+  // in_motion ≥ f·voters, with a margin far below one member for the rounding of f·voters.
+  s.mobile = s.decided && static_cast<double>(in_motion) >= rule.mobile_fraction * voters - 1e-9;
   mean_sem(ts, s.mean_t_stop, s.sem_t_stop);
   mean_sem(q, s.mean_q, s.sem_q);
   return s;
+}
+
+std::string verdict_text(const VerdictRule& rule) {
+  return fmt::format("Θ is mobile if at least {:g} of the members {} still move at the end of their run",
+                     rule.mobile_fraction,
+                     rule.blowup_mobile ? "(a member that blew up counting as moving)" : "that did not blow up");
 }
 
 std::string level_csv_header() {

@@ -10,11 +10,22 @@
 
 namespace sedonset {
 
+/// How a level's members vote (SPEC §8): a level is mobile when at least `mobile_fraction`
+/// of its voters still move at the end of their run. A member that blew up (contacts too
+/// soft for the speed of its grains) is in motion: with `blowup_mobile` it votes "moving"
+/// (study.blowup = "mobile", the default); without, it does not vote and a level whose
+/// every member blew up has no verdict (study.blowup = "error").
+struct VerdictRule {
+  double mobile_fraction = 0.5;
+  bool blowup_mobile = true;
+};
+
 struct LevelSummary {
   double re_star = 0.0, theta = 0.0;
   int members = 0, moving = 0, stopped = 0, failed = 0;
-  double fraction_moving = 0.0;                ///< of the members that did not fail
-  bool mobile = false;                         ///< at least mobile_fraction of them still moving at t_max
+  double fraction_moving = 0.0;                ///< of the voters: moving (and, by the rule, failed) over the voters
+  bool decided = false;                        ///< the level has voters (false: every member failed, rule "error")
+  bool mobile = false;                         ///< at least mobile_fraction of the voters count as moving
   double mean_t_stop = NAN, sem_t_stop = NAN;  ///< stopped members
   double mean_q = NAN, sem_q = NAN;            ///< q* of the moving members
 };
@@ -23,9 +34,11 @@ struct LevelSummary {
 /// has fewer than two values (sem), so callers pre-set NaN.
 void mean_sem(const std::vector<double>& v, double& mean, double& sem);
 
-/// The level's counts and verdict: mobile when at least `mobile_fraction` of the members
-/// that did not blow up still move at t_max (study.mobile_fraction; SPEC §8: one half).
-LevelSummary summarise_level(const std::vector<MemberResult>& members, double mobile_fraction = 0.5);
+/// The level's counts and its verdict by `rule`.
+LevelSummary summarise_level(const std::vector<MemberResult>& members, const VerdictRule& rule = {});
+
+/// The rule in words, for study.json and the logs.
+std::string verdict_text(const VerdictRule& rule);
 
 std::string level_csv_header();
 std::string level_csv_row(const LevelSummary& s);

@@ -43,10 +43,9 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
                           {"theta_min", ss.theta_min},
                           {"theta_max", ss.theta_max},
                           {"fit_levels", ss.fit_levels},
-                          {"mobile_fraction", opt.mobile_fraction},
-                          {"rule", fmt::format("Θ is mobile if at least {:g} of the members that did not blow up still "
-                                               "move at the end of their run",
-                                               opt.mobile_fraction)}});
+                          {"mobile_fraction", opt.verdict.mobile_fraction},
+                          {"blowup", opt.verdict.blowup_mobile ? "mobile" : "error"},
+                          {"rule", verdict_text(opt.verdict)}});
 
   struct Group {
     double re_star;
@@ -92,26 +91,30 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
       std::sort(l.members.begin(), l.members.end(),
                 [](const MemberResult& a, const MemberResult& b) { return a.key.member < b.key.member; });
       l.decided = true;
-      l.summary = summarise_level(l.members, opt.mobile_fraction);
-      if (l.summary.moving + l.summary.stopped == 0) {
+      l.summary = summarise_level(l.members, opt.verdict);
+      if (!l.summary.decided) {
         interrupt->store(true);
         return error_exit(runner,
-                          fmt::format("every run at {}Re* = {:g}, Θ = {:g} blew up (status failed); a smaller time "
-                                      "step (run.steps_per_collision), stiffer contacts (contact.stiffness) or a "
-                                      "smaller Θ range (study.theta_hi, study.theta_max) is needed",
+                          fmt::format("every run at {}Re* = {:g}, Θ = {:g} blew up (status failed) and study.blowup = "
+                                      "\"error\" leaves such a level without a verdict; count blown-up runs as moving "
+                                      "(study.blowup = \"mobile\"), or use stiffer contacts (contact.stiffness, or "
+                                      "\"auto\"), a smaller time step (run.steps_per_collision) or a smaller Θ range "
+                                      "(study.theta_hi, study.theta_max)",
                                       grouped ? opt.labels[m.key.group] + ", " : "", g.re_star, l.theta),
                           log);
       }
       const LevelSummary s = l.summary;  // launch() may grow g.levels and move l
       g.search.report(s.theta, s.mobile);
       launch(m.key.group);
-      runner.note(fmt::format("{}Re* = {:<8g} Θ = {:<10.5g} {} ({}/{} moving{})  bracket [{}, {}]{}",
-                              grouped ? opt.labels[m.key.group] + ": " : "", g.re_star, s.theta,
-                              s.mobile ? "mobile" : "static", s.moving, s.moving + s.stopped,
-                              s.failed ? fmt::format(", {} failed", s.failed) : "",
-                              g.search.theta_lo() > 0 ? fmt::format("{:.5g}", g.search.theta_lo()) : "–",
-                              g.search.theta_hi() > 0 ? fmt::format("{:.5g}", g.search.theta_hi()) : "–",
-                              g.search.done() ? fmt::format("  → Θc = {:.4g}", g.search.theta_c()) : ""));
+      runner.note(fmt::format(
+          "{}Re* = {:<8g} Θ = {:<10.5g} {} ({}/{} moving{})  bracket [{}, {}]{}",
+          grouped ? opt.labels[m.key.group] + ": " : "", g.re_star, s.theta, s.mobile ? "mobile" : "static", s.moving,
+          s.moving + s.stopped,
+          s.failed ? fmt::format(", {} blew up{}", s.failed, opt.verdict.blowup_mobile ? ", counted as moving" : "")
+                   : "",
+          g.search.theta_lo() > 0 ? fmt::format("{:.5g}", g.search.theta_lo()) : "–",
+          g.search.theta_hi() > 0 ? fmt::format("{:.5g}", g.search.theta_hi()) : "–",
+          g.search.done() ? fmt::format("  → Θc = {:.4g}", g.search.theta_c()) : ""));
     }
     runner.write_runs_csv();
     if (runner.in_flight() == 0 && !all_done() && !runner.interrupted()) {
@@ -130,9 +133,12 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
 
   std::string csv = runner.group_header() +
                     "re_star,re_star_study,re_star_stokes,theta_c,theta_lo,theta_hi,state,members,levels,runs,"
-                    "theta_c_flux,theta_c_flux_err,beta_flux,theta_c_tstop,theta_c_tstop_err,gamma_tstop,t_stop0\n";
-  out << fmt::format("{}{:>9} {:>9} {:>21} {:>11} {:>5} {:>18} {:>18}\n", grouped ? fmt::format("{:<18}", "group") : "",
-                     "Re*", "Θc", "bracket", "state", "runs", "Θc (q → 0 fit)", "Θc (t_s fit)");
+                    "theta_c_flux,theta_c_flux_err,beta_flux,theta_c_tstop,theta_c_tstop_err,gamma_tstop,t_stop0,"
+                    "failed_lo,failed_hi\n";
+  out << fmt::format("{}{:>9} {:>9} {:>21} {:>11} {:>5} {:>18} {:>18} {:>9}\n",
+                     grouped ? fmt::format("{:<18}", "group") : "", "Re*", "Θc", "bracket", "state", "runs",
+                     "Θc (q → 0 fit)", "Θc (t_s fit)", "blown up");
+  int bracket_failed = 0;
   for (std::size_t gi = 0; gi < groups.size(); ++gi) {
     const Group& g = groups[gi];
     std::vector<LevelValue> flux, tstop;
@@ -156,23 +162,41 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
     }());
     if (pr.plan) re_study = pr.plan->coeffs.re_star_study, re_stokes = pr.plan->coeffs.re_star_stokes;
     const double lo = g.search.theta_lo(), hi = g.search.theta_hi();
+    // Blown-up members of the two levels of the final bracket: Θc rests on these levels,
+    // so a blown-up member there means the verdict leaned on contacts too soft for the
+    // impacts (none is the goal; VALIDATION.md and README "Blow-ups").
+    auto failed_at = [&](double theta) -> std::string {
+      if (!(theta > 0)) return "";
+      for (const Level& l : g.levels)
+        if (l.theta == theta) return std::to_string(l.summary.failed);
+      return "";
+    };
+    const std::string failed_lo = failed_at(lo), failed_hi = failed_at(hi);
+    for (const std::string& f : {failed_lo, failed_hi})
+      if (!f.empty()) bracket_failed += std::stoi(f);
     csv += runner.group_cells(gi);
-    csv += fmt::format("{:.10g},{},{},{:.10g},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", g.re_star,
+    csv += fmt::format("{:.10g},{},{},{:.10g},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", g.re_star,
                        csv_number(re_study), csv_number(re_stokes), g.search.theta_c(), lo > 0 ? csv_number(lo) : "",
                        hi > 0 ? csv_number(hi) : "", to_string(g.search.state()), opt.members, g.levels.size(), runs,
                        fq.ok ? csv_number(fq.theta_c) : "", fq.ok ? csv_number(fq.theta_c_err) : "",
                        fq.ok ? csv_number(fq.exponent) : "", ft.ok ? csv_number(ft.theta_c) : "",
                        ft.ok ? csv_number(ft.theta_c_err) : "", ft.ok ? csv_number(ft.exponent) : "",
-                       ft.ok ? csv_number(ft.offset) : "");
+                       ft.ok ? csv_number(ft.offset) : "", failed_lo, failed_hi);
     auto fit_text = [](const PowerFit& f) {
       return f.ok ? fmt::format("{:.4g} ± {:.2g}", f.theta_c, f.theta_c_err) : std::string("–");
     };
     if (grouped) out << fmt::format("{:<18}", opt.labels[gi]);
     out << fmt::format(
-        "{:>9.4g} {:>9.4g} {:>21} {:>11} {:>5} {:>18} {:>18}\n", g.re_star, g.search.theta_c(),
+        "{:>9.4g} {:>9.4g} {:>21} {:>11} {:>5} {:>18} {:>18} {:>9}\n", g.re_star, g.search.theta_c(),
         fmt::format("[{}, {}]", lo > 0 ? fmt::format("{:.4g}", lo) : "–", hi > 0 ? fmt::format("{:.4g}", hi) : "–"),
-        to_string(g.search.state()), runs, fit_text(fq), fit_text(ft));
+        to_string(g.search.state()), runs, fit_text(fq), fit_text(ft),
+        fmt::format("{}/{}", failed_lo.empty() ? "–" : failed_lo, failed_hi.empty() ? "–" : failed_hi));
   }
+  if (bracket_failed > 0)
+    out << fmt::format(
+        "note: {} member{} of the final brackets' levels blew up (column \"blown up\", lower/upper level; counted "
+        "as {}): raise contact.stiffness or set it to \"auto\" to remove them\n",
+        bracket_failed, bracket_failed == 1 ? "" : "s", opt.verdict.blowup_mobile ? "moving" : "not voting");
   write_file_atomic(in.out / "threshold.csv", csv);
 
   // Comparison curves over the plot's Re* range (at least a decade either side of the data).
@@ -202,7 +226,9 @@ int run_sweep(Executor& ex, const StudyInput& in, const SweepOptions& opt, std::
                           {"re_star", opt.re_stars},
                           {"theta", opt.thetas},
                           {"members", opt.members},
-                          {"base_seed", opt.base_seed}});
+                          {"base_seed", opt.base_seed},
+                          {"blowup", opt.verdict.blowup_mobile ? "mobile" : "error"},
+                          {"rule", verdict_text(opt.verdict)}});
   StudyRunner runner(ex, in, interrupt, log);
   std::map<std::pair<std::size_t, std::size_t>, std::vector<MemberResult>> cells;
   for (std::size_t gi = 0; gi < opt.re_stars.size(); ++gi)
@@ -220,7 +246,7 @@ int run_sweep(Executor& ex, const StudyInput& in, const SweepOptions& opt, std::
       std::sort(c.begin(), c.end(),
                 [](const MemberResult& a, const MemberResult& b) { return a.key.member < b.key.member; });
       if (static_cast<int>(c.size()) == opt.members) {
-        const LevelSummary s = summarise_level(c);
+        const LevelSummary s = summarise_level(c, opt.verdict);
         runner.note(
             fmt::format("Re* = {:<8g} Θ = {:<10.5g} {}/{} moving", s.re_star, s.theta, s.moving, s.moving + s.stopped));
       }
@@ -232,7 +258,7 @@ int run_sweep(Executor& ex, const StudyInput& in, const SweepOptions& opt, std::
   std::string csv = level_csv_header();
   out << fmt::format("{:>9} {:>9} {:>8} {:>12} {:>12}\n", "Re*", "Θ", "moving", "mean t_s", "mean q*");
   for (const auto& [k, c] : cells) {
-    const LevelSummary s = summarise_level(c);
+    const LevelSummary s = summarise_level(c, opt.verdict);
     csv += level_csv_row(s);
     out << fmt::format("{:>9.4g} {:>9.4g} {:>8} {:>12} {:>12}\n", s.re_star, s.theta,
                        fmt::format("{}/{}", s.moving, s.moving + s.stopped),

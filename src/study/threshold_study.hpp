@@ -11,6 +11,7 @@
 
 #include "analysis/threshold_search.hpp"
 #include "study/executor.hpp"
+#include "study/levels.hpp"
 #include "study/study_runner.hpp"
 
 namespace sedonset {
@@ -27,7 +28,7 @@ struct ThresholdOptions {
   std::vector<std::string> columns;
   std::vector<std::vector<std::string>> column_values;
   int members = 10;
-  double mobile_fraction = 0.5;  ///< study.mobile_fraction: the verdict of a level
+  VerdictRule verdict;  ///< study.mobile_fraction, study.blowup
   SearchSettings search;
   std::uint64_t base_seed = 1;
 };
@@ -37,6 +38,7 @@ struct SweepOptions {
   std::vector<double> thetas;
   int members = 10;
   std::uint64_t base_seed = 1;
+  VerdictRule verdict;  ///< study.mobile_fraction, study.blowup (sweep.csv's `mobile` column)
 };
 
 /// Exit codes: 0 done, 2 a run could not run (bad input found late), 130 interrupted

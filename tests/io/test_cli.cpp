@@ -55,6 +55,9 @@ TEST(Cli, BlowUpStopsClearlyAndKeepsWhatWasWritten) {
   EXPECT_EQ(r.code, 3);
   EXPECT_NE(r.err.find("numerical blow-up"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("raise contact.stiffness"), std::string::npos);
+  // Where, how fast, and the K that would hold such an impact to an overlap of 0.1.
+  EXPECT_NE(r.err.find("meeting at about"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("at K = 20 such an impact needs K ≥"), std::string::npos) << r.err;
   const std::string ts = read_file(dir / "out" / "timeseries.csv");
   EXPECT_GT(std::count(ts.begin(), ts.end(), '\n'), 2);
   const std::string summary = read_file(dir / "out" / "summary.json");

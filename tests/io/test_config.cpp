@@ -231,3 +231,65 @@ TEST(Config, ReadmeHoldsTheCurrentReferenceTable) {
   EXPECT_NE(s.str().find(schema_markdown()), std::string::npos)
       << "README.md's configuration table is stale: paste the output of `sedonset keys`";
 }
+
+TEST(Config, AutoStiffnessPicksTheKOfTheClearFluidImpact) {
+  // contact.stiffness = "auto": the smallest K ≥ contact.stiffness_floor at which two
+  // large grains meeting head-on at f(0) v0 overlap at most contact.auto_overlap.
+  auto plan = [](std::vector<std::string> o) {
+    o.push_back("contact.stiffness=auto");
+    PlanResult r = plan_from_text(kMinimal, "t", o);
+    EXPECT_TRUE(r.plan) << (r.errors.empty() ? "" : r.errors.front());
+    return r;
+  };
+  // S-2 physics at Re* = 67, Θ = 0.2 (VALIDATION.md §c: blows up at K = 5000):
+  // v0 f(0) ≈ 270 sqrt(g'D).
+  const PlanResult fast = plan({"fluid.drag=linear", "fluid.re_star=67", "fluid.theta=0.2"});
+  ASSERT_TRUE(fast.plan);
+  const RunPlan& p = *fast.plan;
+  const double dl = p.sizes.large, m_ij = 0.5 * dl * dl * dl;
+  const double v = p.engine.fluid.profile.f<3>(0.0) * p.coeffs.v0;
+  EXPECT_DOUBLE_EQ(p.auto_impact_speed, v);
+  EXPECT_NEAR(v, 270.0, 15.0);
+  const double K = p.engine.normal.stiffness;
+  EXPECT_GT(K, 5000.0);
+  EXPECT_NEAR(NormalLaw::from_restitution(K, 0.9).head_on_max_overlap(v, m_ij, dl), 0.1, 1e-12);
+  // dt follows K (τ_c/30), and the resolved config keeps "auto" and writes K in [derived].
+  EXPECT_DOUBLE_EQ(p.engine.dt, p.engine.normal.collision_time() / 30.0);
+  const std::string toml = resolved_toml(p);
+  EXPECT_NE(toml.find("stiffness = \"auto\""), std::string::npos) << toml;
+  EXPECT_NE(toml.find("K chosen by contact.stiffness = \"auto\""), std::string::npos);
+  const PlanResult back = plan_from_text(toml, "config.toml", {});
+  ASSERT_TRUE(back.plan);
+  EXPECT_EQ(back.plan->engine.normal.stiffness, K);
+  // A slow fluid needs less than the floor: the floor holds.
+  const PlanResult slow = plan({"fluid.re_star=0.3", "fluid.theta=0.1"});
+  EXPECT_EQ(slow.plan->engine.normal.stiffness, 5000.0);
+  EXPECT_EQ(plan({"fluid.re_star=0.3", "contact.stiffness_floor=12000"}).plan->engine.normal.stiffness, 12000.0);
+  // A smaller allowed overlap needs K ∝ 1/ξ².
+  const PlanResult tight =
+      plan({"fluid.drag=linear", "fluid.re_star=67", "fluid.theta=0.2", "contact.auto_overlap=0.05"});
+  EXPECT_NEAR(tight.plan->engine.normal.stiffness / K, 4.0, 1e-9);
+  // An onset ramp picks K for the highest Θ of its ramp, as a cessation run at that Θ.
+  const PlanResult ramp = plan({"fluid.drag=linear", "fluid.re_star=67", "run.protocol=onset", "onset.theta_max=0.2"});
+  EXPECT_DOUBLE_EQ(ramp.plan->engine.normal.stiffness, K);
+  // run.t_max_collisions follows K: 10^6 τ_c.
+  const PlanResult longer =
+      plan({"fluid.drag=linear", "fluid.re_star=67", "fluid.theta=0.2", "run.t_max=1", "run.t_max_collisions=1e6"});
+  EXPECT_DOUBLE_EQ(longer.plan->cessation.t_max, 1e6 * longer.plan->tau_c);
+}
+
+TEST(Config, AutoStiffnessBadInput) {
+  const auto soft = errors_of(kMinimal, {"contact.stiffness=soft"});
+  EXPECT_TRUE(any_contains(soft, "contact.stiffness = \"soft\": must be \"auto\" or a number in (0, 1e+09]"))
+      << soft.front();
+  EXPECT_TRUE(any_contains(errors_of(kMinimal, {"contact.stiffness=auto", "contact.stiffness_floor=2e9"}),
+                           "contact.stiffness_floor = 2000000000.0: must be in (0, 1e+09]"));
+  for (const char* f : {"contact.auto_overlap=0", "contact.auto_overlap=0.6"})
+    EXPECT_TRUE(any_contains(errors_of(kMinimal, {"contact.stiffness=auto", f}), "must be in (0, 0.5]")) << f;
+  EXPECT_TRUE(any_contains(errors_of(kMinimal, {"contact.stiffness=auto", "fluid.enabled=false"}),
+                           "contact.stiffness = \"auto\": needs a moving model fluid"));
+  // Beyond the limit of K: say what it would need.
+  const auto huge = errors_of(kMinimal, {"contact.stiffness=auto", "fluid.drag=linear", "fluid.re_star=2000",
+                                         "fluid.theta=1", "contact.auto_overlap=0.01"});
+  EXPECT_TRUE(any_contains(huge, "above the limit 1e9")) << (huge.empty() ? "" : huge.front());
+}

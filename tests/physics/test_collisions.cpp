@@ -138,3 +138,56 @@ TEST(Collision, RelativeDampingAlsoDampsSliding) {
     EXPECT_NEAR(tn, 1.0, 5e-3) << e;
   }
 }
+
+namespace {
+/// Two large grains (D_l = 1.4, m = D_l^D) head-on at relative speed v, one at rest, at
+/// the K that NormalLaw::stiffness_for_overlap gives for a largest overlap of 0.1: the
+/// engine's largest overlap over the collision, and the deepest contact's estimate of the
+/// impact speed at that moment.
+template <int D>
+std::pair<double, double> stiff_enough(double e_n, double v, int steps_per_collision) {
+  const double dl = 1.4, m_ij = 0.5 * std::pow(dl, D);
+  const double K = NormalLaw::stiffness_for_overlap(e_n, 0.1, v, m_ij, dl);
+  EngineParams p = testkit::bare_params(e_n, K, steps_per_collision);
+  p.d_large = dl;
+  Grains<D> g;
+  Vec<D> a{}, b{};
+  a[0] = 5.0 - 1.4 - 0.01;
+  b[0] = 5.0;
+  a[kZ<D>] = b[kZ<D>] = 5.0;
+  g.add(a, dl, Species::kLarge);
+  g.add(b, dl, Species::kLarge);
+  g.v[0][0] = v;
+  Engine<D> e(std::move(g), testkit::cube<D>(20.0), p);
+  double worst = 0.0, speed_at_worst = 0.0;
+  for (int k = 0; k < 100000 && e.grains().v[1][0] < e.grains().v[0][0] + 1e-12 * v; ++k) {
+    e.step();
+    if (e.max_overlap() > worst) worst = e.max_overlap(), speed_at_worst = e.deepest_contact().impact_speed;
+  }
+  return {worst, speed_at_worst};
+}
+}  // namespace
+
+TEST(Collision, StiffnessForOverlapBoundsTheEnginesOverlap) {
+  // contact.stiffness = "auto" picks K from the exact damped-spring maximum; the engine's
+  // own collision must reach that overlap (0.1). At dt = τ_c/300 the scheme's error is
+  // small (0.3 %). At the default τ_c/30 the damping, evaluated on the predicted velocity,
+  // is first-order in γ dt (≈ 0.15 at e_n = 0.1): measured within ±2.1 %, asserted within
+  // 3 %, far inside the factor 2 between the auto overlap 0.1 and the blow-up limit 0.2.
+  for (double e : {0.1, 0.5, 0.9, 1.0})
+    for (double v : {1.0, 50.0}) {
+      const auto [xi3, u3] = stiff_enough<3>(e, v, 300);
+      EXPECT_NEAR(xi3 / 0.1, 1.0, 0.003) << "3D, e_n = " << e << ", v = " << v;
+      const auto [xi2, u2] = stiff_enough<2>(e, v, 300);
+      EXPECT_NEAR(xi2 / 0.1, 1.0, 0.003) << "2D, e_n = " << e << ", v = " << v;
+      EXPECT_NEAR(stiff_enough<3>(e, v, 30).first / 0.1, 1.0, 0.03) << "3D, τ_c/30, e_n = " << e;
+      EXPECT_NEAR(stiff_enough<2>(e, v, 30).first / 0.1, 1.0, 0.03) << "2D, τ_c/30, e_n = " << e;
+      // At the deepest point an elastic contact has turned all of v into spring energy:
+      // the estimate sqrt(v_n² + ω0² δ²) is v; damping has taken some, so the estimate is
+      // lower, never higher.
+      if (e == 1.0) {
+        EXPECT_NEAR(u3 / v, 1.0, 0.003);
+      }
+      EXPECT_LE(u3, v * 1.003);
+    }
+}

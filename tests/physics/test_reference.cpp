@@ -141,7 +141,9 @@ TEST(Reference, FinalStatesAndFilesMatchTheStoredHashes) {
   if (update != nullptr && *update != '\0') {
     std::string text =
         "# tests/physics/test_reference.cpp: case, hash of the final state, hash of the output files.\n"
-        "# Made by a portable build (-DSEDONSET_NATIVE=OFF); update only for a change of physics.\n";
+        "# Made by a portable build (-DSEDONSET_NATIVE=OFF); update only for a change of physics or of an output "
+        "format,\n"
+        "# with a sentence why in the commit.\n";
     for (const Case& c : cases()) {
       const Hashes h = run_case(c, 1, "stored");
       text += c.name + " " + h.state + " " + h.files + "\n";

@@ -177,24 +177,82 @@ TEST(Study, PlateausRunOneSearchPerFrictionSettingAndReStar) {
   EXPECT_NE(bad.err.find("--materials 3:2.5: --a-over-d 2.5: for n = 3"), std::string::npos) << bad.err;
 }
 
+// A level of `moving`, `stopped` and `failed` members, in member order.
+static std::vector<MemberResult> level(int moving, int stopped, int failed) {
+  std::vector<MemberResult> m;
+  for (int k = 0; k < moving + stopped + failed; ++k) {
+    MemberResult r;
+    r.key.member = k;
+    r.record.status = k < moving ? "moving" : k < moving + stopped ? "stopped" : "failed";
+    m.push_back(r);
+  }
+  return m;
+}
+
 TEST(Study, MobileFractionSetsTheVerdict) {
-  // study.mobile_fraction: a level is mobile when moving ≥ f (moving + stopped); blown-up
-  // members are left out of the count.
-  auto level = [](int moving, int stopped, int failed) {
-    std::vector<MemberResult> m;
-    for (int k = 0; k < moving + stopped + failed; ++k) {
-      MemberResult r;
-      r.key.member = k;
-      r.record.status = k < moving ? "moving" : k < moving + stopped ? "stopped" : "failed";
-      m.push_back(r);
+  // study.mobile_fraction: a level is mobile when moving ≥ f (moving + stopped), with
+  // study.blowup = "error": blown-up members are left out of the count.
+  const VerdictRule half{0.5, false}, four_in_five{0.8, false};
+  EXPECT_TRUE(summarise_level(level(3, 2, 0), half).mobile);
+  EXPECT_FALSE(summarise_level(level(2, 3, 0), half).mobile);
+  EXPECT_FALSE(summarise_level(level(3, 2, 0), four_in_five).mobile);
+  EXPECT_TRUE(summarise_level(level(4, 1, 0), four_in_five).mobile);
+  EXPECT_TRUE(summarise_level(level(4, 1, 3), four_in_five).mobile);  // failed members do not vote
+  EXPECT_TRUE(summarise_level(level(2, 2, 0), half).mobile);          // a tie is mobile (SPEC: "at least half")
+  EXPECT_FALSE(summarise_level(level(0, 0, 5), half).mobile);
+  EXPECT_FALSE(summarise_level(level(0, 0, 5), half).decided);  // no voter: the study stops
+  EXPECT_DOUBLE_EQ(summarise_level(level(1, 3, 1), half).fraction_moving, 0.25);
+}
+
+TEST(Study, BlownUpMembersVoteMovingByDefault) {
+  // study.blowup = "mobile" (the default): a member that blew up is in motion.
+  const VerdictRule rule;  // the default
+  EXPECT_TRUE(rule.blowup_mobile);
+  EXPECT_DOUBLE_EQ(rule.mobile_fraction, 0.5);
+  const LevelSummary all = summarise_level(level(0, 0, 5), rule);
+  EXPECT_TRUE(all.decided);
+  EXPECT_TRUE(all.mobile);
+  EXPECT_EQ(all.failed, 5);
+  // 1 moving + 2 blown up against 2 stopped: 3 of 5 in motion, mobile; without the rule
+  // 1 of 3 voters moves, static.
+  EXPECT_TRUE(summarise_level(level(1, 2, 2), rule).mobile);
+  EXPECT_DOUBLE_EQ(summarise_level(level(1, 2, 2), rule).fraction_moving, 0.6);
+  EXPECT_FALSE(summarise_level(level(1, 2, 2), VerdictRule{0.5, false}).mobile);
+  EXPECT_FALSE(summarise_level(level(0, 4, 1), rule).mobile);  // one in five is not half
+}
+
+TEST(Study, BlownUpRunsCountAsMovingAndTheBracketSaysSo) {
+  // K = 100 m g': the tiny bed's grains at Θ = 0.3 overlap past 0.2 D (every member blows
+  // up), and one member at Θ = 0.134 does (measured). By default they vote "moving" and
+  // the search goes on below; threshold.csv counts them at the final bracket's levels.
+  const auto dir = testkit::temp_dir("study_blowup");
+  const auto cfg = tiny_config(dir);
+  const auto r = cli({"threshold", cfg.string(), "--re-star", "10", "--set", "contact.stiffness=100", "--out",
+                      (dir / "mobile").string(), "--no-plot", "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string levels = read_file(dir / "mobile" / "levels.csv");
+  // re_star,theta,members,moving,stopped,failed,fraction_moving,mobile: Θ = 0.3 all blew up, mobile.
+  EXPECT_NE(levels.find("10,0.3,3,0,0,3,1,true"), std::string::npos) << levels;
+  const std::string th = read_file(dir / "mobile" / "threshold.csv");
+  EXPECT_NE(th.find(",failed_lo,failed_hi\n"), std::string::npos) << th;
+  EXPECT_NE(th.find(",bracketed,3,5,15,,,,,,,,0,1\n"), std::string::npos) << th;
+  EXPECT_NE(r.out.find("1 member of the final brackets' levels blew up"), std::string::npos) << r.out;
+  EXPECT_NE(read_file(dir / "mobile" / "study.json").find("\"blowup\": \"mobile\""), std::string::npos);
+  // A blown-up run's summary says where, how fast, and what K would hold the impact.
+  bool said_why = false;
+  for (const auto& f : std::filesystem::recursive_directory_iterator(dir / "mobile" / "runs"))
+    if (f.path().filename() == "summary.json") {
+      const std::string s = read_file(f.path());
+      if (s.find("\"failed\"") == std::string::npos) continue;
+      said_why = true;
+      EXPECT_NE(s.find("meeting at about"), std::string::npos) << s;
+      EXPECT_NE(s.find("such an impact needs K ≥"), std::string::npos) << s;
     }
-    return m;
-  };
-  EXPECT_TRUE(summarise_level(level(3, 2, 0)).mobile);  // the default: half
-  EXPECT_FALSE(summarise_level(level(2, 3, 0)).mobile);
-  EXPECT_FALSE(summarise_level(level(3, 2, 0), 0.8).mobile);  // four in five
-  EXPECT_TRUE(summarise_level(level(4, 1, 0), 0.8).mobile);
-  EXPECT_TRUE(summarise_level(level(4, 1, 3), 0.8).mobile);  // failed members do not vote
-  EXPECT_TRUE(summarise_level(level(2, 2, 0)).mobile);       // a tie is mobile (SPEC: "at least half")
-  EXPECT_FALSE(summarise_level(level(0, 0, 5)).mobile);
+  EXPECT_TRUE(said_why);
+  // study.blowup = "error": a level whose every member blew up stops the study, clearly.
+  const auto e = cli({"threshold", cfg.string(), "--re-star", "10", "--set", "contact.stiffness=100", "--set",
+                      "study.blowup=error", "--out", (dir / "error").string(), "--no-plot", "--quiet"});
+  EXPECT_EQ(e.code, 2);
+  EXPECT_NE(e.err.find("every run at Re* = 10, Θ = 0.3 blew up"), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("study.blowup = \"mobile\""), std::string::npos) << e.err;
 }

@@ -39,10 +39,29 @@ extern "C" void on_sigint(int) { g_interrupted.store(true); }
 
 /// A config argument is a file, or the name of a built-in preset.
 bool read_config_source(const std::string& arg, std::string& text, std::string& stem, std::ostream& err) {
-  if (std::filesystem::is_regular_file(arg)) {
-    text = read_file(arg);
+  std::error_code ec;
+  const auto status = std::filesystem::status(arg, ec);
+  // Any readable file: a regular one, or a character device or pipe (/dev/null, <(…)).
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_directory(status)) {
+    try {
+      text = read_file(arg);
+    } catch (const std::runtime_error& e) {
+      err << fmt::format("sedonset: {}: {}\n", arg, e.what());
+      return false;
+    }
     stem = std::filesystem::path(arg).stem().string();
+    if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
+      err << fmt::format(
+          "sedonset: {}: the config file is empty (it needs at least [fluid] theta and re_star; `sedonset preset "
+          "S-1-quick` prints a complete one)\n",
+          arg);
+      return false;
+    }
     return true;
+  }
+  if (std::filesystem::is_directory(status)) {
+    err << fmt::format("sedonset: {}: is a folder, not a config file\n", arg);
+    return false;
   }
   if (const Preset* p = find_preset(arg)) {
     text = p->toml;

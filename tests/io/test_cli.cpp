@@ -40,6 +40,17 @@ TEST(Cli, MissingConfigAndBadOptions) {
   EXPECT_EQ(cli({"run", "/no/such.toml"}).code, 2);
   EXPECT_NE(cli({"run", "/no/such.toml"}).err.find("not a preset"), std::string::npos);
   EXPECT_EQ(cli({"run"}).code, 2);
+  // An empty file (or /dev/null) is called empty, a folder a folder.
+  const auto dir = testkit::temp_dir("cli_empty");
+  const auto empty = write(dir, "empty.toml", "\n  \n");
+  for (const std::string& f : {empty.string(), std::string("/dev/null")}) {
+    const Result r = cli({"run", f});
+    EXPECT_EQ(r.code, 2) << f;
+    EXPECT_NE(r.err.find(f + ": the config file is empty"), std::string::npos) << r.err;
+  }
+  const Result d = cli({"run", dir.string()});
+  EXPECT_EQ(d.code, 2);
+  EXPECT_NE(d.err.find("is a folder, not a config file"), std::string::npos) << d.err;
   EXPECT_EQ(cli({"frobnicate"}).code, 2);
   const Result p = cli({"params", "--theta", "-1", "--re-star", "1"});
   EXPECT_EQ(p.code, 2);

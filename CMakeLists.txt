@@ -66,9 +66,12 @@ add_custom_command(
   DEPENDS ${SEDONSET_PRESET_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_presets.cmake
   COMMENT "Embedding presets")
 sedonset_library(sedonset_io src/io/config.cpp src/io/config_schema.cpp src/io/run_plan.cpp src/io/files.cpp src/io/run_output.cpp
-                 src/io/onset_output.cpp src/io/bed_file.cpp
-                 ${SEDONSET_PRESETS_CPP})
+                 src/io/bed_file.cpp ${SEDONSET_PRESETS_CPP})
 target_link_libraries(sedonset_io PUBLIC sedonset_protocol tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
+
+# One run, driven: engine from a plan, its protocol, its folder.
+sedonset_library(sedonset_run src/run/run.cpp src/run/onset_run.cpp)
+target_link_libraries(sedonset_run PUBLIC sedonset_io)
 
 # An interpreter that has numpy and matplotlib (Debian python3-* packages live in
 # /usr/bin/python3, which need not be the first python3 on PATH).
@@ -106,7 +109,7 @@ else()
   list(APPEND SEDONSET_STUDY_SOURCES src/study/no_mpi.cpp)
 endif()
 sedonset_library(sedonset_study ${SEDONSET_STUDY_SOURCES})
-target_link_libraries(sedonset_study PUBLIC sedonset_io sedonset_analysis)
+target_link_libraries(sedonset_study PUBLIC sedonset_run sedonset_analysis)
 target_compile_definitions(sedonset_study PRIVATE SEDONSET_BUILD_PYTHON="${SEDONSET_PYTHON}")
 if(SEDONSET_MPI)
   target_link_libraries(sedonset_study PUBLIC MPI::MPI_CXX)

@@ -21,7 +21,7 @@
 #include "io/config.hpp"
 #include "io/files.hpp"
 #include "io/presets.hpp"
-#include "io/run_output.hpp"
+#include "run/run.hpp"
 #include "io/run_plan.hpp"
 #include "study/comparison_studies.hpp"
 #include "study/executor.hpp"

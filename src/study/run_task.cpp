@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "io/files.hpp"
-#include "io/run_output.hpp"
+#include "run/run.hpp"
 #include "io/run_plan.hpp"
 
 namespace sedonset {

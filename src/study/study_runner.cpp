@@ -9,6 +9,7 @@
 #include "io/files.hpp"
 #include "io/run_output.hpp"
 #include "io/run_plan.hpp"
+#include "run/run.hpp"
 
 namespace sedonset {
 

@@ -9,8 +9,9 @@ declare -A allowed=(
   [core]="core fluid"
   [protocol]="protocol core fluid"
   [io]="io protocol core fluid"
+  [run]="run io protocol core fluid"
   [analysis]="analysis core fluid"
-  [study]="study io analysis protocol core fluid"
+  [study]="study run io analysis protocol core fluid"
 )
 status=0
 for dir in "$src"/*/; do

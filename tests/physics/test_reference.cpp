@@ -23,7 +23,7 @@
 #include "core/state_hash.hpp"
 #include "helpers.hpp"
 #include "io/files.hpp"
-#include "io/run_output.hpp"
+#include "run/run.hpp"
 #include "io/run_plan.hpp"
 
 using namespace sedonset;

@@ -11,7 +11,7 @@
 #include "helpers.hpp"
 #include "io/files.hpp"
 #include "io/presets.hpp"
-#include "io/run_output.hpp"
+#include "run/run.hpp"
 #include "io/run_plan.hpp"
 
 using namespace sedonset;

@@ -15,6 +15,7 @@
 #include "io/files.hpp"
 #include "io/run_output.hpp"
 #include "protocol/blowup.hpp"
+#include "run/run.hpp"
 
 namespace sedonset {
 

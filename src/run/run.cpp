@@ -1,0 +1,96 @@
+#include "run/run.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "core/state_hash.hpp"
+#include "io/files.hpp"
+#include "io/run_output.hpp"
+
+namespace sedonset {
+
+namespace {
+
+template <int D>
+RunOutcome run_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& log) {
+  namespace fs = std::filesystem;
+  const fs::path dir = opt.out_dir;
+  fs::create_directories(dir);
+  write_file_atomic(dir / "config.toml", resolved_toml(plan, false));
+
+  Engine<D> engine = build_engine<D>(plan, opt.threads);
+  StreamingFile ts(dir / "timeseries.csv");
+  ts.stream() << "t,q_star,mobile,kinetic_energy,a_max,v_max,z_top,z_max_mobile\n";
+
+  CessationHooks hooks;
+  hooks.interrupt = opt.interrupt;
+  hooks.on_sample = [&](const Sample& s) {
+    ts.stream() << fmt::format("{:.10g},{:.10g},{},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", s.t, s.q_star, s.mobile,
+                               s.kinetic_energy, s.a_max, s.v_max, s.z_top, s.z_max_mobile);
+  };
+  if (opt.progress) {
+    double last_print = -1.0;
+    hooks.on_check = [&, last_print](const Sample& s, double wall) mutable {
+      if (last_print >= 0.0 && wall - last_print < 0.5) return;  // at most two lines a second
+      last_print = wall;
+      const double frac = s.t / plan.cessation.t_max;
+      const double eta = frac > 0 ? wall * (1.0 - frac) / frac : NAN;
+      log << fmt::format("\r  t = {:.1f}/{:.0f} ({:3.0f}%)  q* = {:.4g}  mobile = {}/{}  ETA {}   ", s.t,
+                         plan.cessation.t_max, 100.0 * frac, s.q_star, s.mobile, plan.n, format_duration(eta))
+          << std::flush;
+    };
+  }
+
+  CessationResult r = run_cessation(engine, plan.cessation, hooks);
+  if (opt.progress) log << "\n";
+  ts.commit();
+  write_file_atomic(dir / "profiles.csv", profiles_csv(r.profiles));
+  write_file_atomic(dir / "final.xyz", xyz_frame(engine));
+
+  const auto& c = plan.coeffs;
+  nlohmann::ordered_json j;
+  j["status"] = to_string(r.status);
+  j["stopped"] = r.status == RunStatus::kStopped;
+  j["t_stop"] = r.t_stop >= 0 ? nlohmann::ordered_json(r.t_stop) : nlohmann::ordered_json(nullptr);
+  j["t_end"] = r.t_end;
+  j["q_star"] = r.q_star;
+  j["mobile"] = r.mobile;
+  j["z_max"] = r.z_max;
+  j["phi_bulk"] = r.bed.phi_bulk;
+  // Hops in the final window (protocol/hops.hpp); the means are null without hops.
+  auto finite = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); };
+  j["hops"] = r.hops.hops;
+  j["hop_rate"] = r.hops.rate;
+  j["hop_duration"] = finite(r.hops.mean_duration);
+  j["hop_length"] = finite(r.hops.mean_length);
+  j["hop_height"] = finite(r.hops.mean_height);
+  j["bed_surface"] = r.bed.surface;
+  j["theta"] = plan.fluid_inputs.theta;
+  add_run_fields(j, plan, r.steps);
+  for (const NamedValue& nv : named_values(c)) j[nv.name] = nv.value;
+  j["neighbor_builds"] = engine.lists().builds();
+  j["message"] = r.message;
+  j["state_hash"] = hex64(state_hash(engine.grains()));  // core/state_hash.hpp
+  j["wall_seconds"] = r.wall_seconds;
+  j["particle_steps_per_second"] =
+      r.wall_seconds > 0 ? static_cast<double>(plan.n) * static_cast<double>(r.steps) / r.wall_seconds : 0.0;
+  write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
+
+  RunOutcome out{std::move(r), std::nullopt, 0};
+  if (out.result.status == RunStatus::kFailed) out.exit_code = 3;
+  if (out.result.status == RunStatus::kInterrupted) out.exit_code = 130;
+  return out;
+}
+
+}  // namespace
+
+RunOutcome execute_run(const RunPlan& plan, const RunOptions& opt, std::ostream& log) {
+  if (plan.protocol == Protocol::kOnset) return execute_onset(plan, opt, log);
+  return plan.dim == 2 ? run_dim<2>(plan, opt, log) : run_dim<3>(plan, opt, log);
+}
+
+}  // namespace sedonset

@@ -1,0 +1,502 @@
+// The studies: threshold, plateaus, sweep, lift, hysteresis, onset.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include "command.hpp"
+#include "core/asperity.hpp"
+#include "io/config.hpp"
+#include "io/files.hpp"
+#include "io/run_plan.hpp"
+#include "study/comparison_studies.hpp"
+#include "study/executor.hpp"
+#include "study/onset_study.hpp"
+#include "study/plots.hpp"
+#include "study/threshold_study.hpp"
+#include "study/vary.hpp"
+
+namespace sedonset {
+
+namespace {
+
+struct StudyArgs {
+  std::string config;
+  std::vector<std::string> set;
+  std::vector<double> re_star, theta, mu;
+  std::vector<std::string> materials;
+  std::vector<std::string> vary;     // threshold: KEY=v1,v2,… (repeatable; the cartesian product)
+  std::vector<double> sizes;         // onset: W or H values (default study.size_*)
+  std::vector<std::string> beds;     // onset: prepared beds, one per member
+  double theta_c = -1.0;             // onset: Θc of the Weibull excess (< 0: fitted)
+  std::vector<double> lambdas;       // lift: λ values
+  std::vector<double> restitutions;  // hysteresis: e_n values
+  std::string reference;             // hysteresis: a second config (S-1 against S-3)
+  int onset_members = 0;             // hysteresis: ramps per (e_n, Re*) (0: study.members)
+  std::vector<double> onset_sizes;   // hysteresis: W or H of the onset beds (empty: the config's box)
+  int members = 0;                   // 0: study.members
+  double tol = 0;                    // 0: study.tol
+  int fit_levels = -1;               // < 0: study.fit_levels
+  int jobs = 0;                      // 0: every core (one per MPI rank under mpirun)
+  std::string out;
+  std::int64_t seed = -1;
+  bool quiet = false, no_plot = false;
+  long stop_after = -1;
+};
+
+/// Restores the previous SIGINT/SIGTERM handlers and shuts MPI down on every path out.
+struct StudyScope {
+  using Handler = void (*)(int);
+  Handler old_int, old_term;
+  StudyScope() : old_int(std::signal(SIGINT, on_interrupt)), old_term(std::signal(SIGTERM, on_interrupt)) {
+    g_interrupted.store(false);
+  }
+  ~StudyScope() {
+    std::signal(SIGINT, old_int);
+    std::signal(SIGTERM, old_term);
+  }
+};
+
+/// study.mobile_fraction and study.blowup: how a level's members vote.
+VerdictRule verdict_rule(const Config& c) {
+  return {c.real("study.mobile_fraction"), c.text("study.blowup") == "mobile"};
+}
+
+std::vector<double> default_re_stars(const Config& c) {
+  const double lo = c.real("study.re_star_min"), hi = c.real("study.re_star_max");
+  const auto n = c.integer("study.re_star_points");
+  std::vector<double> out;
+  for (std::int64_t k = 0; k < n; ++k) {
+    const double v = n == 1 ? lo : lo * std::pow(hi / lo, static_cast<double>(k) / static_cast<double>(n - 1));
+    out.push_back(std::stod(fmt::format("{:.2g}", v)));  // two digits: readable folder names
+  }
+  return out;
+}
+
+/// One friction setting of the plateau study (SPEC §8): Cundall–Strack at μ, or an
+/// asperity material (n, a/d).
+struct PlateauSetting {
+  std::string label, friction;
+  double mu = 0.0;
+  int asperities = 0;
+  double a_over_d = 0.0, mu_eff = 0.0;
+  std::vector<std::string> overrides;
+};
+
+std::vector<PlateauSetting> plateau_settings(std::vector<double> mu, std::vector<std::string> materials, int dim,
+                                             std::vector<std::string>& errors) {
+  if (mu.empty() && materials.empty()) {
+    mu = {1e-4, 1e-2, 0.1, 0.3, 1.0, 5.0};  // SPEC §9: μ from 1e-4 to 5
+    if (dim == 2)                           // SPEC §9's asperity materials
+      materials = {"2:0.1", "2:0.2",  "2:0.4", "3:0.2", "3:0.4", "3:0.5", "3:0.75",
+                   "4:0.5", "4:0.75", "4:1",   "5:0.1", "5:0.4", "5:0.6"};
+  }
+  std::vector<PlateauSetting> out;
+  for (double m : mu) {
+    if (!(m >= 0.0 && m <= 100.0)) {
+      errors.push_back(fmt::format("--mu {:g}: every μ must be in [0, 100]", m));
+      continue;
+    }
+    PlateauSetting p;
+    p.label = fmt::format("cs_mu{:g}", m);
+    p.friction = "cundall-strack";
+    p.mu = m;
+    p.overrides = {"contact.friction=\"cundall-strack\"", fmt::format("contact.mu={:.17g}", m)};
+    out.push_back(p);
+  }
+  for (const std::string& mat : materials) {
+    const auto colon = mat.find(':');
+    try {
+      if (colon == std::string::npos) throw std::invalid_argument("expected N:A_OVER_D, e.g. 3:0.4");
+      PlateauSetting p;
+      p.asperities = std::stoi(mat.substr(0, colon));
+      p.a_over_d = std::stod(mat.substr(colon + 1));
+      if (dim != 2) throw std::invalid_argument("asperity clusters are 2D only (system.dim = 2)");
+      p.mu_eff = mu_eff(p.asperities, p.a_over_d);
+      p.label = fmt::format("asp_n{}_ad{:g}", p.asperities, p.a_over_d);
+      p.friction = "asperity";
+      p.overrides = {"contact.friction=\"asperity\"", fmt::format("grain.asperities={}", p.asperities),
+                     fmt::format("grain.a_over_d={:.17g}", p.a_over_d)};
+      out.push_back(p);
+    } catch (const std::exception& e) {
+      errors.push_back(fmt::format("--materials {}: {}", mat, e.what()));
+    }
+  }
+  return out;
+}
+
+/// plateaus.csv: threshold.csv's rows joined with their friction settings.
+void write_plateaus_csv(const std::filesystem::path& dir, const std::vector<PlateauSetting>& settings) {
+  std::istringstream in(read_file(dir / "threshold.csv"));
+  std::string line, csv = "group,friction,mu,asperities,a_over_d,mu_eff,re_star,theta_c,theta_lo,theta_hi,state,runs\n";
+  std::getline(
+      in, line);  // header:
+                  // group,re_star,re_star_study,re_star_stokes,theta_c,theta_lo,theta_hi,state,members,levels,runs,...
+  while (std::getline(in, line)) {
+    std::vector<std::string> c;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) c.push_back(x);
+    if (c.size() < 11) continue;
+    for (const PlateauSetting& s : settings)
+      if (s.label == c[0]) {
+        const bool cs = s.friction == "cundall-strack";
+        csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", s.label, s.friction,
+                           cs ? fmt::format("{:g}", s.mu) : "", cs ? "" : std::to_string(s.asperities),
+                           cs ? "" : fmt::format("{:g}", s.a_over_d), cs ? "" : fmt::format("{:.10g}", s.mu_eff), c[1],
+                           c[4], c[5], c[6], c[7], c[10]);
+      }
+  }
+  write_file_atomic(dir / "plateaus.csv", csv);
+}
+
+/// The onset study's own settings (sizes, beds, Θc) on top of the common ones.
+int onset_study(const StudyArgs& a, const Config& c, Executor& ex, StudyInput in, std::ostream& out,
+                std::ostream& err) {
+  OnsetStudyOptions o;
+  o.re_stars = a.re_star.empty() ? std::vector<double>{c.real("fluid.re_star")} : a.re_star;
+  std::sort(o.re_stars.begin(), o.re_stars.end());
+  o.re_stars.erase(std::unique(o.re_stars.begin(), o.re_stars.end()), o.re_stars.end());
+  o.axis = c.text("study.size_axis") == "fill" ? SizeAxis::kFill : SizeAxis::kLength;
+  o.members = static_cast<int>(c.integer("study.members"));
+  o.base_seed = static_cast<std::uint64_t>(c.integer("run.seed"));
+  o.bootstrap = static_cast<int>(c.integer("study.bootstrap"));
+  if (a.theta_c >= 0) o.theta_c = a.theta_c;
+  std::vector<std::string> errors;
+  o.sizes = a.sizes;
+  if (o.sizes.empty() && c.has("study.size_min")) {
+    const double lo = c.real("study.size_min");
+    const double hi = c.has("study.size_max") ? c.real("study.size_max") : lo;
+    const auto n = c.integer("study.size_points");
+    for (std::int64_t k = 0; k < n; ++k)
+      o.sizes.push_back(std::stod(fmt::format(
+          "{:.3g}", n == 1 ? lo : lo * std::pow(hi / lo, static_cast<double>(k) / static_cast<double>(n - 1)))));
+  }
+  std::sort(o.sizes.begin(), o.sizes.end());
+  o.sizes.erase(std::unique(o.sizes.begin(), o.sizes.end()), o.sizes.end());
+  for (double v : o.sizes)
+    if (!(v >= 1.0 && v <= 1e5)) errors.push_back(fmt::format("--sizes {:g}: every size must be in [1, 1e5] D", v));
+  for (double v : o.re_stars)
+    if (!(v > 0.0 && v <= 1e7)) errors.push_back(fmt::format("--re-star {:g}: every Re* must be in (0, 1e7]", v));
+  if (!a.beds.empty()) {
+    if (o.sizes.size() > 1)
+      errors.push_back(
+          fmt::format("--bed: prepared beds have one size, but the study has {} (give --sizes once or "
+                      "leave study.size_min out)",
+                      o.sizes.size()));
+    if (a.members > 0 && a.members != static_cast<int>(a.beds.size()))
+      errors.push_back(
+          fmt::format("--members {}: with --bed there is one member per bed ({} given)", a.members, a.beds.size()));
+    o.members = static_cast<int>(a.beds.size());
+    for (const std::string& b : a.beds) {
+      if (!std::filesystem::is_regular_file(b))
+        errors.push_back(fmt::format("--bed {}: no such file", b));
+      else
+        o.beds.push_back(std::filesystem::absolute(b).string());
+    }
+  }
+  if (!errors.empty()) {
+    print_errors(in.source, errors, err);
+    return 2;
+  }
+  if (!a.quiet)
+    err << fmt::format("sedonset onset: {} Re* value{} × {} size{}, {} ramps each, {} → {}\n", o.re_stars.size(),
+                       o.re_stars.size() == 1 ? "" : "s", std::max<std::size_t>(1, o.sizes.size()),
+                       o.sizes.size() > 1 ? "s" : "", o.members, ex.describe(), in.out.string());
+  return run_onset(ex, in, o, &g_interrupted, out, err);
+}
+
+/// threshold and sweep: parse → validate → (MPI) executor → study.
+int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostream& err) {
+  StudyScope scope;
+  int jobs = a.jobs;
+  if (jobs <= 0) jobs = launched_under_mpi() ? 1 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  ExecutorChoice ec;
+  try {
+    ec = make_executor(jobs, &g_interrupted);
+  } catch (const std::exception& e) {
+    err << "sedonset: " << e.what() << "\n";
+    return 2;
+  }
+  struct MpiGuard {
+    ExecutorChoice& ec;
+    ~MpiGuard() {
+      ec.executor.reset();  // tells the other ranks to stop
+      finish_mpi();
+    }
+  } guard{ec};
+  if (!ec.is_root) return 0;  // an MPI worker rank: it ran what rank 0 sent
+
+  // The study decides the protocol, whatever the config says (an S-7 preset under
+  // `threshold` runs cessation searches; hysteresis switches its onset part back).
+  a.set.push_back(kind == "onset" ? "run.protocol=\"onset\"" : "run.protocol=\"cessation\"");
+  if (a.members > 0) a.set.push_back(fmt::format("study.members={}", a.members));
+  if (a.tol > 0) a.set.push_back(fmt::format("study.tol={:.17g}", a.tol));
+  if (a.fit_levels >= 0) a.set.push_back(fmt::format("study.fit_levels={}", a.fit_levels));
+  if (a.seed >= 0) a.set.push_back(fmt::format("run.seed={}", a.seed));
+  std::string text, stem;
+  if (!read_config_source(a.config, text, stem, err)) return 2;
+  PlanResult pr = plan_from_text(text, a.config, a.set);
+  if (!pr.plan) {
+    print_errors(a.config, pr.errors, err);
+    return 2;
+  }
+  const Config& c = pr.plan->config;
+  std::vector<std::string> errors;
+  for (double v : a.re_star)
+    if (!(v > 0.0 && v <= 1e7)) errors.push_back(fmt::format("--re-star {:g}: every Re* must be in (0, 1e7]", v));
+  for (double v : a.theta)
+    if (!(v > 0.0 && v <= 100.0)) errors.push_back(fmt::format("--theta {:g}: every Θ must be in (0, 100]", v));
+  SearchSettings ss;
+  ss.theta_lo = c.real("study.theta_lo");
+  ss.theta_hi = c.real("study.theta_hi");
+  ss.theta_min = c.real("study.theta_min");
+  ss.theta_max = c.real("study.theta_max");
+  ss.tol = c.real("study.tol");
+  ss.fit_levels = static_cast<int>(c.integer("study.fit_levels"));
+  if (kind != "sweep" && kind != "onset")
+    for (const std::string& e : validate(ss)) errors.push_back(e);
+  if (kind == "sweep" && a.theta.empty()) errors.push_back("--theta: the sweep needs a list of Θ values");
+  if (!errors.empty()) {
+    print_errors(a.config, errors, err);
+    return 2;
+  }
+  std::vector<double> re = !a.re_star.empty()   ? a.re_star
+                           : kind == "plateaus" ? std::vector<double>{0.1, 100.0}
+                           : kind == "onset"    ? std::vector<double>{c.real("fluid.re_star")}
+                                                : default_re_stars(c);
+  std::sort(re.begin(), re.end());
+  re.erase(std::unique(re.begin(), re.end()), re.end());
+
+  StudyInput in;
+  in.config_text = text;
+  in.source = a.config;
+  in.overrides = a.set;
+  in.out = a.out.empty() ? std::filesystem::path("runs") / (stem + "-" + kind) : std::filesystem::path(a.out);
+  in.quiet = a.quiet;
+  in.progress = !a.quiet && isatty(STDERR_FILENO);
+  in.plot = !a.no_plot;
+  in.stop_after = a.stop_after;
+  if (!a.quiet && kind != "onset")
+    err << fmt::format("sedonset {}: {} Re* value{}, {} members per level, {} → {}\n", kind, re.size(),
+                       re.size() == 1 ? "" : "s", c.integer("study.members"), ec.executor->describe(), in.out.string());
+  const auto base_seed = static_cast<std::uint64_t>(c.integer("run.seed"));
+  if (kind == "onset") return onset_study(a, c, *ec.executor, in, out, err);
+  if (kind == "threshold" || kind == "plateaus" || kind == "lift" || kind == "hysteresis") {
+    ThresholdOptions o;
+    o.members = static_cast<int>(c.integer("study.members"));
+    o.verdict = verdict_rule(c);
+    o.search = ss;
+    o.base_seed = base_seed;
+    if (kind == "plateaus") {
+      // One search per (friction setting, Re*); SPEC §8's low and high Re* plateaus.
+      std::vector<PlateauSetting> settings = plateau_settings(a.mu, a.materials, pr.plan->dim, errors);
+      if (!errors.empty()) {
+        print_errors(a.config, errors, err);
+        return 2;
+      }
+      for (const PlateauSetting& st : settings)
+        for (double r : re) {
+          o.re_stars.push_back(r);
+          o.labels.push_back(st.label);
+          o.overrides.push_back(st.overrides);
+        }
+      in.plot = false;  // the plateau plot replaces the Shields plot
+      const int rc = run_threshold(*ec.executor, in, o, &g_interrupted, out, err);
+      if (rc != 0) return rc;
+      write_plateaus_csv(in.out, settings);
+      if (!a.no_plot && draw_plot("plateaus", in.out, "", err))
+        out << fmt::format("plot: {}\n", (in.out / "plateaus.png").string());
+      return 0;
+    }
+    if (kind == "lift") {
+      std::vector<double> lambdas = a.lambdas.empty() ? std::vector<double>{0.0, 1.0, 2.0, 3.0} : a.lambdas;
+      std::sort(lambdas.begin(), lambdas.end());
+      lambdas.erase(std::unique(lambdas.begin(), lambdas.end()), lambdas.end());
+      for (double l : lambdas)
+        if (!(l >= 0.0 && l <= 100.0)) errors.push_back(fmt::format("--lambda {:g}: every λ must be in [0, 100]", l));
+      if (lambdas.front() != 0.0) errors.push_back("--lambda: the list must hold 0, the reference of the fit of c");
+      if (lambdas.size() < 2) errors.push_back("--lambda: at least one λ > 0 is needed");
+      if (!errors.empty()) {
+        print_errors(a.config, errors, err);
+        return 2;
+      }
+      for (double l : lambdas)
+        for (double r : re) {
+          o.re_stars.push_back(r);
+          o.labels.push_back(lift_label(l));
+          o.overrides.push_back({fmt::format("fluid.lift={:.17g}", l)});
+        }
+      in.plot = false;
+      const int rc = run_threshold(*ec.executor, in, o, &g_interrupted, out, err);
+      if (rc != 0) return rc;
+      write_lift(in.out, lambdas, static_cast<int>(c.integer("study.bootstrap")), base_seed + 11, !a.no_plot, out, err);
+      return 0;
+    }
+    if (kind == "hysteresis") {
+      HysteresisOptions h;
+      h.re_stars = re;
+      h.restitutions = a.restitutions.empty() ? std::vector<double>{0.1, 0.2, 0.5, 0.8, 0.9} : a.restitutions;
+      for (double e : h.restitutions)
+        if (!(e > 0.0 && e <= 1.0)) errors.push_back(fmt::format("--restitution {:g}: every e_n must be in (0, 1]", e));
+      for (double v : a.onset_sizes)
+        if (!(v >= 1.0 && v <= 1e5))
+          errors.push_back(fmt::format("--onset-sizes {:g}: every size must be in [1, 1e5] D", v));
+      h.threshold = o;
+      h.onset_members = a.onset_members > 0 ? a.onset_members : o.members;
+      h.onset_sizes = a.onset_sizes;
+      std::sort(h.onset_sizes.begin(), h.onset_sizes.end());
+      h.onset_sizes.erase(std::unique(h.onset_sizes.begin(), h.onset_sizes.end()), h.onset_sizes.end());
+      h.axis = c.text("study.size_axis") == "fill" ? SizeAxis::kFill : SizeAxis::kLength;
+      h.bootstrap = static_cast<int>(c.integer("study.bootstrap"));
+      if (!a.reference.empty()) {
+        StudyInput r = in;
+        std::string rstem;
+        if (!read_config_source(a.reference, r.config_text, rstem, err)) return 2;
+        r.source = a.reference;
+        PlanResult rp = plan_from_text(r.config_text, r.source, r.overrides);
+        if (!rp.plan) {
+          print_errors(a.reference, rp.errors, err);
+          return 2;
+        }
+        h.reference = r;
+      }
+      if (!errors.empty()) {
+        print_errors(a.config, errors, err);
+        return 2;
+      }
+      return run_hysteresis(*ec.executor, in, h, &g_interrupted, out, err);
+    }
+    if (!a.vary.empty()) {
+      // One search per (combination of the varied values, Re*), as groups of one study.
+      const std::vector<VaryAxis> axes = parse_vary(a.vary, errors);
+      if (errors.empty())
+        for (const std::string& e : vary_errors(axes, text, a.config, a.set)) errors.push_back(e);
+      if (!errors.empty()) {
+        print_errors(a.config, errors, err);
+        return 2;
+      }
+      for (const VaryAxis& ax : axes) o.columns.push_back(ax.key);
+      for (const VaryGroup& g : vary_groups(axes))
+        for (double r : re) {
+          o.re_stars.push_back(r);
+          o.labels.push_back(g.label);
+          o.overrides.push_back(g.overrides);
+          o.column_values.push_back(g.values);
+        }
+      return run_threshold(*ec.executor, in, o, &g_interrupted, out, err);
+    }
+    o.re_stars = re;
+    return run_threshold(*ec.executor, in, o, &g_interrupted, out, err);
+  }
+  std::vector<double> th = a.theta;
+  std::sort(th.begin(), th.end());
+  th.erase(std::unique(th.begin(), th.end()), th.end());
+  SweepOptions o{re, th, static_cast<int>(c.integer("study.members")), base_seed, verdict_rule(c)};
+  return run_sweep(*ec.executor, in, o, &g_interrupted, out, err);
+}
+
+void add_study_options(CLI::App* cmd, StudyArgs& a, const std::string& kind) {
+  const bool sweep = kind == "sweep", onset = kind == "onset";
+  if (kind == "plateaus") {
+    cmd->add_option("--mu", a.mu, "Cundall–Strack μ values, comma-separated (default 1e-4 … 5)")
+        ->delimiter(',')
+        ->allow_extra_args(false);
+    cmd->add_option("--materials", a.materials,
+                    "asperity materials N:A_OVER_D, comma-separated (2D; default SPEC §9's)")
+        ->delimiter(',')
+        ->allow_extra_args(false);
+  }
+  cmd->add_option("config", a.config, "TOML file or preset name (e.g. S-1-quick)")->required();
+  cmd->add_option("--re-star", a.re_star,
+                  onset ? "Re* values, comma-separated (default: fluid.re_star)"
+                        : "Re* values, comma-separated (default: study.re_star_min … max)")
+      ->delimiter(',')
+      ->allow_extra_args(false);
+  if (kind == "threshold")
+    cmd->add_option("--vary", a.vary,
+                    "KEY=v1,v2,…: one search per value and Re*, as groups of one study (repeatable: the cartesian "
+                    "product); threshold.csv, levels.csv and runs.csv get a column per key, shields.png a curve per "
+                    "group")
+        ->allow_extra_args(false);
+  if (kind == "lift")
+    cmd->add_option("--lambda", a.lambdas, "lift/drag ratios λ, comma-separated, with 0 (default 0,1,2,3)")
+        ->delimiter(',')
+        ->allow_extra_args(false);
+  if (kind == "hysteresis") {
+    cmd->add_option("--restitution", a.restitutions, "e_n values, comma-separated (default 0.1,0.2,0.5,0.8,0.9)")
+        ->delimiter(',')
+        ->allow_extra_args(false);
+    cmd->add_option("--reference", a.reference,
+                    "a second config or preset searched and ramped at its own e_n (e.g. S-1-quick against S-3-quick)");
+    cmd->add_option("--onset-members", a.onset_members, "onset ramps per (e_n, Re*) (default study.members)")
+        ->check(CLI::Range(1, 10000));
+    cmd->add_option("--onset-sizes,--onset-size", a.onset_sizes,
+                    "sizes of the onset beds in D, comma-separated (W or fill height per study.size_axis; default "
+                    "the config's box); two or more add the joint Weibull fit's Θc, the large-bed limit of onset")
+        ->delimiter(',')
+        ->allow_extra_args(false);
+  }
+  if (onset) {
+    cmd->add_option("--sizes", a.sizes,
+                    "sizes in D, comma-separated: W or fill height per study.size_axis (default study.size_min … max)")
+        ->delimiter(',')
+        ->allow_extra_args(false);
+    cmd->add_option("--bed", a.beds, "a prepared bed (bed.xyz of an earlier run) per member, repeatable")
+        ->allow_extra_args(false);
+    cmd->add_option("--theta-c", a.theta_c, "Θc for the Weibull excess Θ_f − Θc (default: fitted)")
+        ->check(CLI::PositiveNumber);
+  }
+  if (sweep)
+    cmd->add_option("--theta", a.theta, "Θ values, comma-separated")
+        ->delimiter(',')
+        ->allow_extra_args(false)
+        ->required();
+  cmd->add_option("--members", a.members,
+                  onset ? "ramps per size (default study.members)" : "runs per level (default study.members)")
+      ->check(CLI::Range(1, 10000));
+  if (!sweep && !onset) {
+    cmd->add_option("--tol", a.tol, "relative bracket width to stop at (default study.tol)")
+        ->check(CLI::Range(1e-3, 1.0));
+    cmd->add_option("--fit-levels", a.fit_levels, "extra levels each side of the bracket for the fits of Θc")
+        ->check(CLI::Range(0, 20));
+  }
+  cmd->add_option("--jobs", a.jobs, "runs at once (default: every core; 1 per rank under mpirun)")
+      ->check(CLI::Range(1, 4096));
+  cmd->add_option("--out", a.out, "study folder (default runs/NAME-" + kind + "); reused runs are kept");
+  cmd->add_option("--set", a.set, "override a key: section.key=value (repeatable)")->allow_extra_args(false);
+  cmd->add_option("--seed", a.seed, "base seed (member k runs with seed + k)")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--quiet", a.quiet, "no progress and no level lines");
+  cmd->add_flag("--no-plot", a.no_plot, "write the CSV files only");
+  cmd->add_option("--stop-after", a.stop_after, "testing: stop as if interrupted after this many new runs")
+      ->group("");  // hidden
+}
+
+}  // namespace
+
+std::vector<Command> study_commands() {
+  std::vector<Command> out;
+  auto add = [&](const char* name, const char* help) {
+    auto a = std::make_shared<StudyArgs>();
+    const std::string kind = name;
+    out.push_back({name, help, [a, kind](CLI::App& c) { add_study_options(&c, *a, kind); },
+                   [a, kind](std::ostream& o, std::ostream& e) { return cmd_study(kind, *a, o, e); }});
+  };
+  add("threshold", "map Θc(Re*): bracket and bisect on the ensemble majority at each Re* (SPEC §8)");
+  add("plateaus", "Θc at a low and a high Re* for each friction setting: μ (Cundall–Strack) and μ_eff (asperities)");
+  add("sweep", "grid of (Θ, Re*): fraction moving, mean t_s, mean q (SPEC §8)");
+  add("lift", "Θc(Re*) for each λ = F_l/F_d and the fit of c (SPEC §8)");
+  add("hysteresis", "per e_n and Re*: Θc from cessation against the onset level of ramps (SPEC §8)");
+  add("onset", "ensembles of onset ramps (static → mobile, SPEC §6) per Re* and size, then the Weibull analysis");
+  return out;
+}
+
+}  // namespace sedonset

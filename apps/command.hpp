@@ -1,0 +1,48 @@
+// The `sedonset` subcommands as data: each is a name, its one-line help, the options it
+// adds to its CLI11 subcommand (bound to arguments the command owns) and what it runs
+// once parsed. cli.cpp builds the command line from the table and dispatches, nothing
+// more; the commands live in cmd_run.cpp (one run and its config), cmd_study.cpp (the
+// studies) and cmd_analysis.cpp (analyses and plots of finished folders).
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <functional>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/run_plan.hpp"
+
+namespace sedonset {
+
+struct Command {
+  std::string name;
+  std::string help;
+  std::function<void(CLI::App&)> options;                        ///< adds the command's options
+  std::function<int(std::ostream& out, std::ostream& err)> run;  ///< the exit code
+};
+
+std::vector<Command> run_commands();       ///< run, config, params, preset, keys, bench
+std::vector<Command> study_commands();     ///< threshold, plateaus, sweep, lift, hysteresis, onset
+std::vector<Command> analysis_commands();  ///< profiles, weibull, plot, phi-layers, mu-eff
+
+// Shared by the commands (command.cpp).
+
+/// Set by SIGINT/SIGTERM while a run or study is going (on_interrupt); runs stop at
+/// their next check and every finished file is kept.
+extern std::atomic<bool> g_interrupted;
+extern "C" void on_interrupt(int);
+
+/// A config argument is a file, or the name of a built-in preset; false (with the
+/// message written to err) when it is neither, is empty or cannot be read.
+bool read_config_source(const std::string& arg, std::string& text, std::string& stem, std::ostream& err);
+void print_errors(const std::string& source, const std::vector<std::string>& errors, std::ostream& err);
+/// Reads a config file or preset, applies overrides, validates and plans; prints every
+/// error and returns nothing when the input is bad.
+std::optional<RunPlan> load_plan(const std::string& source, const std::vector<std::string>& overrides,
+                                 std::ostream& err, std::string* stem_out = nullptr);
+
+}  // namespace sedonset

@@ -89,7 +89,7 @@ std::vector<Command> analysis_commands() {
          c.add_option("--dz", phi->second, "layer height, D (default 0.5)")->check(CLI::Range(0.01, 10.0));
        },
        [phi](std::ostream& out, std::ostream& err) { return cmd_phi_layers(phi->first, phi->second, out, err); }},
-      {"mu-eff", "geometric friction μ_eff of an asperity cluster (SPEC §3), or its inverse",
+      {"mu-eff", "geometric friction μ_eff of an asperity cluster (MODEL.md §3), or its inverse",
        [ma, mu_opts](CLI::App& c) {
          c.add_option("--n", ma->n, "asperities per grain, 2 … 5")->required()->check(CLI::Range(2, 5));
          mu_opts->first = c.add_option("--a-over-d", ma->a_over_d, "ring radius over asperity diameter, a/d > 0");

@@ -82,7 +82,7 @@ std::vector<double> default_re_stars(const Config& c) {
   return out;
 }
 
-/// One friction setting of the plateau study (SPEC §8): Cundall–Strack at μ, or an
+/// One friction setting of the plateau study (MODEL.md §8): Cundall–Strack at μ, or an
 /// asperity material (n, a/d).
 struct PlateauSetting {
   std::string label, friction;
@@ -95,8 +95,8 @@ struct PlateauSetting {
 std::vector<PlateauSetting> plateau_settings(std::vector<double> mu, std::vector<std::string> materials, int dim,
                                              std::vector<std::string>& errors) {
   if (mu.empty() && materials.empty()) {
-    mu = {1e-4, 1e-2, 0.1, 0.3, 1.0, 5.0};  // SPEC §9: μ from 1e-4 to 5
-    if (dim == 2)                           // SPEC §9's asperity materials
+    mu = {1e-4, 1e-2, 0.1, 0.3, 1.0, 5.0};  // MODEL.md §9: μ from 1e-4 to 5
+    if (dim == 2)                           // MODEL.md §9's asperity materials
       materials = {"2:0.1", "2:0.2",  "2:0.4", "3:0.2", "3:0.4", "3:0.5", "3:0.75",
                    "4:0.5", "4:0.75", "4:1",   "5:0.1", "5:0.4", "5:0.6"};
   }
@@ -297,7 +297,7 @@ int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostr
     o.search = ss;
     o.base_seed = base_seed;
     if (kind == "plateaus") {
-      // One search per (friction setting, Re*); SPEC §8's low and high Re* plateaus.
+      // One search per (friction setting, Re*); MODEL.md §8's low and high Re* plateaus.
       std::vector<PlateauSetting> settings = plateau_settings(a.mu, a.materials, pr.plan->dim, errors);
       if (!errors.empty()) {
         print_errors(a.config, errors, err);
@@ -411,7 +411,7 @@ void add_study_options(CLI::App* cmd, StudyArgs& a, const std::string& kind) {
         ->delimiter(',')
         ->allow_extra_args(false);
     cmd->add_option("--materials", a.materials,
-                    "asperity materials N:A_OVER_D, comma-separated (2D; default SPEC §9's)")
+                    "asperity materials N:A_OVER_D, comma-separated (2D; default MODEL.md §9's)")
         ->delimiter(',')
         ->allow_extra_args(false);
   }
@@ -490,12 +490,12 @@ std::vector<Command> study_commands() {
     out.push_back({name, help, [a, kind](CLI::App& c) { add_study_options(&c, *a, kind); },
                    [a, kind](std::ostream& o, std::ostream& e) { return cmd_study(kind, *a, o, e); }});
   };
-  add("threshold", "map Θc(Re*): bracket and bisect on the ensemble majority at each Re* (SPEC §8)");
+  add("threshold", "map Θc(Re*): bracket and bisect on the ensemble majority at each Re* (MODEL.md §8)");
   add("plateaus", "Θc at a low and a high Re* for each friction setting: μ (Cundall–Strack) and μ_eff (asperities)");
-  add("sweep", "grid of (Θ, Re*): fraction moving, mean t_s, mean q (SPEC §8)");
-  add("lift", "Θc(Re*) for each λ = F_l/F_d and the fit of c (SPEC §8)");
-  add("hysteresis", "per e_n and Re*: Θc from cessation against the onset level of ramps (SPEC §8)");
-  add("onset", "ensembles of onset ramps (static → mobile, SPEC §6) per Re* and size, then the Weibull analysis");
+  add("sweep", "grid of (Θ, Re*): fraction moving, mean t_s, mean q (MODEL.md §8)");
+  add("lift", "Θc(Re*) for each λ = F_l/F_d and the fit of c (MODEL.md §8)");
+  add("hysteresis", "per e_n and Re*: Θc from cessation against the onset level of ramps (MODEL.md §8)");
+  add("onset", "ensembles of onset ramps (static → mobile, MODEL.md §6) per Re* and size, then the Weibull analysis");
   return out;
 }
 

@@ -2,7 +2,7 @@
 """One row per setting of a bench/validation.sh section: Θc at the low and the high Re*,
 their ratio, the change against the base row, whether that change exceeds the noise of a
 five-member Θc (measured by the `noise` section: seed replicates of the base row), and
-the study claim the row tests (SPEC §11) with whether the model supports it.
+the study claim the row tests (MODEL.md §11) with whether the model supports it.
 
     python3 bench/validation_pairs.py runs/validation/sensitivity.csv runs/validation/noise.csv
 
@@ -15,7 +15,7 @@ import math
 import sys
 from collections import defaultdict
 
-# The claim each row tests (SPEC §11); None: the row tests a choice, not a claim.
+# The claim each row tests (MODEL.md §11); None: the row tests a choice, not a claim.
 CLAIMS = [
     ("e_n", "the quadratic-drag boundary does not depend on e_n"),
     ("b = ", "insensitive to the shape of f(φ) if f is very small inside the bed"),

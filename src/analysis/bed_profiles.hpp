@@ -1,4 +1,4 @@
-// Bed profiles at the threshold (SPEC §7, §8): member profiles averaged bin by bin, and
+// Bed profiles at the threshold (MODEL.md §7, §8): member profiles averaged bin by bin, and
 // the mobile layer's statistics. The mobile layer is the z range of the bins whose
 // grain velocity v_x exceeds `fraction` (default 10 %) of the profile's largest; over
 // it, weighted by the packing fraction (where the grains are):

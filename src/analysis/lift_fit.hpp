@@ -1,4 +1,4 @@
-// The lift analysis of SPEC §8: Θc(Re*, λ) = Θc(Re*, 0) / (1 + c Θc(Re*, 0) λ), one
+// The lift analysis of MODEL.md §8: Θc(Re*, λ) = Θc(Re*, 0) / (1 + c Θc(Re*, 0) λ), one
 // constant c for every Re* and λ = F_l/F_d. In 1/Θc the law is linear,
 // 1/Θc(λ) − 1/Θc(0) = c λ, so c is the least-squares slope through the origin of those
 // differences against λ. Its interval: bootstrap over the Re* values (resampled with

@@ -1,10 +1,10 @@
 // What packing fraction the grains of a bed see, layer by layer: the slab profile φ(z),
-// the local probe φ of SPEC §4 averaged over the grains centred in each layer, the same
+// the local probe φ of MODEL.md §4 averaged over the grains centred in each layer, the same
 // without each grain's own volume (fluid.phi = "others"), and the horizontal average of
 // the probe φ that fluid.phi = "layer" gives them. The local φ of a grain always holds
 // the grain itself; a probe at a random horizontal position does not: the layer φ is
 // lower where the grains are sparse (at the surface), which is why the two readings of
-// "horizontally averaged φ" differ. Reduced units (SPEC §1).
+// "horizontally averaged φ" differ. Reduced units (MODEL.md §1).
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-// The two independent estimates of Θc of SPEC §8, from the levels a study evaluated:
+// The two independent estimates of Θc of MODEL.md §8, from the levels a study evaluated:
 //   flux vanishing       q̄(Θ) = A (Θ − Θc)^β           on the mobile side (Θ > Θc),
 //   stopping divergence  t̄_s(Θ) = t_s0 + A (Θc − Θ)^(−γ) on the static side (Θ < Θc).
 // Each level contributes the mean of its runs' values. The flux law is fitted in log q

@@ -1,5 +1,5 @@
 // Published empirical fits of the Shields curve, for the comparison curves on the
-// Shields plot (SPEC §10, REFERENCES.md). Each fit is written in the variable its paper
+// Shields plot (MODEL.md §10, REFERENCES.md). Each fit is written in the variable its paper
 // uses (Re*, D* or Re_p) and carries its source and validity range.
 //
 // Conversions (REFERENCES.md): R = s − 1, D* = d (R g/ν²)^(1/3), Re_p = sqrt(R g d³)/ν

@@ -89,7 +89,7 @@ std::vector<double> ThresholdSearch::next() {
   }
   if (out.empty() && state_ != SearchState::kRunning && !fit_done_) {
     fit_done_ = true;
-    // Extra levels on both sides, spaced by 1 + 2 tol, for the two fits of SPEC §8.
+    // Extra levels on both sides, spaced by 1 + 2 tol, for the two fits of MODEL.md §8.
     const double r = 1.0 + 2.0 * std::max(s_.tol, 0.025);
     auto seen = [&](double t) {
       return std::any_of(verdicts_.begin(), verdicts_.end(),

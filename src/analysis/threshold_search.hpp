@@ -1,4 +1,4 @@
-// Bracketing and bisection of the critical Shields number at one Re* (SPEC §8). The
+// Bracketing and bisection of the critical Shields number at one Re* (MODEL.md §8). The
 // search knows nothing about simulations: it proposes Θ levels, is told for each whether
 // the ensemble there is mobile (at least half of the members still moving at t_max), and
 // narrows the bracket [Θ_lo, Θ_hi] (Θ_lo static, Θ_hi mobile) until Θ_hi/Θ_lo − 1 ≤ tol.

@@ -1,4 +1,4 @@
-// Weakest-link statistics of onset ramps (SPEC §8). The failure levels Θ_f of an
+// Weakest-link statistics of onset ramps (MODEL.md §8). The failure levels Θ_f of an
 // ensemble follow C(Θ) = 1 − exp[−((Θ − Θc)/β)^α]; a composite of M uncorrelated
 // subsystems has the same α and β_M = β M^(−1/α), so at stream-wise lengths W the mean
 // excess ⟨Θ_f⟩ − Θc = β_W Γ(1 + 1/α) falls as W^(−1/α).

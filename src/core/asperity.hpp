@@ -1,4 +1,4 @@
-// Geometry of the 2D asperity clusters of SPEC §3: a grain is n equal disks
+// Geometry of the 2D asperity clusters of MODEL.md §3: a grain is n equal disks
 // ("asperities") of diameter d whose centres sit on a circle of radius a around the grain
 // centre, evenly spaced by 2π/n. Lengths in any unit; the functions that take the
 // effective diameter D return lengths in units of it.
@@ -26,7 +26,7 @@ UnionMoments union_of_disks(const std::vector<Vec<2>>& centres, double radius);
 /// The asperity centres of a cluster at orientation 0: a (cos 2πk/n, sin 2πk/n).
 std::vector<Vec<2>> asperity_centres(int n, double a);
 
-/// A cluster scaled so that its union area is that of a disk of diameter D = 1 (SPEC:
+/// A cluster scaled so that its union area is that of a disk of diameter D = 1 (MODEL.md §3:
 /// D_i = sqrt(4 A_i/π)): asperity diameter d, ring radius a, and the union's polar
 /// moment per unit area (so I = m · inertia_per_mass for a uniform cluster of mass m).
 struct ClusterShape {
@@ -40,7 +40,7 @@ struct ClusterShape {
 /// Throws std::invalid_argument naming the bad value (n outside 2…5, a/d outside [0, 10]).
 ClusterShape cluster_shape(int n, double a_over_d);
 
-/// The geometric friction μ_eff(n, a/d) of SPEC §3. One asperity P of a grain rests in
+/// The geometric friction μ_eff(n, a/d) of MODEL.md §3. One asperity P of a grain rests in
 /// the groove of two adjacent asperities B1, B2 of an identical grain, touching both.
 /// The force a frictionless contact P–B1 carries points along B1→P; "normal" is the line
 /// from the contact point (the midpoint of B1 and P) to that grain's centre. μ_eff is

@@ -1,4 +1,4 @@
-// The normal contact law of SPEC §3 and the calibration of its damping from the
+// The normal contact law of MODEL.md §3 and the calibration of its damping from the
 // restitution coefficient, with the inverse maps that the tests use.
 //
 // Head-on collision of two mean grains (m_ij = m/2, overlap δ = D − r):
@@ -22,7 +22,7 @@ struct NormalLaw {
   /// ω0 = sqrt(2K/(m D)) for two mean grains (m = D = 1).
   static double omega0(double stiffness) { return std::sqrt(2.0 * stiffness); }
 
-  /// γ from e_n (SPEC §3).
+  /// γ from e_n (MODEL.md §3).
   static double gamma_from_restitution(double stiffness, double e_n) {
     const double L = -std::log(e_n);
     return 2.0 * L * omega0(stiffness) / std::sqrt(kPi * kPi + L * L);
@@ -44,7 +44,7 @@ struct NormalLaw {
 
   /// Magnitude along n (positive = repulsive) for overlap fraction ξ = 1 − r/D_ij,
   /// reduced mass m_ij and normal relative velocity v_n = (v_i − v_j)·n:
-  /// F = K ξ − γ m_ij v_n  (SPEC §3, F^r + F^d).
+  /// F = K ξ − γ m_ij v_n  (MODEL.md §3, F^r + F^d).
   double force(double xi, double m_ij, double v_n) const { return stiffness * xi - gamma * m_ij * v_n; }
 
   /// Largest overlap fraction of a head-on impact at normal speed v of two grains of
@@ -92,7 +92,7 @@ namespace sedonset {
 /// is n frictionless disks on a ring, and shape supplies the tangential forces).
 enum class Friction { kNone, kCundallStrack, kAsperity };
 
-/// Asperity clusters (SPEC §3) in units of the grain's effective diameter D_i: n
+/// Asperity clusters (MODEL.md §3) in units of the grain's effective diameter D_i: n
 /// asperities of diameter d D_i on a ring of radius a D_i (core/asperity.hpp computes d
 /// and a from n and a/d, and the moment of inertia per mass).
 struct AsperityModel {
@@ -101,7 +101,7 @@ struct AsperityModel {
   double a = 0.0;  ///< ring radius / D_i
 };
 
-/// Cundall–Strack friction (SPEC §3): a tangential spring k_t = K/(3 D_ij) on the
+/// Cundall–Strack friction (MODEL.md §3): a tangential spring k_t = K/(3 D_ij) on the
 /// accumulated tangential displacement u_t of the contact point, F^t = −k_t u_t, capped
 /// by Coulomb, |F^t| ≤ μ |F^r| with F^r = K ξ the elastic normal force. Past the cap,
 /// u_t is rescaled to length μ|F^r|/k_t (sliding).

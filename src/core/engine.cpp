@@ -275,7 +275,7 @@ void Engine<D>::compute_forces_with() {
   const PairList& list = lists_.contact();
   pair_force_.resize(list.slots());
 
-  // Normal contacts, F = [K ξ − γ m_ij (v_i − v_j)·n] n  (SPEC §3). Pass 1 over the
+  // Normal contacts, F = [K ξ − γ m_ij (v_i − v_j)·n] n  (MODEL.md §3). Pass 1 over the
   // pairs of each grain i sums F on i and writes −F to j's slot; pass 2 adds the slots.
   own_force_.resize(n);
   if constexpr (kFriction) {
@@ -316,7 +316,7 @@ void Engine<D>::compute_forces_with() {
       if constexpr (kRelativeDamping) F -= (dv - nrm * vn) * (gamma * pair_mass_[q]);
       if constexpr (kFriction) {
         // Contact point at arms a_i = R_i (1 − ξ), a_j = R_j (1 − ξ) from the centres
-        // (SPEC's R_i to first order in ξ; a_i + a_j = r exactly, so the pair's torques
+        // (the study's R_i to first order in ξ; a_i + a_j = r exactly, so the pair's torques
         // conserve angular momentum to round-off). Its relative velocity is
         // v_c = v_i − v_j − (a_i ω_i + a_j ω_j) × n, and v_t its tangential part.
         const double ai = ri * (1.0 - xi), aj = rj * (1.0 - xi);
@@ -338,10 +338,10 @@ void Engine<D>::compute_forces_with() {
     return max_xi;
   });
 
-  // Pass 2 and the one-grain forces: gravity, the fluid (SPEC §4),
+  // Pass 2 and the one-grain forces: gravity, the fluid (MODEL.md §4),
   // F_f = B1_i w + B2_i |w| w + λ (B1_i v0 + B2_i v0²) l_i ẑ, w = u_i x̂ − v_i, and the
   // floor as a mirror image, F = K (1 − 2z/D_i) − γ m_i v_z with reduced mass m_i
-  // (SPEC §2); the horizontal force on a touching grain is taken up by the floor's
+  // (MODEL.md §2); the horizontal force on a touching grain is taken up by the floor's
   // infinite friction.
   const bool fluid = p_.fluid.enabled;
   const double max_floor = parallel_max(team_, n, [&](std::size_t i) {
@@ -375,7 +375,7 @@ void Engine<D>::compute_forces_with() {
 
 template <int D>
 void Engine<D>::compute_forces_asperity() {
-  // Asperity clusters (SPEC §3): every asperity pair of two grains interacts by the
+  // Asperity clusters (MODEL.md §3): every asperity pair of two grains interacts by the
   // normal law with the asperity diameter, d_ij = (d_i + d_j)/2, and the grains' reduced
   // mass; the force acts at the asperities, so grain i gets the torque off_ik × F. The
   // floor pushes each asperity below z = d_i/2 (mirror image). Forces are central on the
@@ -444,7 +444,7 @@ void Engine<D>::compute_forces_asperity() {
       f[Z] -= g_.mass[i] * p_.gravity;
       if (!carried_.external.empty()) f += carried_.external[i];
       for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) f += pair_force_[k], t += pair_torque_[k];
-      if (fluid)  // drag and lift on the effective disk (SPEC §3)
+      if (fluid)  // drag and lift on the effective disk (MODEL.md §3)
         add_fluid_force(f, g_.vp[i], g_.u_fluid[i], carried_.b1[i], carried_.b2[i], carried_.lift_force[i], g_.lift[i]);
       carried_.floor_touch[i] = 0;
       if (p_.floor) {

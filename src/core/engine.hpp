@@ -1,7 +1,7 @@
 // One bed of grains advanced in time: contacts, floor, gravity and the model fluid,
 // integrated by velocity Verlet with a predicted velocity for the velocity-dependent
-// forces (SPEC §5). See docs/ARCHITECTURE.md for the data flow of one step.
-// Reduced units throughout (SPEC §1).
+// forces (MODEL.md §5). See docs/ARCHITECTURE.md for the data flow of one step.
+// Reduced units throughout (MODEL.md §1).
 #pragma once
 
 #include <array>
@@ -29,12 +29,12 @@ struct FluidModel {
   double lambda = 0.0;  ///< lift/drag ratio λ
   FluidProfile profile{0.5, 0.7, 5.0};
   PhiMode phi_mode = PhiMode::kLocal;
-  int phi_interval = 1;    ///< steps between refreshes of φ (SPEC §4 allows a few)
+  int phi_interval = 1;    ///< steps between refreshes of φ (MODEL.md §4 allows a few)
   double layer_dz = 0.25;  ///< bin height of the `layer` φ(z), D
 };
 
 /// Velocity Verlet with a predicted velocity (default), or Gear's sixth-order
-/// predictor–corrector (SPEC §5: the paper's choice for 2D Cundall–Strack runs).
+/// predictor–corrector (MODEL.md §5: the paper's choice for 2D Cundall–Strack runs).
 enum class Integrator { kVerlet, kGear6 };
 
 struct EngineParams {

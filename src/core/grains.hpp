@@ -1,6 +1,6 @@
 // Grain data as a struct of arrays. Hot per-step data (x, v, f) are separate arrays the
 // kernels stream over; per-grain constants (diameter, mass, drag coefficients) are
-// computed once. All quantities in reduced units (SPEC.md §1): lengths in D, masses in
+// computed once. All quantities in reduced units (MODEL.md §1): lengths in D, masses in
 // m, time in sqrt(D/g').
 //
 // Record size per grain, 3D: x, v, vp, f, x_build 5×24 B + 8 scalars 64 B + id 4 B ≈ 190 B.
@@ -101,7 +101,7 @@ struct Grains {
   }
 };
 
-/// Bidisperse diameters of SPEC §2: number-mean 1, ratio r = D_l/D_s.
+/// Bidisperse diameters of MODEL.md §2: number-mean 1, ratio r = D_l/D_s.
 struct Bidisperse {
   double small;
   double large;

@@ -1,7 +1,7 @@
 // Cell list + Verlet neighbor lists in CSR form, with a skin: rebuilt when a grain has
 // moved more than half the skin since the last build. Two lists come out of one cell
 // pass: the contact list (cut-off D_l + skin) and the wider probe list the packing
-// fraction needs (SPEC §4: probe radius R_i + D_l, so a grain j matters up to
+// fraction needs (MODEL.md §4: probe radius R_i + D_l, so a grain j matters up to
 // R_i + D_l + R_j ≤ 2 D_l, more with lift probes).
 //
 // The lists are half lists (each pair once, so each pair's geometry is computed once),

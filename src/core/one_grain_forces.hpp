@@ -1,6 +1,6 @@
 // The forces on one grain that do not come from another grain, each written once and
 // called from every pass that needs it (round grains, asperity clusters, both
-// integrators). SPEC §2 (the floor) and §4 (the fluid); reduced units (README "Units").
+// integrators). MODEL.md §2 (the floor) and §4 (the fluid); reduced units (README "Units").
 // Each adds to an accumulator in a fixed order, so that every caller gets the same bits.
 #pragma once
 
@@ -25,7 +25,7 @@ inline void add_fluid_force(Vec<D>& f, const Vec<D>& v, double u, double b1, dou
 /// with the floor's mirror image; ≤ 0 when it does not touch.
 inline double floor_overlap(double z, double r) { return 1.0 - z / r; }
 
-/// Normal force of the floor on a touching grain (mirror image, SPEC §2): K ξ − γ m v_z,
+/// Normal force of the floor on a touching grain (mirror image, MODEL.md §2): K ξ − γ m v_z,
 /// with the grain's own mass as the reduced mass of the pair with its image.
 inline double floor_normal_force(double xi, double vz, double stiffness, double gamma, double mass) {
   return stiffness * xi - gamma * mass * vz;

@@ -1,4 +1,4 @@
-// The local packing fraction of SPEC §4 and the lift asymmetry Δφ.
+// The local packing fraction of MODEL.md §4 and the lift asymmetry Δφ.
 //
 // φ_i = Σ_j |grain_j ∩ P_i| / |P_i|, P_i the probe disk/ball of radius R_i + D_l around
 // grain i; the sum runs over every periodic image and includes grain i itself; the part
@@ -50,7 +50,7 @@ void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, boo
 template <int D>
 void layer_profile(const Grains<D>& g, const Box<D>& box, double dz, std::vector<double>& profile);
 
-/// The horizontal average of the probe φ (fluid.phi = "layer", SPEC §4): the covered
+/// The horizontal average of the probe φ (fluid.phi = "layer", MODEL.md §4): the covered
 /// fraction of a probe of radius `probe_r` centred at height zc, averaged over every
 /// horizontal position: the slab profile convolved with the probe's cross-section, plus
 /// the probe's part below the floor; exact for the binned profile.

@@ -1,6 +1,6 @@
 // Small fixed-size vectors for the engine. Dimension is a template parameter chosen
 // once at the top (2 = disks in the x-z plane, 3 = spheres); the last component is
-// always the vertical z. All quantities in the reduced units of SPEC.md §1.
+// always the vertical z. All quantities in the reduced units of MODEL.md §1.
 #pragma once
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // From the run's dimensionless inputs (Θ, Re*, drag law, s, λ) to the coefficients of
-// the model fluid (SPEC §4), the profile f(φ), and the physical-units input form.
+// the model fluid (MODEL.md §4), the profile f(φ), and the physical-units input form.
 // Reduced units: the mean grain has m = D = g' = 1.
 #pragma once
 
@@ -13,7 +13,7 @@ namespace sedonset {
 
 enum class Drag { kLinear, kQuadratic };
 enum class ReStarConvention { kStudy, kStokes };
-/// The packing fraction a grain sees (SPEC §4): its probe's covered fraction (local,
+/// The packing fraction a grain sees (MODEL.md §4): its probe's covered fraction (local,
 /// the default); the same with the grain itself left out of its probe (others); whole
 /// grains counted whose centres lie in the probe (centres); or the horizontal average of
 /// the probe's covered fraction at the grain's height (layer).
@@ -73,7 +73,7 @@ struct FromPhysical {
 };
 FromPhysical from_physical(const PhysicalInputs& p);
 
-/// The profile f(φ) of SPEC §4 (u = v0 f(φ) x̂).
+/// The profile f(φ) of MODEL.md §4 (u = v0 f(φ) x̂).
 struct FluidProfile {
   double phi_t;
   double phi_m;  ///< 3D only

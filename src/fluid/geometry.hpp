@@ -1,5 +1,5 @@
 // Exact overlap measures of disks and balls, the geometry behind the local packing
-// fraction (SPEC §4) and the slab profiles (SPEC §7). Pure functions; lengths in D.
+// fraction (MODEL.md §4) and the slab profiles (MODEL.md §7). Pure functions; lengths in D.
 #pragma once
 
 #include <algorithm>

@@ -258,7 +258,7 @@ ConfigResult load_config(std::string_view toml_text, std::string_view source,
           "physical.grain_density = {}: must exceed physical.fluid_density = {} (grains must sink)",
           format_value(cfg.values["physical.grain_density"]), format_value(cfg.values["physical.fluid_density"])));
     // Physical input means the grain's real drag, B1 = 3πρ_f ν D: Re* = u*D/ν is then the
-    // "stokes" convention exactly (SPEC §4). The study's √3 convention would give a B1
+    // "stokes" convention exactly (MODEL.md §4). The study's √3 convention would give a B1
     // about 6× off at s = 2.65. A config that names its convention keeps it.
     if (!given.count("fluid.re_star_convention")) cfg.values["fluid.re_star_convention"] = std::string("stokes");
   } else {

@@ -1,4 +1,4 @@
-// Every configuration key: unit, default, allowed range. Units are those of SPEC.md §1
+// Every configuration key: unit, default, allowed range. Units are those of MODEL.md §1
 // (D, m, g', t0 = sqrt(D/g')) unless a key says otherwise.
 #include <fmt/format.h>
 
@@ -175,14 +175,14 @@ const std::vector<KeySpec>& schema() {
       integer("run.sort_interval", 8, 0, 1e6, "builds",
               "neighbor-list builds between spatial re-sorts of the grains (0: never; numerics only)"),
 
-      // The onset ramp (SPEC §6), run.protocol = "onset".
+      // The onset ramp (MODEL.md §6), run.protocol = "onset".
       real1("onset.theta_prep", 0.033, 0.0, 100.0, true, false, "",
             "Θ of the cessation run that prepares the static bed"),
       special("onset.theta_start", Kind::kReal, Missing::kOptional, 0.0, 100.0, true, false, "",
               "first Θ of the ramp (default: onset.theta_prep)"),
       real1("onset.theta_max", 1.0, 0.0, 100.0, true, false, "",
             "top of the ramp: a bed still static there is censored"),
-      real1("onset.step", 0.05, 0.0, 0.05, true, false, "", "ramp step ΔΘ/Θ (SPEC: ΔΘ ≤ 0.05 Θ)"),
+      real1("onset.step", 0.05, 0.0, 0.05, true, false, "", "ramp step ΔΘ/Θ (the study: ΔΘ ≤ 0.05 Θ)"),
       real1("onset.dwell", 20.0, 0.0, 1e7, true, false, "t0", "time at each Θ level"),
       real1("onset.hold_max", 100.0, 0.0, 1e7, true, false, "t0",
             "motion that lasts this long at one level is sustained: the bed failed (Θ_f)"),
@@ -201,11 +201,11 @@ const std::vector<KeySpec>& schema() {
       special("output.profile_height", Kind::kReal, Missing::kDerived, 0.0, 1e6, true, false, "D",
               "top of profiles.csv (derived: 2 fill_height + 2 when not given)"),
 
-      // Study settings (SPEC §8): read by the study commands, ignored by `run`.
+      // Study settings (MODEL.md §8): read by the study commands, ignored by `run`.
       integer("study.members", 10, 1, 10000, "", "runs per (Θ, Re*) level; seeds run.seed + 0 … members − 1"),
       real1("study.mobile_fraction", 0.5, 0.0, 1.0, true, false, "",
             "a level is mobile when at least this fraction of its members still move, a blown-up member counting as "
-            "moving with study.blowup = \"mobile\" (SPEC §8: 0.5)"),
+            "moving with study.blowup = \"mobile\" (MODEL.md §8: 0.5)"),
       choice("study.blowup", "mobile", {"mobile", "error"},
              "a run that blew up (contacts too soft for its grains' speed) is in motion and votes \"moving\" "
              "(mobile), or does not vote and a level whose every member blew up stops the study (error)"),

@@ -1,4 +1,4 @@
-// The study's settings S-1 … S-n (SPEC §9) as TOML, compiled in from presets/*.toml.
+// The study's settings S-1 … S-n (MODEL.md §9) as TOML, compiled in from presets/*.toml.
 #pragma once
 
 #include <string>

@@ -265,7 +265,7 @@ PlanResult make_plan(Config cfg) {
   // The run's length: run.t_max, raised to run.t_max_advective D/v0 where the fluid is
   // slow. At low Re* the grains move at about v0 ≪ sqrt(g'D), so a fixed number of t0 is
   // only a few D/v0 there: beds are still compacting when the run ends and count as
-  // moving (SPEC §6). The floor makes every Re* of a map equally long in the grains' own
+  // moving (MODEL.md §6). The floor makes every Re* of a map equally long in the grains' own
   // time. Without the fluid (or a still fluid) there is no v0 and the floor is off.
   cs.t_max = cfg.real("run.t_max");
   const double adv = cfg.real("run.t_max_advective");

@@ -1,4 +1,4 @@
-// The cessation (mobile → static) protocol of SPEC §6 at constant Θ: run from the
+// The cessation (mobile → static) protocol of MODEL.md §6 at constant Θ: run from the
 // lattice start until the bed stops (max |a_i| < a_thresh and max |v_i| < v_thresh,
 // checked every check_interval) or t_max. Reduced units.
 #pragma once

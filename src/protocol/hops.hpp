@@ -1,4 +1,4 @@
-// Hops of a cessation run (SPEC §7's mobile-layer statistics, VALIDATION.md §f): a hop is
+// Hops of a cessation run (MODEL.md §7's mobile-layer statistics, VALIDATION.md §f): a hop is
 // a contact-free flight of a grain, from the check at which it touches nothing (no grain,
 // not the floor) to the check at which it touches again, lasting at least `min_duration`
 // (0.5 t0 by default: the time to fall D/8 from rest, longer than the free paths between

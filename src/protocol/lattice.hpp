@@ -1,4 +1,4 @@
-// Initial state of a cessation run (SPEC §6): grains in random order on a square
+// Initial state of a cessation run (MODEL.md §6): grains in random order on a square
 // (simple-cubic) lattice of spacing ≥ D_l filling the box from the floor up, with
 // small random velocities. Reduced units.
 #pragma once
@@ -11,7 +11,7 @@
 
 namespace sedonset {
 
-/// Lateral box from N, the fill height H and the nominal bed packing φ_bed (SPEC §2):
+/// Lateral box from N, the fill height H and the nominal bed packing φ_bed (MODEL.md §2):
 /// 2D L_x = N Ā/(φ_bed H); 3D L_x L_y = N V̄/(φ_bed H), L_x = L_y unless one is given
 /// (lx or ly > 0 means "given").
 template <int D>

@@ -1,4 +1,4 @@
-// Observables of SPEC §7: instantaneous samples (flux, mobile grains, energies, maxima)
+// Observables of MODEL.md §7: instantaneous samples (flux, mobile grains, energies, maxima)
 // and time-averaged z profiles from exact slab intersections. Reduced units; the flux
 // q = Σ V_i v_x,i / A is reported as q* = q/sqrt(g' D³), numerically the same here.
 #pragma once

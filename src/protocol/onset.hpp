@@ -1,4 +1,4 @@
-// The onset (static → mobile) protocol of SPEC §6: a static bed (prepared by a cessation
+// The onset (static → mobile) protocol of MODEL.md §6: a static bed (prepared by a cessation
 // run at Θ_prep) is loaded by Θ raised in steps ΔΘ = step·Θ (step ≤ 0.05), dwelling
 // `dwell` at each level. When motion is detected (a_max > a_thresh or v_max > v_thresh)
 // Θ is held until the bed is static again (then the ramp resumes) or until the motion
@@ -86,7 +86,7 @@ struct OnsetResult {
   std::string message;
 };
 
-/// t_m of SPEC §6 from a flux history (t, q): the steady mean is the mean q over
+/// t_m of MODEL.md §6 from a flux history (t, q): the steady mean is the mean q over
 /// t ≥ steady_from; t_m = (first t ≥ t_hold with q ≥ fraction·mean) − t_hold. NaN if the
 /// mean is not positive or no sample is in the window.
 double mobilisation_time(const std::vector<double>& t, const std::vector<double>& q, double t_hold, double steady_from,

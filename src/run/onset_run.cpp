@@ -1,4 +1,4 @@
-// An onset run (SPEC §6, S-M): prepare a static bed by cessation at Θ_prep (new seeds
+// An onset run (MODEL.md §6, S-M): prepare a static bed by cessation at Θ_prep (new seeds
 // until one stops), or read one (onset.bed); then ramp Θ at fixed Re* (protocol/onset.hpp).
 #include <fmt/format.h>
 
@@ -21,7 +21,7 @@ namespace sedonset {
 
 namespace {
 
-/// The engine as the ramp's Bed: Θ changes the fluid coefficients at fixed Re* (SPEC §4:
+/// The engine as the ramp's Bed: Θ changes the fluid coefficients at fixed Re* (MODEL.md §4:
 /// "recomputed at each Θ level, holding Re* constant"), and with them v0 and v_thresh.
 template <int D>
 class EngineBed {

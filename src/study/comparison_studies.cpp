@@ -185,7 +185,7 @@ int run_hysteresis(Executor& ex, const StudyInput& in, const HysteresisOptions& 
                            set.input.source, oo.re_stars.size(), oo.members);
       if (const int rc = run_onset(ex, oi, oo, interrupt, out, log); rc != 0) return rc;
       rows = read_onset_csv(oi.out / "onset.csv");
-      // The large-bed limit of onset (SPEC §8): the Θc of the joint Weibull fit over the
+      // The large-bed limit of onset (MODEL.md §8): the Θc of the joint Weibull fit over the
       // sizes, which run_onset wrote (one row per size, the fit's Θc on each).
       if (std::filesystem::exists(oi.out / "weibull.csv"))
         for (const Row& w : table(oi.out / "weibull.csv", "written by the onset step"))

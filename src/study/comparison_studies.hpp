@@ -1,4 +1,4 @@
-// The studies of SPEC §8 that compare threshold searches (README "Hysteresis, lift and
+// The studies of MODEL.md §8 that compare threshold searches (README "Hysteresis, lift and
 // bed profiles"):
 //   sedonset lift        Θc(Re*) per λ = F_l/F_d, and the constant c of
 //                        Θc(λ) = Θc(0)/(1 + c Θc(0) λ): lift.csv, lift.png

@@ -1,4 +1,4 @@
-// One Θ level of an ensemble (SPEC §8): its members' outcomes and the verdict. Shared by
+// One Θ level of an ensemble (MODEL.md §8): its members' outcomes and the verdict. Shared by
 // threshold (levels.csv) and sweep (sweep.csv), so both report the same columns.
 #pragma once
 
@@ -10,7 +10,7 @@
 
 namespace sedonset {
 
-/// How a level's members vote (SPEC §8): a level is mobile when at least `mobile_fraction`
+/// How a level's members vote (MODEL.md §8): a level is mobile when at least `mobile_fraction`
 /// of its voters still move at the end of their run. A member that blew up (contacts too
 /// soft for the speed of its grains) is in motion: with `blowup_mobile` it votes "moving"
 /// (study.blowup = "mobile", the default); without, it does not vote and a level whose

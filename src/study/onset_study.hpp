@@ -1,4 +1,4 @@
-// `sedonset onset` (SPEC §6, §8): ensembles of onset ramps, per Re* and system size, with
+// `sedonset onset` (MODEL.md §6, §8): ensembles of onset ramps, per Re* and system size, with
 // the executor, resume and progress of every study; then the weakest-link analysis
 // (`sedonset weibull` runs the same analysis on finished onset folders).
 //

@@ -130,7 +130,7 @@ int error_exit(StudyRunner& runner, const std::string& message, std::ostream& lo
 /// A CSV number: 10 significant digits, empty if not finite.
 std::string csv_number(double v);
 
-/// The member's seed: the study's base seed + member index (run.seed of SPEC's "one base
+/// The member's seed: the study's base seed + member index (run.seed of the study's "one base
 /// seed and their index"; Rng seeds through splitmix64, so neighbouring seeds give
 /// unrelated beds). The same seeds at every Θ and Re*: common random numbers make
 /// neighbouring levels comparable.

@@ -152,7 +152,7 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
     }
     const PowerFit fq = fit_flux_vanishing(flux, 200, opt.base_seed + 1000 * gi);
     const PowerFit ft = fit_stopping_divergence(tstop, 200, opt.base_seed + 1000 * gi + 1);
-    // Both Re* conventions of SPEC §4 at this Re* (their ratio does not depend on Θ).
+    // Both Re* conventions of MODEL.md §4 at this Re* (their ratio does not depend on Θ).
     double re_study = NAN, re_stokes = NAN;
     PlanResult pr = plan_from_text(in.config_text, in.source, [&] {
       std::vector<std::string> o = in.overrides;

@@ -1,6 +1,6 @@
 // `sedonset threshold --vary KEY=v1,v2,…`: a threshold study over the cartesian product
 // of configuration values, one search per (combination, Re*), run as the groups of one
-// study (the machinery of plateaus and lift). Reduced units as everywhere (SPEC §1).
+// study (the machinery of plateaus and lift). Reduced units as everywhere (MODEL.md §1).
 #pragma once
 
 #include <string>

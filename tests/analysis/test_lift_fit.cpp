@@ -1,4 +1,4 @@
-// The fit of the lift constant c (SPEC §8) on synthetic thresholds.
+// The fit of the lift constant c (MODEL.md §8) on synthetic thresholds.
 #include <gtest/gtest.h>
 
 #include <cmath>

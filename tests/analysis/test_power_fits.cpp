@@ -1,4 +1,4 @@
-// The two fits of Θc (SPEC §8) on synthetic data drawn from the laws with known answers.
+// The two fits of Θc (MODEL.md §8) on synthetic data drawn from the laws with known answers.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Weakest-link statistics (SPEC §8) on synthetic samples with known parameters.
+// Weakest-link statistics (MODEL.md §8) on synthetic samples with known parameters.
 #include <gtest/gtest.h>
 
 #include <cmath>

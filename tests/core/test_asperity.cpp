@@ -1,4 +1,4 @@
-// Asperity-cluster geometry (SPEC §3): union area and polar moment against closed forms
+// Asperity-cluster geometry (MODEL.md §3): union area and polar moment against closed forms
 // and an independent grid integration, and the geometric friction μ_eff with its inverse.
 #include <gtest/gtest.h>
 
@@ -86,7 +86,7 @@ TEST(Asperity, MuEffMatchesTheTwoAsperityClosedForm) {
   // contact point to the centre make the angle 2 asin(a/d).
   for (double ad : {0.05, 0.1, 0.2, 0.4, 0.6}) EXPECT_NEAR(mu_eff(2, ad), std::tan(2 * std::asin(ad)), 1e-13) << ad;
   EXPECT_NEAR(max_a_over_d(2), std::sqrt(0.5), 1e-12);  // 2 asin(a/d) = 90°
-  // SPEC §9's materials span μ_eff ≈ 0.1 … 2 (n = 5, a/d = 0.1 → 0.110; n = 3, a/d = 0.75 → 2.03).
+  // MODEL.md §9's materials span μ_eff ≈ 0.1 … 2 (n = 5, a/d = 0.1 → 0.110; n = 3, a/d = 0.75 → 2.03).
   EXPECT_NEAR(mu_eff(5, 0.1), 0.110, 5e-4);
   EXPECT_NEAR(mu_eff(3, 0.75), 2.030, 5e-4);
   EXPECT_NEAR(mu_eff(4, 1.0), 2.000, 1e-9);  // square: the angle is atan 2 exactly

@@ -1,4 +1,4 @@
-// The exact local packing fraction against closed forms (SPEC §4): an isolated grain,
+// The exact local packing fraction against closed forms (MODEL.md §4): an isolated grain,
 // touching and overlapping pairs, a grain at the floor, a regular lattice, a grain
 // across the periodic edge, a grain among its own images; the lift asymmetry.
 #include <gtest/gtest.h>

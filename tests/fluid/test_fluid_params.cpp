@@ -1,4 +1,4 @@
-// The (Θ, Re*) → coefficient mapping of SPEC §4 against values worked by hand, its
+// The (Θ, Re*) → coefficient mapping of MODEL.md §4 against values worked by hand, its
 // round trip, the physical-units form and the profile f(φ).
 #include <gtest/gtest.h>
 

@@ -124,7 +124,7 @@ u_star = 0.02
   EXPECT_NEAR(r.plan->fluid_inputs.re_star, 20.0, 1e-12);
   EXPECT_NEAR(r.plan->fluid_inputs.density_ratio, 2.65, 1e-15);
   // Physical input gets the grain's own Stokes drag, B1 = 3πρ_f ν D, which in reduced
-  // units is B1 = 18 sqrt(Θ)/(√s Re*) (SPEC §4).
+  // units is B1 = 18 sqrt(Θ)/(√s Re*) (MODEL.md §4).
   EXPECT_EQ(r.plan->fluid_inputs.convention, ReStarConvention::kStokes);
   EXPECT_NEAR(r.plan->coeffs.B1, 18.0 * std::sqrt(0.0247120) / (std::sqrt(2.65) * 20.0), 1e-6);
   EXPECT_NEAR(r.plan->coeffs.re_star_stokes, 20.0, 1e-9);

@@ -1,4 +1,4 @@
-// Asperity clusters as rigid grains (SPEC §3, 2D): elastic collisions conserve energy,
+// Asperity clusters as rigid grains (MODEL.md §3, 2D): elastic collisions conserve energy,
 // linear and angular momentum; a cluster resting in another's groove starts to move at
 // the load ratio that μ_eff predicts; a bed of clusters settles on the floor with both
 // integrators.

@@ -1,5 +1,5 @@
 // Head-on binary collisions and floor bounces against the closed-form restitution and
-// duration of the linear spring-dashpot (SPEC §3), at the default dt = τ_c/30.
+// duration of the linear spring-dashpot (MODEL.md §3), at the default dt = τ_c/30.
 #include <gtest/gtest.h>
 
 #include <cmath>

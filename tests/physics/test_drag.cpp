@@ -1,5 +1,5 @@
 // A single grain in the model fluid against the exact solutions of its equation of
-// motion m dV/dt = B1 w + B2 |w| w, w = u − V (SPEC §4).
+// motion m dV/dt = B1 w + B2 |w| w, w = u − V (MODEL.md §4).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -94,7 +94,7 @@ TEST(Drag, TerminalVelocityQuadratic) {
 TEST(Drag, TerminalVelocityLinear) { settles_at_terminal_velocity<3>(0.8, 0.0); }
 
 TEST(Lift, ForceIsLambdaTimesTheDragScaleTimesL) {
-  // F_lift = λ (B1_i v0 + B2_i v0²) l_i ẑ (SPEC §4): two engines that differ only in λ
+  // F_lift = λ (B1_i v0 + B2_i v0²) l_i ẑ (MODEL.md §4): two engines that differ only in λ
   // differ in f_z by exactly that, grain by grain.
   Grains<3> g;
   for (int k = 0; k < 3; ++k)

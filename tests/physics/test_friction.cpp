@@ -1,4 +1,4 @@
-// Cundall–Strack friction (SPEC §3) against analytic results and invariants: the law's
+// Cundall–Strack friction (MODEL.md §3) against analytic results and invariants: the law's
 // stick and slip, a grain pressed on a (heavy) grain and pushed by a slowly growing
 // tangential load, sliding collisions whose tangential impulse is μ times the normal
 // impulse while linear and angular momentum are conserved to round-off (2D and 3D),

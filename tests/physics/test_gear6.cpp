@@ -1,4 +1,4 @@
-// Gear's sixth-order predictor–corrector (SPEC §5) against the exact motion of a grain
+// Gear's sixth-order predictor–corrector (MODEL.md §5) against the exact motion of a grain
 // bouncing gently on the floor spring, its convergence order, and Verlet on a frictional
 // 2D bed.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The onset ramp of SPEC §6 on scripted fake beds (no engine): the steps, the hold on
+// The onset ramp of MODEL.md §6 on scripted fake beds (no engine): the steps, the hold on
 // motion, the resume when the bed stops again, failure, censoring, blow-up, and t_m.
 #include <gtest/gtest.h>
 

@@ -111,7 +111,7 @@ TEST(HysteresisStudy, OnsetAboveCessationForBothConfigs) {
     EXPECT_EQ(num(row, "onset_members"), 3);
     EXPECT_EQ(num(row, "onset_mobilised"), 3);
     // Static beds resist more than mobile beds can be kept moving: the onset level lies
-    // above the cessation threshold (the hysteresis of SPEC §8): for these seeds by 65 %
+    // above the cessation threshold (the hysteresis of MODEL.md §8): for these seeds by 65 %
     // (linear drag, e_n = 0.5) and 8 % (quadratic, e_n = 0.9).
     EXPECT_GT(num(row, "onset_over_cessation"), 1.0) << row.at("set");
     EXPECT_NEAR(num(row, "onset_over_cessation"), num(row, "onset_theta_f_mean") / num(row, "theta_c"), 1e-8);
@@ -127,7 +127,7 @@ TEST(HysteresisStudy, OnsetAboveCessationForBothConfigs) {
 
 TEST(HysteresisStudy, SeveralOnsetSizesGiveTheJointWeibullThreshold) {
   // --onset-sizes W1,W2: the onset part ramps beds of both lengths, and hysteresis.csv
-  // carries the joint Weibull fit's Θc over them (the large-bed limit of onset, SPEC §8),
+  // carries the joint Weibull fit's Θc over them (the large-bed limit of onset, MODEL.md §8),
   // the same number as the onset step's own weibull.csv; with one size it stays empty.
   const auto dir = testkit::temp_dir("hysteresis_sizes");
   const auto cfg = write_config(dir, "tiny.toml", kTiny).string();

@@ -198,7 +198,7 @@ TEST(Study, MobileFractionSetsTheVerdict) {
   EXPECT_FALSE(summarise_level(level(3, 2, 0), four_in_five).mobile);
   EXPECT_TRUE(summarise_level(level(4, 1, 0), four_in_five).mobile);
   EXPECT_TRUE(summarise_level(level(4, 1, 3), four_in_five).mobile);  // failed members do not vote
-  EXPECT_TRUE(summarise_level(level(2, 2, 0), half).mobile);          // a tie is mobile (SPEC: "at least half")
+  EXPECT_TRUE(summarise_level(level(2, 2, 0), half).mobile);          // a tie is mobile (the study: "at least half")
   EXPECT_FALSE(summarise_level(level(0, 0, 5), half).mobile);
   EXPECT_FALSE(summarise_level(level(0, 0, 5), half).decided);  // no voter: the study stops
   EXPECT_DOUBLE_EQ(summarise_level(level(1, 3, 1), half).fraction_moving, 0.25);

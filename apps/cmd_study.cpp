@@ -53,6 +53,57 @@ struct StudyArgs {
   long stop_after = -1;
 };
 
+/// A study option that is also a [study] key: the command line's value becomes an
+/// override, and the resolved config's value (from the file, or the override) is read
+/// back into the option.
+struct ListOption {
+  const char* key;
+  std::vector<double>* reals = nullptr;
+  std::vector<std::string>* texts = nullptr;
+  std::string* text = nullptr;
+  double* real = nullptr;  ///< unset below 0
+  int* integer = nullptr;  ///< unset at 0
+
+  std::string as_override() const {
+    if (reals && !reals->empty()) return fmt::format("{}={}", key, format_value(Value{*reals}));
+    if (texts && !texts->empty()) return fmt::format("{}={}", key, format_value(Value{*texts}));
+    if (text && !text->empty()) return fmt::format("{}={}", key, format_value(Value{*text}));
+    if (real && *real >= 0) return fmt::format("{}={}", key, format_value(Value{*real}));
+    if (integer && *integer > 0) return fmt::format("{}={}", key, *integer);
+    return "";
+  }
+  void read_back(const Config& c) const {
+    if (!c.has(key)) return;
+    if (reals) *reals = c.reals(key);
+    if (texts) *texts = c.texts(key);
+    if (text) *text = c.text(key);
+    if (real) *real = c.real(key);
+    if (integer) *integer = static_cast<int>(c.integer(key));
+  }
+};
+
+std::vector<ListOption> list_options(StudyArgs& a) {
+  std::vector<ListOption> l;
+  auto reals = [&](const char* k, std::vector<double>& v) { l.push_back({k, &v, nullptr, nullptr, nullptr, nullptr}); };
+  auto texts = [&](const char* k, std::vector<std::string>& v) {
+    l.push_back({k, nullptr, &v, nullptr, nullptr, nullptr});
+  };
+  reals("study.re_stars", a.re_star);
+  reals("study.thetas", a.theta);
+  reals("study.mu", a.mu);
+  texts("study.materials", a.materials);
+  texts("study.vary", a.vary);
+  reals("study.lambdas", a.lambdas);
+  reals("study.restitutions", a.restitutions);
+  reals("study.sizes", a.sizes);
+  reals("study.onset_sizes", a.onset_sizes);
+  texts("study.beds", a.beds);
+  l.push_back({"study.reference", nullptr, nullptr, &a.reference, nullptr, nullptr});
+  l.push_back({"study.theta_c", nullptr, nullptr, nullptr, &a.theta_c, nullptr});
+  l.push_back({"study.onset_members", nullptr, nullptr, nullptr, nullptr, &a.onset_members});
+  return l;
+}
+
 /// Restores the previous SIGINT/SIGTERM handlers and shuts MPI down on every path out.
 struct StudyScope {
   using Handler = void (*)(int);
@@ -242,6 +293,11 @@ int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostr
   if (a.tol > 0) a.set.push_back(fmt::format("study.tol={:.17g}", a.tol));
   if (a.fit_levels >= 0) a.set.push_back(fmt::format("study.fit_levels={}", a.fit_levels));
   if (a.seed >= 0) a.set.push_back(fmt::format("run.seed={}", a.seed));
+  // Every study option is a [study] key: the command line's lists are shorthand for them,
+  // checked like config values, and the study folder's config.toml holds them.
+  const std::vector<ListOption> lists = list_options(a);
+  for (const ListOption& l : lists)
+    if (const std::string o = l.as_override(); !o.empty()) a.set.push_back(o);
   std::string text, stem;
   if (!read_config_source(a.config, text, stem, err)) return 2;
   PlanResult pr = plan_from_text(text, a.config, a.set);
@@ -250,11 +306,8 @@ int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostr
     return 2;
   }
   const Config& c = pr.plan->config;
+  for (const ListOption& l : lists) l.read_back(c);
   std::vector<std::string> errors;
-  for (double v : a.re_star)
-    if (!(v > 0.0 && v <= 1e7)) errors.push_back(fmt::format("--re-star {:g}: every Re* must be in (0, 1e7]", v));
-  for (double v : a.theta)
-    if (!(v > 0.0 && v <= 100.0)) errors.push_back(fmt::format("--theta {:g}: every Θ must be in (0, 100]", v));
   SearchSettings ss;
   ss.theta_lo = c.real("study.theta_lo");
   ss.theta_hi = c.real("study.theta_hi");

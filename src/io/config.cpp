@@ -18,7 +18,18 @@ std::string format_value(const Value& v) {
     if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
     return s;
   }
-  return "\"" + std::get<std::string>(v) + "\"";
+  auto quoted = [](const std::string& s) {
+    std::string q = "\"";
+    for (char c : s) q += c == '"' || c == '\\' ? std::string("\\") + c : std::string(1, c);
+    return q + "\"";
+  };
+  if (const auto* s = std::get_if<std::string>(&v)) return quoted(*s);
+  std::string out = "[";
+  if (const auto* l = std::get_if<std::vector<double>>(&v))
+    for (std::size_t k = 0; k < l->size(); ++k) out += (k ? ", " : "") + format_value(Value{(*l)[k]});
+  if (const auto* l = std::get_if<std::vector<std::string>>(&v))
+    for (std::size_t k = 0; k < l->size(); ++k) out += (k ? ", " : "") + quoted((*l)[k]);
+  return out + "]";
 }
 
 double Config::real(const std::string& key) const {
@@ -29,6 +40,12 @@ double Config::real(const std::string& key) const {
 std::int64_t Config::integer(const std::string& key) const { return std::get<std::int64_t>(values.at(key)); }
 const std::string& Config::text(const std::string& key) const { return std::get<std::string>(values.at(key)); }
 bool Config::flag(const std::string& key) const { return std::get<bool>(values.at(key)); }
+const std::vector<double>& Config::reals(const std::string& key) const {
+  return std::get<std::vector<double>>(values.at(key));
+}
+const std::vector<std::string>& Config::texts(const std::string& key) const {
+  return std::get<std::vector<std::string>>(values.at(key));
+}
 bool Config::is_auto(const std::string& key) const {
   const auto* s = std::get_if<std::string>(&values.at(key));
   return s && *s == "auto";
@@ -61,6 +78,24 @@ std::optional<Value> from_node(const toml::node& n) {
   if (auto i = n.as_integer()) return Value{i->get()};
   if (auto d = n.as_floating_point()) return Value{d->get()};
   if (auto s = n.as_string()) return Value{s->get()};
+  if (auto a = n.as_array()) {
+    // A list of numbers, or of strings; an empty or mixed one is left to the key's check.
+    std::vector<double> nums;
+    std::vector<std::string> texts;
+    for (const toml::node& e : *a) {
+      if (auto i = e.as_integer())
+        nums.push_back(static_cast<double>(i->get()));
+      else if (auto d = e.as_floating_point())
+        nums.push_back(d->get());
+      else if (auto s = e.as_string())
+        texts.push_back(s->get());
+      else
+        return std::nullopt;
+    }
+    if (!nums.empty() && !texts.empty()) return std::nullopt;
+    if (!texts.empty()) return Value{texts};
+    return Value{nums};
+  }
   return std::nullopt;
 }
 
@@ -70,6 +105,8 @@ std::string describe(const KeySpec& k) {
       return "must be true or false";
     case Kind::kText:
       return "must be a string";
+    case Kind::kTextList:
+      return "must be a non-empty list of strings";
     case Kind::kChoice: {
       std::string s = "must be one of";
       for (const auto& c : k.choices) s += " \"" + c + "\"";
@@ -77,6 +114,9 @@ std::string describe(const KeySpec& k) {
     }
     default: {
       auto num = [](double v) { return std::isinf(v) ? std::string("inf") : fmt::format("{:g}", v); };
+      if (k.kind == Kind::kRealList)
+        return fmt::format("must be a non-empty list of numbers, each in {}{}, {}{}", k.lo_open ? "(" : "[", num(k.lo),
+                           num(k.hi), k.hi_open || std::isinf(k.hi) ? ")" : "]");
       return fmt::format("must be {}{}in {}{}, {}{}", k.kind == Kind::kRealOrAuto ? "\"auto\" or a number " : "",
                          k.kind == Kind::kInt ? "an integer " : "", k.lo_open ? "(" : "[", num(k.lo), num(k.hi),
                          k.hi_open || std::isinf(k.hi) ? ")" : "]");
@@ -106,6 +146,22 @@ std::optional<std::string> check(const KeySpec& k, Value& v) {
       if (!i) return shown + ": " + describe(k);
       const auto x = static_cast<double>(*i);
       if (x < k.lo || x > k.hi) return shown + ": " + describe(k);
+      return std::nullopt;
+    }
+    case Kind::kRealList: {
+      if (const auto* i = std::get_if<std::int64_t>(&v)) v = std::vector<double>{static_cast<double>(*i)};
+      if (const auto* d = std::get_if<double>(&v)) v = std::vector<double>{*d};
+      const auto* l = std::get_if<std::vector<double>>(&v);
+      if (!l || l->empty()) return shown + ": " + describe(k);
+      for (double x : *l)
+        if (!(std::isfinite(x) && (k.lo_open ? x > k.lo : x >= k.lo) && (k.hi_open ? x < k.hi : x <= k.hi)))
+          return shown + ": " + describe(k);
+      return std::nullopt;
+    }
+    case Kind::kTextList: {
+      if (const auto* s = std::get_if<std::string>(&v)) v = std::vector<std::string>{*s};
+      const auto* l = std::get_if<std::vector<std::string>>(&v);
+      if (!l || l->empty()) return shown + ": " + describe(k);
       return std::nullopt;
     }
     case Kind::kRealOrAuto:
@@ -156,7 +212,10 @@ ConfigResult load_config(std::string_view toml_text, std::string_view source,
       return;
     }
     if (!v) {
-      err.push_back(fmt::format("{}: must be a number, string or boolean, not a table or array{}", key, where));
+      err.push_back(
+          fmt::format("{}: must be a number, string, boolean or a list of numbers or of strings, not a "
+                      "table or a mixed list{}",
+                      key, where));
       return;
     }
     given[key] = *v;

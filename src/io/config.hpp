@@ -15,10 +15,12 @@
 
 namespace sedonset {
 
-using Value = std::variant<bool, std::int64_t, double, std::string>;
+using Value = std::variant<bool, std::int64_t, double, std::string, std::vector<double>, std::vector<std::string>>;
 
 /// kRealOrAuto: a number in the key's range, or the string "auto" (the plan derives it).
-enum class Kind { kBool, kInt, kReal, kRealOrAuto, kChoice, kText };
+/// kRealList: a non-empty list of numbers, each in the key's range (a single number is a
+/// list of one); kTextList: a non-empty list of strings (TOML arrays, `--set k=[a, b]`).
+enum class Kind { kBool, kInt, kReal, kRealOrAuto, kChoice, kText, kRealList, kTextList };
 enum class Missing {
   kDefault,   ///< a default applies
   kRequired,  ///< must be given
@@ -55,6 +57,8 @@ class Config {
   std::int64_t integer(const std::string& key) const;
   const std::string& text(const std::string& key) const;
   bool flag(const std::string& key) const;
+  const std::vector<double>& reals(const std::string& key) const;
+  const std::vector<std::string>& texts(const std::string& key) const;
   /// A kRealOrAuto key given as "auto".
   bool is_auto(const std::string& key) const;
   bool has(const std::string& key) const { return values.count(key) != 0; }

@@ -48,6 +48,10 @@ KeySpec flag(std::string key, bool d, std::string doc) {
   return {std::move(key), Kind::kBool, Missing::kDefault, Value{d}, Value{d}, 0, 0, false, false, {}, 0, "",
           std::move(doc)};
 }
+KeySpec list(std::string key, Kind kind, double lo, double hi, bool lo_open, std::string unit, std::string doc) {
+  return {std::move(key),  kind,          Missing::kOptional, std::nullopt, std::nullopt, lo, hi, lo_open, false, {}, 0,
+          std::move(unit), std::move(doc)};
+}
 KeySpec only(KeySpec k, int dim) {
   k.only_dim = dim;
   return k;
@@ -231,6 +235,34 @@ const std::vector<KeySpec>& schema() {
       integer(
           "study.bootstrap", 200, 10, 100000, "",
           "bootstrap resamples: the Weibull fit's intervals and goodness-of-fit test, the lift constant's interval"),
+      // The studies' lists: each command-line list is shorthand for one of these
+      // (`--re-star 0.1,1` is `--set study.re_stars=[0.1,1]`), so a study folder's
+      // config.toml reproduces the whole study.
+      list("study.re_stars", Kind::kRealList, 0.0, 1e7, true, "",
+           "the Re* values of a study (--re-star; absent: re_star_points log-spaced from re_star_min to "
+           "re_star_max; plateaus 0.1 and 100; onset fluid.re_star)"),
+      list("study.thetas", Kind::kRealList, 0.0, 100.0, true, "", "the Θ values of `sweep` (--theta)"),
+      list("study.mu", Kind::kRealList, 0.0, 100.0, false, "",
+           "plateaus: Cundall–Strack μ values (--mu; absent, with no materials: 1e-4, 0.01, 0.1, 0.3, 1, 5)"),
+      list("study.materials", Kind::kTextList, 0, 0, false, "",
+           "plateaus: asperity materials \"n:a/d\" (--materials; absent, with no μ: the study's 13, in 2D)"),
+      list("study.vary", Kind::kTextList, 0, 0, false, "",
+           "threshold: axes \"KEY=v1,v2,…\" whose cartesian product makes the groups (--vary)"),
+      list("study.lambdas", Kind::kRealList, 0.0, 100.0, false, "",
+           "lift: λ values, 0 among them (--lambda; absent: 0, 1, 2, 3)"),
+      list("study.restitutions", Kind::kRealList, 0.0, 1.0, true, "",
+           "hysteresis: e_n values (--restitution; absent: 0.1, 0.2, 0.5, 0.8, 0.9)"),
+      list("study.sizes", Kind::kRealList, 0.0, 1e6, true, "D",
+           "onset: W or H values of the beds (--sizes; absent: size_points from size_min to size_max)"),
+      list("study.onset_sizes", Kind::kRealList, 0.0, 1e6, true, "D",
+           "hysteresis: W or H of the onset beds (--onset-sizes; absent: the config's box)"),
+      integer("study.onset_members", 0, 0, 100000, "",
+              "hysteresis: onset ramps per (e_n, Re*) (--onset-members; 0: study.members)"),
+      special("study.theta_c", Kind::kReal, Missing::kOptional, 0.0, 100.0, true, false, "",
+              "onset: Θc of the Weibull excess Θ_f − Θc (--theta-c; absent: fitted)"),
+      special("study.reference", Kind::kText, Missing::kOptional, 0, 0, false, false, "",
+              "hysteresis: a second config whose cessation Θc is compared (--reference)"),
+      list("study.beds", Kind::kTextList, 0, 0, false, "", "onset: a prepared bed file (bed.xyz) per member (--bed)"),
   };
   return keys;
 }
@@ -265,6 +297,8 @@ std::string schema_markdown() {
       for (const auto& c : k.choices) allowed += (allowed.empty() ? "" : ", ") + ("`" + c + "`");
     } else if (k.kind == Kind::kBool) {
       allowed = "true, false";
+    } else if (k.kind == Kind::kTextList) {
+      allowed = "a list of strings";
     } else if (k.kind == Kind::kText) {
       allowed = "a file path";
     } else {
@@ -273,6 +307,7 @@ std::string schema_markdown() {
           fmt::format("{}{}, {}{}", k.lo_open ? "(" : "[", num(k.lo), num(k.hi), k.hi_open || k.hi == kInf ? ")" : "]");
       if (k.kind == Kind::kInt) allowed += " integer";
       if (k.kind == Kind::kRealOrAuto) allowed = "`auto` or " + allowed;
+      if (k.kind == Kind::kRealList) allowed = "a list, each in " + allowed;
     }
     if (k.only_dim) allowed += fmt::format("; {}D only", k.only_dim);
     out += fmt::format("| `{}` | {} | {} | {} | {} |\n", k.key, k.unit.empty() ? "–" : k.unit, def, allowed, k.doc);

@@ -293,3 +293,31 @@ TEST(Config, AutoStiffnessBadInput) {
                                          "fluid.theta=1", "contact.auto_overlap=0.01"});
   EXPECT_TRUE(any_contains(huge, "above the limit 1e9")) << (huge.empty() ? "" : huge.front());
 }
+
+TEST(Config, ListKeysParseCheckAndRoundTrip) {
+  // A TOML array, an override list, or a single number (a list of one).
+  const PlanResult file =
+      plan_from_text(std::string(kMinimal) + "[study]\nre_stars = [0.3, 190]\nmaterials = [\"3:0.4\", \"5:0.1\"]\n",
+                     "t", {"study.lambdas=[0, 2.5]", "study.thetas=0.2"});
+  ASSERT_TRUE(file.plan) << file.errors.front();
+  const Config& c = file.plan->config;
+  EXPECT_EQ(c.reals("study.re_stars"), (std::vector<double>{0.3, 190.0}));
+  EXPECT_EQ(c.texts("study.materials"), (std::vector<std::string>{"3:0.4", "5:0.1"}));
+  EXPECT_EQ(c.reals("study.lambdas"), (std::vector<double>{0.0, 2.5}));
+  EXPECT_EQ(c.reals("study.thetas"), (std::vector<double>{0.2}));
+  const std::string toml = resolved_toml(*file.plan);
+  EXPECT_NE(toml.find("re_stars = [0.3, 190.0]"), std::string::npos) << toml;
+  EXPECT_NE(toml.find("materials = [\"3:0.4\", \"5:0.1\"]"), std::string::npos) << toml;
+  const PlanResult back = plan_from_text(toml, "config.toml", {});
+  ASSERT_TRUE(back.plan) << back.errors.front();
+  EXPECT_EQ(resolved_toml(*back.plan), toml);
+  // Each element is checked against the key's range; empty and mixed lists are errors.
+  const auto e = errors_of(
+      kMinimal, {"study.re_stars=[1, -2]", "study.restitutions=[]", "study.mu=[1, \"a\"]", "study.materials=[1, 2]"});
+  EXPECT_TRUE(any_contains(e, "study.re_stars = [1.0, -2.0]: must be a non-empty list of numbers, each in (0, 1e+07]"));
+  EXPECT_TRUE(any_contains(e, "study.restitutions = []: must be a non-empty list of numbers, each in (0, 1]"));
+  EXPECT_TRUE(any_contains(e, "study.mu: must be a number, string, boolean or a list"));
+  EXPECT_TRUE(any_contains(e, "study.materials = [1.0, 2.0]: must be a non-empty list of strings"));
+  // A list where a number belongs is an error too.
+  EXPECT_TRUE(any_contains(errors_of(kMinimal, {"fluid.b=[1, 2]"}), "fluid.b = [1.0, 2.0]: must be in (0, 100]"));
+}

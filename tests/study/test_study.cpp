@@ -139,7 +139,10 @@ TEST(Study, BadStudyInputIsAClearError) {
   const auto cfg = tiny_config(dir).string();
   auto r = cli({"threshold", cfg, "--re-star", "10,-1", "--out", (dir / "x").string()});
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("--re-star -1: every Re* must be in (0, 1e7]"), std::string::npos) << r.err;
+  // --re-star is shorthand for study.re_stars, checked like any config value.
+  EXPECT_NE(r.err.find("study.re_stars = [10.0, -1.0]: must be a non-empty list of numbers, each in (0, 1e+07]"),
+            std::string::npos)
+      << r.err;
   r = cli(
       {"threshold", cfg, "--set", "study.theta_lo=0.5", "--set", "study.theta_hi=0.2", "--out", (dir / "x").string()});
   EXPECT_EQ(r.code, 2);
@@ -255,4 +258,24 @@ TEST(Study, BlownUpRunsCountAsMovingAndTheBracketSaysSo) {
   EXPECT_EQ(e.code, 2);
   EXPECT_NE(e.err.find("every run at Re* = 10, Θ = 0.3 blew up"), std::string::npos) << e.err;
   EXPECT_NE(e.err.find("study.blowup = \"mobile\""), std::string::npos) << e.err;
+}
+
+TEST(Study, TheStudyFoldersConfigReproducesTheStudy) {
+  // Every study option is a [study] key: the lists given on the command line land in the
+  // study folder's config.toml, and running that file alone gives the same study.
+  const auto dir = testkit::temp_dir("study_reproduce");
+  const auto cfg = tiny_config(dir);
+  const auto a = cli({"threshold", cfg.string(), "--re-star", "10,3", "--members", "2", "--vary",
+                      "contact.restitution=0.5,0.9", "--out", (dir / "a").string(), "--no-plot", "--quiet"});
+  ASSERT_EQ(a.code, 0) << a.err;
+  const std::string toml = read_file(dir / "a" / "config.toml");
+  EXPECT_NE(toml.find("re_stars = [10.0, 3.0]"), std::string::npos) << toml;  // as given; the study sorts them
+  EXPECT_NE(toml.find("vary = [\"contact.restitution=0.5,0.9\"]"), std::string::npos) << toml;
+  EXPECT_NE(toml.find("members = 2"), std::string::npos) << toml;
+  const auto b =
+      cli({"threshold", (dir / "a" / "config.toml").string(), "--out", (dir / "b").string(), "--no-plot", "--quiet"});
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_EQ(read_file(dir / "a" / "threshold.csv"), read_file(dir / "b" / "threshold.csv"));
+  EXPECT_EQ(read_file(dir / "a" / "levels.csv"), read_file(dir / "b" / "levels.csv"));
+  EXPECT_EQ(read_file(dir / "a" / "config.toml"), read_file(dir / "b" / "config.toml"));
 }

@@ -10,7 +10,6 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 #include <thread>
 
 #include "command.hpp"
@@ -21,6 +20,7 @@
 #include "study/comparison_studies.hpp"
 #include "study/executor.hpp"
 #include "study/onset_study.hpp"
+#include "study/plateau_study.hpp"
 #include "study/plots.hpp"
 #include "study/threshold_study.hpp"
 #include "study/vary.hpp"
@@ -131,82 +131,6 @@ std::vector<double> default_re_stars(const Config& c) {
     out.push_back(std::stod(fmt::format("{:.2g}", v)));  // two digits: readable folder names
   }
   return out;
-}
-
-/// One friction setting of the plateau study (MODEL.md §8): Cundall–Strack at μ, or an
-/// asperity material (n, a/d).
-struct PlateauSetting {
-  std::string label, friction;
-  double mu = 0.0;
-  int asperities = 0;
-  double a_over_d = 0.0, mu_eff = 0.0;
-  std::vector<std::string> overrides;
-};
-
-std::vector<PlateauSetting> plateau_settings(std::vector<double> mu, std::vector<std::string> materials, int dim,
-                                             std::vector<std::string>& errors) {
-  if (mu.empty() && materials.empty()) {
-    mu = {1e-4, 1e-2, 0.1, 0.3, 1.0, 5.0};  // MODEL.md §9: μ from 1e-4 to 5
-    if (dim == 2)                           // MODEL.md §9's asperity materials
-      materials = {"2:0.1", "2:0.2",  "2:0.4", "3:0.2", "3:0.4", "3:0.5", "3:0.75",
-                   "4:0.5", "4:0.75", "4:1",   "5:0.1", "5:0.4", "5:0.6"};
-  }
-  std::vector<PlateauSetting> out;
-  for (double m : mu) {
-    if (!(m >= 0.0 && m <= 100.0)) {
-      errors.push_back(fmt::format("--mu {:g}: every μ must be in [0, 100]", m));
-      continue;
-    }
-    PlateauSetting p;
-    p.label = fmt::format("cs_mu{:g}", m);
-    p.friction = "cundall-strack";
-    p.mu = m;
-    p.overrides = {"contact.friction=\"cundall-strack\"", fmt::format("contact.mu={:.17g}", m)};
-    out.push_back(p);
-  }
-  for (const std::string& mat : materials) {
-    const auto colon = mat.find(':');
-    try {
-      if (colon == std::string::npos) throw std::invalid_argument("expected N:A_OVER_D, e.g. 3:0.4");
-      PlateauSetting p;
-      p.asperities = std::stoi(mat.substr(0, colon));
-      p.a_over_d = std::stod(mat.substr(colon + 1));
-      if (dim != 2) throw std::invalid_argument("asperity clusters are 2D only (system.dim = 2)");
-      p.mu_eff = mu_eff(p.asperities, p.a_over_d);
-      p.label = fmt::format("asp_n{}_ad{:g}", p.asperities, p.a_over_d);
-      p.friction = "asperity";
-      p.overrides = {"contact.friction=\"asperity\"", fmt::format("grain.asperities={}", p.asperities),
-                     fmt::format("grain.a_over_d={:.17g}", p.a_over_d)};
-      out.push_back(p);
-    } catch (const std::exception& e) {
-      errors.push_back(fmt::format("--materials {}: {}", mat, e.what()));
-    }
-  }
-  return out;
-}
-
-/// plateaus.csv: threshold.csv's rows joined with their friction settings.
-void write_plateaus_csv(const std::filesystem::path& dir, const std::vector<PlateauSetting>& settings) {
-  std::istringstream in(read_file(dir / "threshold.csv"));
-  std::string line, csv = "group,friction,mu,asperities,a_over_d,mu_eff,re_star,theta_c,theta_lo,theta_hi,state,runs\n";
-  std::getline(
-      in, line);  // header:
-                  // group,re_star,re_star_study,re_star_stokes,theta_c,theta_lo,theta_hi,state,members,levels,runs,...
-  while (std::getline(in, line)) {
-    std::vector<std::string> c;
-    std::stringstream ls(line);
-    for (std::string x; std::getline(ls, x, ',');) c.push_back(x);
-    if (c.size() < 11) continue;
-    for (const PlateauSetting& s : settings)
-      if (s.label == c[0]) {
-        const bool cs = s.friction == "cundall-strack";
-        csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", s.label, s.friction,
-                           cs ? fmt::format("{:g}", s.mu) : "", cs ? "" : std::to_string(s.asperities),
-                           cs ? "" : fmt::format("{:g}", s.a_over_d), cs ? "" : fmt::format("{:.10g}", s.mu_eff), c[1],
-                           c[4], c[5], c[6], c[7], c[10]);
-      }
-  }
-  write_file_atomic(dir / "plateaus.csv", csv);
 }
 
 /// The onset study's own settings (sizes, beds, Θc) on top of the common ones.

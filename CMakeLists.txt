@@ -115,7 +115,7 @@ if(SEDONSET_MPI)
   target_link_libraries(sedonset_study PUBLIC MPI::MPI_CXX)
 endif()
 
-sedonset_library(sedonset_cli apps/cli.cpp apps/command.cpp apps/cmd_run.cpp apps/cmd_study.cpp apps/cmd_analysis.cpp
+sedonset_library(sedonset_cli apps/cli.cpp apps/command.cpp apps/cmd_run.cpp apps/cmd_study.cpp apps/study_args.cpp apps/cmd_analysis.cpp
                  apps/cmd_phi_layers.cpp)
 target_link_libraries(sedonset_cli PUBLIC sedonset_study CLI11::CLI11)
 add_executable(sedonset apps/main.cpp)

@@ -294,7 +294,7 @@ int run_onset(Executor& ex, const StudyInput& in, const OnsetStudyOptions& opt, 
                               : r.message.empty() ? ""
                                                   : ": " + r.message));
     }
-    runner.write_runs_csv();
+    runner.append_runs_csv();
   }
   if (runner.interrupted()) return interrupted_exit(runner, in, log);
   runner.write_runs_csv();

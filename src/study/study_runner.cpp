@@ -4,7 +4,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <ostream>
+#include <stdexcept>
 
 #include "io/files.hpp"
 #include "io/run_output.hpp"
@@ -84,6 +86,7 @@ std::vector<MemberResult> StudyRunner::wait() {
       if (input_.stop_after >= 0 && static_cast<long>(fresh_) >= input_.stop_after) interrupt_->store(true);
     }
     done_[{m.key.group, m.key.sequence, m.key.member}] = m;
+    unwritten_.push_back({m.key.group, m.key.sequence, m.key.member});
     out.push_back(std::move(m));
   }
   if (input_.progress) draw_progress();
@@ -127,29 +130,50 @@ std::vector<MemberResult> StudyRunner::results() const {
   return out;
 }
 
-void StudyRunner::write_runs_csv() const {
-  if (onset_) {
-    std::string csv = group_header() + "re_star,member,seed,status,theta_f,t_m,t_end,wall_seconds,dir\n";
-    for (const auto& [k, m] : done_) {
-      const RunRecord& r = m.record;
-      csv += group_cells(m.key.group);
-      csv += fmt::format("{:.10g},{},{},{},{},{},{:.10g},{:.3f},{}\n", m.key.re_star, m.key.member, m.key.seed,
-                         r.status, csv_number(r.theta_f), csv_number(r.t_m), r.t_end, r.wall_seconds,
-                         std::filesystem::relative(run_dir(m.key), input_.out).string());
-    }
-    write_file_atomic(input_.out / "runs.csv", csv);
+std::string StudyRunner::runs_header() const {
+  return group_header() + (onset_ ? "re_star,member,seed,status,theta_f,t_m,t_end,wall_seconds,dir\n"
+                                  : "re_star,theta,member,seed,status,stopped,t_stop,t_end,q_star,wall_seconds,dir\n");
+}
+
+std::string StudyRunner::runs_row(const MemberResult& m) const {
+  const RunRecord& r = m.record;
+  const std::string dir = std::filesystem::relative(run_dir(m.key), input_.out).string();
+  if (onset_)
+    return group_cells(m.key.group) + fmt::format("{:.10g},{},{},{},{},{},{:.10g},{:.3f},{}\n", m.key.re_star,
+                                                  m.key.member, m.key.seed, r.status, csv_number(r.theta_f),
+                                                  csv_number(r.t_m), r.t_end, r.wall_seconds, dir);
+  const std::string t_stop = r.t_stop >= 0 ? fmt::format("{:.10g}", r.t_stop) : "";
+  return group_cells(m.key.group) + fmt::format("{:.10g},{:.10g},{},{},{},{},{},{:.10g},{:.10g},{:.3f},{}\n",
+                                                m.key.re_star, m.key.theta, m.key.member, m.key.seed, r.status,
+                                                r.status == "stopped" ? "true" : "false", t_stop, r.t_end, r.q_star,
+                                                r.wall_seconds, dir);
+}
+
+void StudyRunner::append_runs_csv() {
+  if (!runs_csv_started_) {
+    write_runs_csv();
     return;
   }
-  std::string csv = group_header() + "re_star,theta,member,seed,status,stopped,t_stop,t_end,q_star,wall_seconds,dir\n";
-  for (const auto& [k, m] : done_) {
-    const RunRecord& r = m.record;
-    csv += group_cells(m.key.group);
-    const std::string t_stop = r.t_stop >= 0 ? fmt::format("{:.10g}", r.t_stop) : "";
-    csv += fmt::format("{:.10g},{:.10g},{},{},{},{},{},{:.10g},{:.10g},{:.3f},{}\n", m.key.re_star, m.key.theta,
-                       m.key.member, m.key.seed, r.status, r.status == "stopped" ? "true" : "false", t_stop, r.t_end,
-                       r.q_star, r.wall_seconds, std::filesystem::relative(run_dir(m.key), input_.out).string());
-  }
+  if (unwritten_.empty()) return;
+  std::string rows;
+  for (const auto& k : unwritten_) rows += runs_row(done_.at(k));
+  unwritten_.clear();
+  // One write of whole lines: a study killed mid-write leaves at most a partial last line,
+  // and the sorted rewrite at the end (or on resume) replaces the file.
+  std::ofstream f(input_.out / "runs.csv", std::ios::app | std::ios::binary);
+  f << rows;
+  f.flush();
+  if (!f) throw std::runtime_error("cannot append to " + (input_.out / "runs.csv").string());
+  runs_csv_bytes_ += rows.size();
+}
+
+void StudyRunner::write_runs_csv() {
+  std::string csv = runs_header();
+  for (const auto& [k, m] : done_) csv += runs_row(m);
   write_file_atomic(input_.out / "runs.csv", csv);
+  runs_csv_bytes_ += csv.size();
+  runs_csv_started_ = true;
+  unwritten_.clear();
 }
 
 std::string StudyRunner::group_header() const {

@@ -67,8 +67,15 @@ class StudyRunner {
 
   /// Every finished run so far, sorted by key.
   std::vector<MemberResult> results() const;
-  /// runs.csv of results(), written atomically.
-  void write_runs_csv() const;
+  /// runs.csv brought up to date at a cost that does not grow with the study: the first
+  /// call writes the header and every run finished so far (atomically), later calls
+  /// append the rows of the runs finished since, in the order they finished.
+  void append_runs_csv();
+  /// runs.csv of results(), sorted by key and written atomically: the study's end, or
+  /// when it stops (interrupted, error). Its content does not depend on the finishing order.
+  void write_runs_csv();
+  /// Bytes this runner has written to runs.csv so far (tests: O(runs) in total).
+  std::size_t runs_csv_bytes() const { return runs_csv_bytes_; }
   std::size_t reused() const { return reused_; }
   std::size_t fresh() const { return fresh_; }
 
@@ -93,6 +100,8 @@ class StudyRunner {
 
  private:
   void draw_progress();
+  std::string runs_header() const;
+  std::string runs_row(const MemberResult& m) const;
 
   Executor& executor_;
   const StudyInput& input_;
@@ -102,6 +111,9 @@ class StudyRunner {
   std::map<std::size_t, MemberKey> keys_;  ///< id → key, for runs not yet finished
   std::vector<RunRecord> ready_;           ///< reused records not yet handed out
   std::map<std::tuple<std::size_t, std::size_t, int>, MemberResult> done_;
+  std::vector<std::tuple<std::size_t, std::size_t, int>> unwritten_;  ///< finished, not yet in runs.csv
+  bool runs_csv_started_ = false;
+  std::size_t runs_csv_bytes_ = 0;
   std::size_t reused_ = 0, fresh_ = 0;
   double fresh_wall_ = 0.0;
   std::function<std::size_t()> remaining_;

@@ -116,7 +116,7 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
           g.search.theta_hi() > 0 ? fmt::format("{:.5g}", g.search.theta_hi()) : "–",
           g.search.done() ? fmt::format("  → Θc = {:.4g}", g.search.theta_c()) : ""));
     }
-    runner.write_runs_csv();
+    runner.append_runs_csv();
     if (runner.in_flight() == 0 && !all_done() && !runner.interrupted()) {
       log << "sedonset: internal error: the search is waiting for no run\n";
       return 2;
@@ -251,9 +251,10 @@ int run_sweep(Executor& ex, const StudyInput& in, const SweepOptions& opt, std::
             fmt::format("Re* = {:<8g} Θ = {:<10.5g} {}/{} moving", s.re_star, s.theta, s.moving, s.moving + s.stopped));
       }
     }
-    runner.write_runs_csv();
+    runner.append_runs_csv();
   }
   if (runner.interrupted()) return interrupted_exit(runner, in, log);
+  runner.write_runs_csv();
   runner.finish_progress();
   std::string csv = level_csv_header();
   out << fmt::format("{:>9} {:>9} {:>8} {:>12} {:>12}\n", "Re*", "Θ", "moving", "mean t_s", "mean q*");

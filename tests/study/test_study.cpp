@@ -279,3 +279,68 @@ TEST(Study, TheStudyFoldersConfigReproducesTheStudy) {
   EXPECT_EQ(read_file(dir / "a" / "levels.csv"), read_file(dir / "b" / "levels.csv"));
   EXPECT_EQ(read_file(dir / "a" / "config.toml"), read_file(dir / "b" / "config.toml"));
 }
+
+namespace {
+// Finishes every run the moment it is submitted, without running it: the study's
+// bookkeeping alone. Records come back in reverse order, as a pool of workers may.
+class InstantExecutor final : public Executor {
+ public:
+  void submit(RunSpec spec) override {
+    RunRecord r;
+    r.id = spec.id;
+    r.status = "stopped";
+    r.t_stop = 1.0;
+    r.t_end = 1.0;
+    r.wall_seconds = 0.01;
+    done_.insert(done_.begin(), r);
+  }
+  std::vector<RunRecord> collect(double) override { return std::exchange(done_, {}); }
+  std::size_t in_flight() const override { return done_.size(); }
+  int slots() const override { return 1; }
+  std::string describe() const override { return "instant"; }
+
+ private:
+  std::vector<RunRecord> done_;
+};
+}  // namespace
+
+TEST(Study, RunsCsvCostsLinearlyInTheRuns) {
+  // 10^4 synthetic runs reported a level (10 members) at a time, as a study does. Each
+  // row goes to runs.csv about twice (appended, then in the final sorted rewrite):
+  // rewriting the whole table after every level, as before, wrote about 500 times the
+  // final file here. Counted in bytes, not timed.
+  const auto dir = testkit::temp_dir("study_runs_csv");
+  StudyInput in;
+  in.config_text = kTiny;
+  in.source = "tiny";
+  in.out = dir / "s";
+  in.quiet = true;
+  std::filesystem::create_directories(in.out);
+  std::atomic<bool> stop{false};
+  std::ostringstream log;
+  InstantExecutor ex;
+  StudyRunner runner(ex, in, &stop, log);
+  const int n = 10000;
+  for (int k = 0; k < n; ++k) {
+    runner.submit({0, static_cast<std::size_t>(k / 10), k % 10, 10.0, 0.1, member_seed(1, k % 10), {}});
+    if (k % 10 == 9) {
+      EXPECT_EQ(runner.wait().size(), 10u);
+      runner.append_runs_csv();
+    }
+  }
+  auto lines = [&] {
+    const std::string t = read_file(in.out / "runs.csv");
+    return std::count(t.begin(), t.end(), '\n');
+  };
+  EXPECT_EQ(lines(), n + 1);  // every run is in the appended file, in the order it finished
+  runner.write_runs_csv();
+  EXPECT_EQ(lines(), n + 1);
+  const auto size = static_cast<double>(std::filesystem::file_size(in.out / "runs.csv"));
+  EXPECT_LT(static_cast<double>(runner.runs_csv_bytes()), 2.05 * size);
+  EXPECT_GT(static_cast<double>(runner.runs_csv_bytes()), 1.95 * size);
+  // The final file is sorted by key: level k's rows come in member order.
+  const std::string t = read_file(in.out / "runs.csv");
+  EXPECT_NE(t.find("\n10,0.1,0,1,stopped,true,1,1,0,0.010,runs/re_10/theta_0.1/m00\n"), std::string::npos)
+      << t.substr(0, 400);
+  EXPECT_LT(t.find("runs/re_10/theta_0.1/m00\n"), t.find("runs/re_10/theta_0.1/m01\n"));
+}

@@ -184,6 +184,13 @@ int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostr
   in.source = a.config;
   in.overrides = a.set;
   in.out = a.out.empty() ? std::filesystem::path("runs") / (stem + "-" + kind) : std::filesystem::path(a.out);
+  // One study per folder at a time: a second one on the same --out would interleave its
+  // runs and tables with the first's.
+  const FolderLock lock(in.out);
+  if (!lock.ok()) {
+    err << "sedonset: " << lock.error() << "\n";
+    return 2;
+  }
   in.quiet = a.quiet;
   in.progress = !a.quiet && isatty(STDERR_FILENO);
   in.plot = !a.no_plot;

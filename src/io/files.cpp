@@ -1,7 +1,12 @@
 #include "io/files.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/file.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
@@ -74,6 +79,31 @@ std::vector<std::map<std::string, std::string>> read_csv_table(const std::filesy
     rows.push_back(std::move(row));
   }
   return rows;
+}
+
+FolderLock::FolderLock(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  const std::string file = (dir / ".lock").string();
+  fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
+    error_ = fmt::format("cannot create the lock file {}: {}", file, std::strerror(errno));
+    return;
+  }
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int e = errno;
+    ::close(fd_);
+    fd_ = -1;
+    error_ = e == EWOULDBLOCK ? fmt::format(
+                                    "another study is running in {} (it holds {}); wait for it to end, or "
+                                    "choose another --out",
+                                    dir.string(), file)
+                              : fmt::format("cannot lock {}: {}", file, std::strerror(e));
+  }
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing releases the flock
 }
 
 }  // namespace sedonset

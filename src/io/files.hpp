@@ -30,6 +30,24 @@ class StreamingFile {
 
 std::string read_file(const std::filesystem::path& path);
 
+/// An exclusive lock on a folder: flock(2) on FOLDER/.lock, held while the object lives
+/// and released by the kernel when the process ends, however it ends. ok() is false when
+/// another process (or another FolderLock) holds it, or the lock file cannot be made;
+/// error() then says which.
+class FolderLock {
+ public:
+  explicit FolderLock(const std::filesystem::path& dir);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+  bool ok() const { return fd_ >= 0; }
+  const std::string& error() const { return error_; }
+
+ private:
+  int fd_ = -1;
+  std::string error_;
+};
+
 /// A CSV file with a header row (sedonset's own: no quoting, no commas in fields), as
 /// rows of column name → text. Throws std::runtime_error naming the file and the line
 /// when a row has the wrong number of fields.

@@ -344,3 +344,20 @@ TEST(Study, RunsCsvCostsLinearlyInTheRuns) {
       << t.substr(0, 400);
   EXPECT_LT(t.find("runs/re_10/theta_0.1/m00\n"), t.find("runs/re_10/theta_0.1/m01\n"));
 }
+
+TEST(Study, ASecondStudyOnTheSameFolderStopsClearly) {
+  const auto dir = testkit::temp_dir("study_lock");
+  const auto cfg = tiny_config(dir).string();
+  const auto out = (dir / "s").string();
+  {
+    const FolderLock first(dir / "s");  // as a study running in another process holds it
+    ASSERT_TRUE(first.ok()) << first.error();
+    const auto r = cli({"threshold", cfg, "--re-star", "10", "--out", out, "--quiet", "--no-plot"});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("another study is running in " + out), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "s" / "threshold.csv"));  // and it wrote nothing
+  }
+  // Once the first ends, the folder is free.
+  const auto r = cli({"threshold", cfg, "--re-star", "10", "--out", out, "--quiet", "--no-plot"});
+  EXPECT_EQ(r.code, 0) << r.err;
+}

@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <exception>
 #include <ostream>
 #include <vector>
@@ -11,6 +12,9 @@
 namespace sedonset {
 
 int cli_main(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+  // A file over the size limit (ulimit -f) is a write error to report, not a signal that
+  // kills the process with its tables half-written.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"sedonset: discrete-element simulations of the threshold of sediment motion"};
   app.require_subcommand(1);
   std::vector<Command> table = run_commands();

@@ -25,7 +25,8 @@ sedonset_test(test_physics physics
   physics/test_collisions.cpp physics/test_friction.cpp physics/test_gear6.cpp physics/test_asperity_dynamics.cpp physics/test_drag.cpp physics/test_invariants.cpp physics/test_beds.cpp physics/test_reference.cpp
   io/test_cli.cpp study/test_study.cpp study/test_onset_study.cpp study/test_comparison_studies.cpp)
 target_compile_definitions(test_physics PRIVATE SEDONSET_PYTHON="${SEDONSET_PYTHON}"
-                           SEDONSET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+                           SEDONSET_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEDONSET_BINARY="$<TARGET_FILE:sedonset>")
+add_dependencies(test_physics sedonset)
 # The stored reference hashes (physics/test_reference.cpp) hold for portable builds only.
 if(SEDONSET_NATIVE)
   target_compile_definitions(test_physics PRIVATE SEDONSET_NATIVE_BUILD)

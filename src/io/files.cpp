@@ -16,29 +16,46 @@ namespace {
 std::filesystem::path part_of(const std::filesystem::path& p) { return p.string() + ".part"; }
 }  // namespace
 
+namespace {
+// Why the last write failed, for the message: "No space left on device", "File too large".
+std::string os_reason() { return errno != 0 ? std::string(": ") + std::strerror(errno) : std::string(); }
+}  // namespace
+
 void write_file_atomic(const std::filesystem::path& path, const std::string& content) {
   const auto part = part_of(path);
+  errno = 0;
   {
     std::ofstream out(part, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + part.string());
+    if (!out) throw std::runtime_error("cannot write " + part.string() + os_reason());
     out << content;
     out.flush();
-    if (!out) throw std::runtime_error("write failed: " + part.string());
+    if (!out) {
+      const std::string why = os_reason();
+      out.close();
+      std::error_code ec;
+      std::filesystem::remove(part, ec);  // no half-written file is left; NAME is untouched
+      throw std::runtime_error("cannot write " + path.string() + why);
+    }
   }
   std::filesystem::rename(part, path);
 }
 
 StreamingFile::StreamingFile(std::filesystem::path path) : path_(std::move(path)), part_(part_of(path_)) {
   out_.open(part_, std::ios::binary | std::ios::trunc);
-  if (!out_) throw std::runtime_error("cannot write " + part_.string());
+  if (!out_) throw std::runtime_error("cannot write " + part_.string() + os_reason());
 }
 
 void StreamingFile::commit() {
   if (committed_) return;
+  errno = 0;
   out_.flush();
   const bool ok = static_cast<bool>(out_);
+  const std::string why = os_reason();
   out_.close();
-  if (!ok) throw std::runtime_error("write failed: " + part_.string());
+  // A stream that failed earlier (a full disk mid-run) says no more than that it failed.
+  if (!ok)
+    throw std::runtime_error("cannot write " + part_.string() +
+                             (why.empty() ? ": the stream failed (disk full, or a file size limit?)" : why));
   std::filesystem::rename(part_, path_);
   committed_ = true;
 }

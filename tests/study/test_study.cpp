@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <fstream>
@@ -360,4 +361,28 @@ TEST(Study, ASecondStudyOnTheSameFolderStopsClearly) {
   // Once the first ends, the folder is free.
   const auto r = cli({"threshold", cfg, "--re-star", "10", "--out", out, "--quiet", "--no-plot"});
   EXPECT_EQ(r.code, 0) << r.err;
+}
+
+TEST(Study, AFileSizeLimitIsAClearErrorAndFinishedRunsStayReusable) {
+  // `ulimit -f 20` (20 KiB per file) lets the runs' own files through but not the
+  // study's larger tables: the study must stop with a message naming the file and the
+  // reason (exit 2), not die of SIGXFSZ, and a rerun without the limit reuses every run
+  // that had finished.
+  const auto dir = testkit::temp_dir("study_fsize");
+  const auto cfg = tiny_config(dir).string();
+  const std::string out = (dir / "s").string(), err = (dir / "err.txt").string();
+  const std::string cmd = fmt::format(
+      "bash -c 'ulimit -f 20; exec \"{}\" threshold \"{}\" --re-star 10 --out \"{}\" "
+      "--quiet --no-plot --jobs 1' 2> \"{}\"",
+      SEDONSET_BINARY, cfg, out, err);
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal: " << status;
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  const std::string msg = read_file(err);
+  EXPECT_NE(msg.find("File too large"), std::string::npos) << msg;
+  for (const auto& f : std::filesystem::recursive_directory_iterator(dir / "s"))
+    EXPECT_NE(f.path().extension(), ".part") << f.path();  // nothing half-written is left
+  const auto again = cli({"threshold", cfg, "--re-star", "10", "--out", out, "--no-plot"});
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_NE(again.out.find("15 runs (15 reused)"), std::string::npos) << again.out;
 }

@@ -5,6 +5,8 @@
 //   kTask    0 → worker   RunSpec as JSON
 //   kResult  worker → 0   RunRecord as JSON
 //   kStop    0 → worker   empty: the study is over
+//   kAbort   0 → worker   empty: the study stops (an error, or Ctrl-C on rank 0): interrupt
+//                         the runs in flight now (they report "interrupted"), not hours later
 #include <mpi.h>
 
 #include <fmt/format.h>
@@ -19,7 +21,7 @@ namespace sedonset {
 
 namespace {
 
-enum Tag : int { kHello = 1, kTask = 2, kResult = 3, kStop = 4 };
+enum Tag : int { kHello = 1, kTask = 2, kResult = 3, kStop = 4, kAbort = 5 };
 
 bool g_mpi_initialised = false;
 
@@ -46,7 +48,8 @@ bool message_waiting(int from, int tag) {
 
 class MpiExecutor final : public Executor {
  public:
-  MpiExecutor(int jobs, const std::atomic<bool>* interrupt, int size) : local_(jobs, interrupt), free_(size, 0) {
+  MpiExecutor(int jobs, const std::atomic<bool>* interrupt, int size)
+      : interrupt_(interrupt), local_(jobs, interrupt), free_(size, 0) {
     free_[0] = jobs;
     for (int r = 1; r < size; ++r) {  // every worker says how many runs it takes at once
       int slots = 0;
@@ -70,6 +73,11 @@ class MpiExecutor final : public Executor {
     std::vector<RunRecord> out;
     const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
     for (;;) {
+      // Rank 0's own runs see the interrupt directly; the other ranks are told once.
+      if (interrupt_ && interrupt_->load() && !abort_sent_) {
+        for (std::size_t r = 1; r < free_.size(); ++r) send_text("", static_cast<int>(r), kAbort);
+        abort_sent_ = true;
+      }
       while (message_waiting(MPI_ANY_SOURCE, kResult)) {
         int from = 0;
         out.push_back(record_from_json(receive_text(MPI_ANY_SOURCE, kResult, &from)));
@@ -111,6 +119,8 @@ class MpiExecutor final : public Executor {
     }
   }
 
+  const std::atomic<bool>* interrupt_;
+  bool abort_sent_ = false;
   LocalExecutor local_;
   std::vector<int> free_;
   int total_ = 0;
@@ -118,13 +128,21 @@ class MpiExecutor final : public Executor {
   std::size_t submitted_ = 0, collected_ = 0;
 };
 
-/// A rank other than 0: runs what it is sent until told to stop.
+/// A rank other than 0: runs what it is sent until told to stop. Its runs stop at their
+/// next check when this rank is interrupted (a signal) or rank 0 says abort.
 void worker_loop(int jobs, const std::atomic<bool>* interrupt) {
-  LocalExecutor local(jobs, interrupt);
+  std::atomic<bool> abort{false};
+  LocalExecutor local(jobs, &abort);
   MPI_Send(&jobs, 1, MPI_INT, 0, kHello, MPI_COMM_WORLD);
   for (;;) {
+    if (interrupt && interrupt->load()) abort.store(true);
+    if (message_waiting(0, kAbort)) {
+      receive_text(0, kAbort);
+      abort.store(true);
+    }
     if (message_waiting(0, kStop)) {
       receive_text(0, kStop);
+      abort.store(true);  // nothing should be running; if anything is, it stops now
       return;
     }
     bool busy = false;

@@ -52,5 +52,22 @@ ostrip() { cut -d, -f1-12,14- "$1"; }  # onset.csv without wall_seconds (column 
 diff <(ostrip "$work/hlocal/onset/onset.csv") <(ostrip "$work/hmpi/onset/onset.csv") >/dev/null ||
   { echo "differs: onset/onset.csv"; status=1; }
 [ -s "$work/hmpi/hysteresis.csv" ] || { echo "no hysteresis.csv from the MPI run"; status=1; }
-[ $status -eq 0 ] && echo "MPI studies equal the local ones ($(($(wc -l <"$work/mpi/runs.csv") - 1)) threshold runs, $(($(wc -l <"$work/hmpi/onset/onset.csv") - 1)) onset ramps)"
+# An error on rank 0 interrupts the other ranks' runs at once. The search submits both
+# levels together: Θ = 1 goes to rank 1 (other ranks first) and runs 20 000 t0 (minutes),
+# Θ = 3 to rank 0, where it cannot run (dt against τ_ν). The study must stop within
+# seconds, with rank 1's run interrupted, not finished.
+start=$SECONDS
+set +e
+"$mpirun" -np 2 --oversubscribe "$bin" threshold "$work/tiny.toml" --re-star 0.01 --set study.theta_lo=1 \
+  --set study.theta_hi=3 --set run.steps_per_collision=100 --set run.t_max=20000 --members 1 --jobs 1 \
+  --out "$work/abort" --quiet --no-plot >"$work/abort.out" 2>&1
+code=$?
+set -e
+took=$((SECONDS - start))
+[ $code -ne 0 ] || { echo "abort: the study should have failed"; status=1; }
+grep -q "could not run" "$work/abort.out" || { echo "abort: no error message"; status=1; }
+[ $took -lt 60 ] || { echo "abort: took $took s: rank 1 finished its run instead of stopping"; status=1; }
+grep -q '"status": "interrupted"' "$work/abort/runs/re_0.01/theta_1/m00/summary.json" ||
+  { echo "abort: rank 1's run was not interrupted"; status=1; }
+[ $status -eq 0 ] && echo "MPI studies equal the local ones ($(($(wc -l <"$work/mpi/runs.csv") - 1)) threshold runs, $(($(wc -l <"$work/hmpi/onset/onset.csv") - 1)) onset ramps); an error on rank 0 stopped rank 1's run in $took s"
 exit $status

@@ -127,6 +127,16 @@ if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
 
+# libFuzzer (clang only): `make test` builds this in its own folder (build-fuzz) and runs
+# it on fuzz/corpus. Every library is instrumented (fuzzer-no-link, ASan, UBSan).
+option(SEDONSET_FUZZ "Build the libFuzzer target sedonset_fuzz (clang)" OFF)
+if(SEDONSET_FUZZ)
+  add_executable(sedonset_fuzz fuzz/fuzz_inputs.cpp)
+  target_link_libraries(sedonset_fuzz PRIVATE sedonset_io)
+  target_compile_options(sedonset_fuzz PRIVATE -fsanitize=fuzzer)
+  target_link_options(sedonset_fuzz PRIVATE -fsanitize=fuzzer)
+endif()
+
 option(SEDONSET_BENCH "Build the benchmarks" ON)
 if(SEDONSET_BENCH)
   find_package(benchmark REQUIRED)

@@ -103,8 +103,16 @@ void Engine<D>::step_gear6() {
   const std::size_t n = g_.size();
   const double dt = p_.dt, inv_dt = 1.0 / dt, half_dt2 = 0.5 * dt * dt;
   const bool spin = p_.friction != Friction::kNone;
-  auto& [r2, r3, r4, r5] = carried_.gear;
-  auto& [s2, s3, s4, s5] = carried_.gear_spin;
+  // Plain references, not structured bindings: lambdas below capture them (clang 14
+  // cannot capture a structured binding).
+  auto& r2 = carried_.gear[0];
+  auto& r3 = carried_.gear[1];
+  auto& r4 = carried_.gear[2];
+  auto& r5 = carried_.gear[3];
+  auto& s2 = carried_.gear_spin[0];
+  auto& s3 = carried_.gear_spin[1];
+  auto& s4 = carried_.gear_spin[2];
+  auto& s5 = carried_.gear_spin[3];
   if (!gear_started_) {
     // Start from the forces of the initial state; higher derivatives zero.
     for (auto* a : {&r2, &r3, &r4, &r5}) a->assign(n, Vec<D>{});

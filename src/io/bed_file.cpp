@@ -38,12 +38,17 @@ bool close(double a, double b, double rel = 1e-8) { return std::abs(a - b) <= re
 
 template <int D>
 Grains<D> read_bed_xyz(const std::filesystem::path& file, const RunPlan& plan) {
-  const std::string name = file.string();
+  if (!std::filesystem::is_regular_file(file))
+    throw std::runtime_error(fmt::format("onset.bed = {}: no such file", file.string()));
+  return parse_bed_xyz<D>(read_file(file), file.string(), plan);
+}
+
+template <int D>
+Grains<D> parse_bed_xyz(const std::string& text, const std::string& name, const RunPlan& plan) {
   auto fail = [&](const std::string& what) {
     return std::runtime_error(fmt::format("onset.bed = {}: {}", name, what));
   };
-  if (!std::filesystem::is_regular_file(file)) throw fail("no such file");
-  std::istringstream in(read_file(file));
+  std::istringstream in(text);
   std::string line;
   std::size_t n = 0;
   if (!std::getline(in, line) || !(std::istringstream(line) >> n)) throw fail("line 1 is not a grain count");
@@ -114,5 +119,7 @@ Grains<D> read_bed_xyz(const std::filesystem::path& file, const RunPlan& plan) {
 
 template Grains<2> read_bed_xyz<2>(const std::filesystem::path&, const RunPlan&);
 template Grains<3> read_bed_xyz<3>(const std::filesystem::path&, const RunPlan&);
+template Grains<2> parse_bed_xyz<2>(const std::string&, const std::string&, const RunPlan&);
+template Grains<3> parse_bed_xyz<3>(const std::string&, const std::string&, const RunPlan&);
 
 }  // namespace sedonset

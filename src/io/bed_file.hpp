@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 #include "core/grains.hpp"
 #include "io/run_plan.hpp"
@@ -15,5 +16,8 @@ namespace sedonset {
 /// (dimension, number of grains, box, diameters, asperity shape).
 template <int D>
 Grains<D> read_bed_xyz(const std::filesystem::path& file, const RunPlan& plan);
+/// The same from the file's text; `name` is the file's name in messages.
+template <int D>
+Grains<D> parse_bed_xyz(const std::string& text, const std::string& name, const RunPlan& plan);
 
 }  // namespace sedonset

@@ -61,7 +61,7 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
     row[0] = i;
     for (std::size_t j = 1; j <= b.size(); ++j) {
       const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      row[j] = std::min(std::min(row[j], row[j - 1]) + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1));
       diag = up;
     }
   }
@@ -186,9 +186,16 @@ std::optional<std::string> check(const KeySpec& k, Value& v) {
 }  // namespace
 
 std::string suggest_key(std::string_view key) {
+  // No key is near anything this long (and the quadratic distance would cost).
+  if (key.size() > 64) return std::string();
   std::string best;
   std::size_t best_d = 1000;
+  auto gap = [](std::string_view a, std::string_view b) {
+    return a.size() > b.size() ? a.size() - b.size() : b.size() - a.size();
+  };
   for (const KeySpec& k : schema()) {
+    // The length difference bounds each distance from below: skip keys that cannot win.
+    if (std::min(gap(key, k.key), gap(name_part(key), name_part(k.key)) + 1) >= best_d) continue;
     const std::size_t d = std::min(edit_distance(key, k.key), edit_distance(name_part(key), name_part(k.key)) + 1);
     if (d < best_d) {
       best_d = d;
@@ -204,9 +211,11 @@ ConfigResult load_config(std::string_view toml_text, std::string_view source,
   std::vector<std::string>& err = out.errors;
   std::map<std::string, Value> given;
 
+  int unknown = 0;
   auto take = [&](const std::string& key, std::optional<Value> v, const std::string& where) {
     if (!find_key(key)) {
-      const std::string hint = suggest_key(key);
+      // A hint for the first few unknown keys: a file with dozens is not a typo.
+      const std::string hint = ++unknown <= 8 ? suggest_key(key) : std::string();
       err.push_back(
           fmt::format("{}: unknown key{}{}", key, hint.empty() ? "" : " (did you mean " + hint + "?)", where));
       return;

@@ -199,6 +199,8 @@ const std::vector<KeySpec>& schema() {
 
       real1("output.interval", 1.0, 0.0, 1e6, true, false, "t0",
             "time between rows of timeseries.csv and profile samples"),
+      real1("output.trajectory_interval", 0.0, 0.0, 1e9, false, false, "t0",
+            "time between frames of trajectory.xyz (extended XYZ for OVITO and ASE; README \"Trajectories\"); 0 = off"),
       real1("output.average_window", 0.1, 0.0, 1.0, true, false, "",
             "final fraction of the run averaged for q_star, profiles and z_max"),
       real1("output.profile_dz", 0.25, 0.01, 10.0, false, false, "D", "bin height of profiles.csv"),

@@ -273,12 +273,17 @@ PlanResult make_plan(Config cfg) {
   cs.t_max = std::max(cs.t_max, cfg.real("run.t_max_collisions") * p.tau_c);
   cs.check_interval = cfg.real("run.check_interval");
   cs.output_interval = cfg.real("output.interval");
+  cs.frame_interval = cfg.real("output.trajectory_interval");
   cs.average_window = cfg.real("output.average_window");
   cs.a_thresh = cfg.real("run.a_thresh");
   cs.v_thresh = cfg.real("run.v_thresh") * (fm.enabled ? p.coeffs.v0 : 1.0);
   cs.theta = fi.theta;
   cs.profile_dz = cfg.real("output.profile_dz");
   cs.profile_height = cfg.real("output.profile_height");
+  if (cs.frame_interval > 0.0 && cs.frame_interval < p.engine.dt)
+    err.push_back(
+        fmt::format("output.trajectory_interval = {:g}: must be 0 (off) or at least one time step dt = {:.3g}",
+                    cs.frame_interval, p.engine.dt));
   for (const char* k : {"run.check_interval", "output.interval"})
     if (cfg.real(k) < p.engine.dt)
       err.push_back(fmt::format("{} = {:g}: must be at least one time step dt = {:.3g}", k, cfg.real(k), p.engine.dt));

@@ -36,6 +36,8 @@ CessationResult run_cessation(Engine<D>& e, const CessationSettings& s, const Ce
   const long sample_every = every(s.output_interval, dt);
   const long check_every = every(s.check_interval, dt);
   const long max_steps = std::lround(s.t_max / dt);
+  const long frame_every = s.frame_interval > 0.0 && hooks.on_frame ? every(s.frame_interval, dt) : 0;
+  if (frame_every) hooks.on_frame();
 
   CessationResult r;
   ProfileAccumulator profiles(s.profile_dz, s.profile_height, s.theta);
@@ -61,6 +63,7 @@ CessationResult run_cessation(Engine<D>& e, const CessationSettings& s, const Ce
       break;
     }
     if (track_hops && k % hop_every == 0) hops.update(e);
+    if (frame_every && k % frame_every == 0) hooks.on_frame();
     const bool sample_now = k % sample_every == 0;
     const bool check_now = k % check_every == 0;
     if (!sample_now && !check_now) continue;
@@ -87,6 +90,7 @@ CessationResult run_cessation(Engine<D>& e, const CessationSettings& s, const Ce
     }
   }
   if (r.status == RunStatus::kMoving && samples.back().t < e.time()) take_sample();
+  if (frame_every && e.steps() % frame_every != 0) hooks.on_frame();  // the last frame is the final state
 
   r.t_end = e.time();
   r.steps = e.steps();

@@ -18,6 +18,7 @@ struct CessationSettings {
   double t_max = 1000.0;         ///< t0
   double check_interval = 1.0;   ///< t0 between stop checks
   double output_interval = 1.0;  ///< t0 between samples (time series and profiles)
+  double frame_interval = 0.0;   ///< t0 between trajectory frames (hooks.on_frame); 0: none
   double average_window = 0.1;   ///< final fraction of the run averaged for q*, profiles, z_max
   double a_thresh = 0.1;         ///< g'
   double v_thresh = 1e-3;        ///< sqrt(g'D) (absolute; the config gives it in units of v0)
@@ -52,6 +53,7 @@ struct CessationResult {
 struct CessationHooks {
   std::function<void(const Sample&)> on_sample;                      ///< every output_interval
   std::function<void(const Sample&, double wall_seconds)> on_check;  ///< every check (progress)
+  std::function<void()> on_frame;                                    ///< every frame_interval, and at t = 0
   const std::atomic<bool>* interrupt = nullptr;                      ///< set by a signal handler
 };
 

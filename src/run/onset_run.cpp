@@ -26,8 +26,12 @@ namespace {
 template <int D>
 class EngineBed {
  public:
-  EngineBed(Engine<D>& e, const RunPlan& plan, std::function<void(double theta, double t)> on_level)
-      : e_(e), plan_(plan), on_level_(std::move(on_level)) {}
+  EngineBed(Engine<D>& e, const RunPlan& plan, std::function<void(double theta, double t)> on_level,
+            std::function<void()> on_frame = {})
+      : e_(e), plan_(plan), on_level_(std::move(on_level)), on_frame_(std::move(on_frame)) {
+    if (on_frame_ && plan.cessation.frame_interval > 0.0)
+      frame_every_ = std::max(1L, std::lround(plan.cessation.frame_interval / plan.engine.dt));
+  }
 
   void set_theta(double theta) {
     FluidInputs fi = plan_.fluid_inputs;
@@ -43,6 +47,7 @@ class EngineBed {
     OnsetCheck c;
     for (long k = 0; k < steps; ++k) {
       e_.step();
+      if (frame_every_ && e_.steps() % frame_every_ == 0) on_frame_();
       if (e_.max_overlap() > plan_.cessation.max_overlap) {
         c.ok = false;
         c.message = blowup_message(e_, plan_.cessation.max_overlap, 0.1, "lower onset.theta_max");
@@ -69,6 +74,8 @@ class EngineBed {
   Engine<D>& e_;
   const RunPlan& plan_;
   std::function<void(double, double)> on_level_;
+  std::function<void()> on_frame_;  ///< output.trajectory_interval: a frame of the ramp
+  long frame_every_ = 0;
   double v_thresh_ = 0.0;
 };
 
@@ -155,8 +162,23 @@ RunOutcome onset_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& l
                            plan.onset.theta_max)
             << std::flush;
       };
-    EngineBed<D> bed(*engine, plan, on_level);
+    std::optional<StreamingFile> trajectory;  // the ramp's frames (output.trajectory_interval)
+    std::function<void()> on_frame;
+    long last_frame = -1;
+    if (plan.cessation.frame_interval > 0.0) {
+      trajectory.emplace(dir / "trajectory.xyz");
+      on_frame = [&] {
+        trajectory->stream() << xyz_frame(*engine);
+        last_frame = engine->steps();
+      };
+      on_frame();
+    }
+    EngineBed<D> bed(*engine, plan, on_level, on_frame);
     oo.ramp = run_ramp(bed, plan.onset, opt.interrupt);
+    if (trajectory) {
+      if (last_frame != engine->steps()) on_frame();  // the last frame is the final state
+      trajectory->commit();
+    }
     oo.steps = engine->steps() - steps0;
     if (opt.progress) log << "\n";
     write_file_atomic(dir / "ramp.csv", ramp_csv(oo.ramp));

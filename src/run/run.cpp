@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
 
 #include "core/state_hash.hpp"
@@ -28,6 +29,11 @@ RunOutcome run_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& log
 
   CessationHooks hooks;
   hooks.interrupt = opt.interrupt;
+  std::optional<StreamingFile> trajectory;  // output.trajectory_interval > 0
+  if (plan.cessation.frame_interval > 0.0) {
+    trajectory.emplace(dir / "trajectory.xyz");
+    hooks.on_frame = [&] { trajectory->stream() << xyz_frame(engine); };
+  }
   hooks.on_sample = [&](const Sample& s) {
     ts.stream() << fmt::format("{:.10g},{:.10g},{},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", s.t, s.q_star, s.mobile,
                                s.kinetic_energy, s.a_max, s.v_max, s.z_top, s.z_max_mobile);
@@ -48,6 +54,7 @@ RunOutcome run_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& log
   CessationResult r = run_cessation(engine, plan.cessation, hooks);
   if (opt.progress) log << "\n";
   ts.commit();
+  if (trajectory) trajectory->commit();
   write_file_atomic(dir / "profiles.csv", profiles_csv(r.profiles));
   write_file_atomic(dir / "final.xyz", xyz_frame(engine));
 

@@ -181,6 +181,63 @@ print("ok")
   EXPECT_EQ(std::system(cmd.c_str()), 0) << read_file(dir / "py.out");
 }
 
+TEST(Cli, TrajectoryFramesReadInAseAndEndAtTheFinalState) {
+  // output.trajectory_interval: frames of extended XYZ every 1 t0 (a whole number of
+  // steps, 0.9996 t0 here) of a 5 t0 run, at t = 0 and at the end, read back by ASE; the
+  // last frame is the run's final state (final.xyz) and every frame carries spin, φ and
+  // the fluid speed.
+  const std::string python = SEDONSET_PYTHON;
+  ASSERT_FALSE(python.empty()) << "no python3 with ase: run scripts/install-deps.sh";
+  const auto dir = testkit::temp_dir("cli_trajectory");
+  const auto cfg = write(dir, "small.toml", kSmall);
+  ASSERT_EQ(
+      cli({"run", cfg.string(), "--out", (dir / "out").string(), "--quiet", "--set", "output.trajectory_interval=1.0"})
+          .code,
+      0);
+  const auto script = write(dir, "check.py", R"(
+import sys, ase.io, numpy as np
+frames = ase.io.read(sys.argv[1], index=":")
+final = ase.io.read(sys.argv[2])
+times = np.array([f.info["Time"] for f in frames])
+assert len(frames) == 7, times                    # t = 0, 1, ..., 5 (in steps), and the end
+assert times[0] == 0 and times[-1] == final.info["Time"], times
+assert np.allclose(np.diff(times[:-1]), 1.0, atol=1e-3), times
+last = frames[-1]
+assert np.array_equal(last.positions, final.positions)
+assert np.array_equal(last.arrays["velo"], final.arrays["velo"])
+for f in frames:
+    assert len(f) == 60
+    phi = f.arrays["phi"]
+    assert phi.min() > 0 and phi.max() <= 1, (phi.min(), phi.max())
+    assert f.arrays["omega"].shape == (60, 3)
+    assert np.all(f.arrays["u_fluid"] >= 0)
+assert frames[-1].arrays["u_fluid"].max() > 0     # the fluid runs above the bed
+print("ok")
+)");
+  const std::string cmd = python + " " + script.string() + " " + (dir / "out" / "trajectory.xyz").string() + " " +
+                          (dir / "out" / "final.xyz").string() + " > " + (dir / "py.out").string() + " 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << read_file(dir / "py.out");
+  // An onset run writes the frames of its ramp, from the prepared bed to its final state.
+  const auto onset = write(dir, "onset.toml",
+                           testkit::tiny_bed("",
+                                             "[run]\nprotocol = \"onset\"\nt_max = 40.0\n"
+                                             "[onset]\ndwell = 2.0\nhold_max = 15.0\n"));
+  ASSERT_EQ(cli({"run", onset.string(), "--out", (dir / "onset").string(), "--quiet", "--set",
+                 "output.trajectory_interval=2.0"})
+                .code,
+            0);
+  const std::string traj = read_file(dir / "onset" / "trajectory.xyz"), fin = read_file(dir / "onset" / "final.xyz");
+  EXPECT_GT(std::count(traj.begin(), traj.end(), '\n'), 5 * 26);  // at least five frames of 24 grains
+  EXPECT_EQ(traj.substr(traj.size() - fin.size()), fin);          // the last frame is final.xyz
+  // A trajectory interval below dt is refused like any config error.
+  const Result bad =
+      cli({"run", cfg.string(), "--out", (dir / "bad").string(), "--set", "output.trajectory_interval=1e-9"});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("output.trajectory_interval = 1e-09: must be 0 (off) or at least one time step"),
+            std::string::npos)
+      << bad.err;
+}
+
 TEST(Cli, MuEffForwardInverseAndErrors) {
   const Result f = cli({"mu-eff", "--n", "2", "--a-over-d", "0.2", "--json"});
   ASSERT_EQ(f.code, 0) << f.err;

@@ -88,7 +88,8 @@ def main():
                 beyond.append(None)
                 continue
             d = math.log(t / tb)
-            changes.append(f"{100 * (t / tb - 1):+.0f} %")
+            pct = 100 * (t / tb - 1)
+            changes.append("+0 %" if abs(pct) < 0.5 else f"{pct:+.0f} %")  # no "-0 %" from rounding
             beyond.append(abs(d) > 2 * math.sqrt(2) * sigma[re] if re in sigma else None)
         tl, th = theta(s.get(lo_re)), theta(s.get(hi_re))
         ratio = f"{tl / th:.1f}" if tl and th else "–"

@@ -21,6 +21,8 @@
         DIR/profiles_at_threshold.csv, profiles_by_re.csv -> DIR/profiles.png, .svg:
         φ(z), v_x(z), a_x/(Θ g') at Θ ≈ Θc, and z_max, the mobile layer's velocity
         ratio and acceleration against Re*
+    sedonset_plots.py movie RUN_DIR
+        RUN_DIR/trajectory.xyz as movie.mp4 (ffmpeg) or movie.gif, and movie-strip.png
     sedonset_plots.py bed FILE.xyz OUT_STEM
         a 2D bed from a run's final.xyz (asperity clusters drawn asperity by asperity)
         -> OUT_STEM.png, OUT_STEM.svg
@@ -496,10 +498,118 @@ def plot_bed(xyz, stem):
         os.replace(path + ".part", path)
 
 
+def read_frames(path):
+    """Every frame of an extended XYZ file (trajectory.xyz): a list of (time, columns),
+    columns a dict of numpy arrays by property name (pos, velo, diameter, u_fluid, ...)."""
+    import shlex
+    frames = []
+    with open(path) as f:
+        lines = f.read().splitlines()
+    at = 0
+    while at < len(lines) and lines[at].strip():
+        n = int(lines[at])
+        header = dict(tok.split("=", 1) for tok in shlex.split(lines[at + 1]) if "=" in tok)
+        props = header["Properties"].split(":")
+        rows = [ln.split() for ln in lines[at + 2:at + 2 + n]]
+        cols, c = {}, 0
+        for k in range(0, len(props), 3):
+            name, kind, width = props[k], props[k + 1], int(props[k + 2])
+            vals = [r[c:c + width] for r in rows]
+            cols[name] = np.array(vals, dtype=float if kind in ("R", "I") else object)
+            if width == 1:
+                cols[name] = cols[name][:, 0]
+            c += width
+        frames.append((float(header.get("Time", 0)), cols, header))
+        at += 2 + n
+    return frames
+
+
+def plot_movie(run_dir, strip_frames=4):
+    """A side view of the bed over time from RUN/trajectory.xyz: grains (x, z) coloured
+    by speed, and beside it the fluid speed at each grain against its height. Writes
+    movie.mp4 when ffmpeg is there (matplotlib's FFMpegWriter), else movie.gif, and
+    movie-strip.png: strip_frames frames side by side, for a page."""
+    from matplotlib import animation
+    from matplotlib.collections import PatchCollection
+    from matplotlib.patches import Circle
+    frames = read_frames(os.path.join(run_dir, "trajectory.xyz"))
+    if not frames:
+        raise SystemExit(f"{run_dir}/trajectory.xyz holds no frame (run with output.trajectory_interval > 0)")
+    lx = float(frames[0][2]["Lattice"].split()[0])
+    speeds = np.concatenate([np.linalg.norm(c["velo"], axis=1) for _, c, _ in frames])
+    vmax = max(float(np.percentile(speeds, 99)), 1e-12)
+    top = max(float((c["pos"][:, 2] + c["diameter"]).max()) for _, c, _ in frames) + 0.5
+    umax = max(float(c["u_fluid"].max()) for _, c, _ in frames) * 1.05 + 1e-12
+    cmap = plt.cm.viridis
+
+    def draw(ax_bed, ax_u, frame):
+        t, c, _ = frame
+        ax_bed.clear()
+        ax_u.clear()
+        v = np.linalg.norm(c["velo"], axis=1)
+        patches = []
+        for x, z, d in zip(c["pos"][:, 0], c["pos"][:, 2], c["diameter"]):
+            for shift in (-lx, 0.0, lx):  # periodic images at the edges
+                if -d < x + shift < lx + d:
+                    patches.append(Circle((x + shift, z), d / 2))
+        colours = []
+        for x, d, s in zip(c["pos"][:, 0], c["diameter"], v):
+            colours += [cmap(min(s / vmax, 1.0))] * sum(1 for sh in (-lx, 0.0, lx) if -d < x + sh < lx + d)
+        ax_bed.add_collection(PatchCollection(patches, facecolor=colours, edgecolor="k", linewidth=0.2))
+        ax_bed.set_xlim(0, lx)
+        ax_bed.set_ylim(0, top)
+        ax_bed.set_aspect("equal")
+        ax_bed.set_xlabel("x (D)")
+        ax_bed.set_ylabel("z (D)")
+        ax_bed.set_title(f"t = {t:.4g} t0", fontsize=9)
+        ax_u.scatter(c["u_fluid"], c["pos"][:, 2], s=4, c="C0")
+        ax_u.set_xlim(0, umax)
+        ax_u.set_ylim(0, top)
+        ax_u.set_xlabel("fluid speed v0 f(φ)", fontsize=8)
+        ax_u.tick_params(labelleft=False, labelsize=7)
+
+    def layout(n):
+        fig = plt.figure(figsize=(4.2 * n, 3.6))
+        grid = fig.add_gridspec(1, 2 * n, width_ratios=[3, 1] * n, wspace=0.08)
+        axes = [(fig.add_subplot(grid[0, 2 * k]), fig.add_subplot(grid[0, 2 * k + 1])) for k in range(n)]
+        sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(0, vmax))
+        fig.colorbar(sm, ax=[a for pair in axes for a in pair], fraction=0.02, pad=0.01,
+                     label="grain speed (sqrt(g'D))")
+        return fig, axes
+
+    # The strip: strip_frames frames evenly spread over the run.
+    n = min(strip_frames, len(frames))
+    picks = np.linspace(0, len(frames) - 1, n).round().astype(int)
+    fig, axes = layout(n)
+    for j, ((ax_bed, ax_u), k) in enumerate(zip(axes, picks)):
+        draw(ax_bed, ax_u, frames[k])
+        if j > 0:
+            ax_bed.set_ylabel("")
+    strip = os.path.join(run_dir, "movie-strip.png")
+    fig.savefig(strip + ".part", format="png", dpi=110, bbox_inches="tight")
+    os.replace(strip + ".part", strip)
+    plt.close(fig)
+
+    fig, axes = layout(1)
+    ax_bed, ax_u = axes[0]
+    anim = animation.FuncAnimation(fig, lambda k: draw(ax_bed, ax_u, frames[k]), frames=len(frames))
+    if animation.writers.is_available("ffmpeg"):
+        ext, writer = "mp4", animation.FFMpegWriter(fps=10)
+    else:
+        ext, writer = "gif", animation.PillowWriter(fps=10)
+    path = os.path.join(run_dir, f"movie.{ext}")
+    part = os.path.join(run_dir, f"movie.part.{ext}")  # the writer picks its format by the name
+    anim.save(part, writer=writer, dpi=90)
+    os.replace(part, path)
+    plt.close(fig)
+    print(path)
+    print(strip)
+
+
 def main(argv):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("kind", choices=["shields", "sweep", "bed", "plateaus", "weibull", "lift", "hysteresis",
-                                    "profiles"])
+                                    "profiles", "movie"])
     p.add_argument("dir")
     p.add_argument("stem", nargs="?", default=None)
     p.add_argument("--convention", choices=["study", "stokes"], default="study")
@@ -507,6 +617,8 @@ def main(argv):
     a = p.parse_args(argv)
     if a.kind == "bed":
         plot_bed(a.dir, a.stem or os.path.splitext(a.dir)[0])
+    elif a.kind == "movie":
+        plot_movie(a.dir)
     elif a.kind == "plateaus":
         plot_plateaus(a.dir)
     elif a.kind == "weibull":

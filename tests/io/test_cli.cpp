@@ -217,6 +217,12 @@ print("ok")
   const std::string cmd = python + " " + script.string() + " " + (dir / "out" / "trajectory.xyz").string() + " " +
                           (dir / "out" / "final.xyz").string() + " > " + (dir / "py.out").string() + " 2>&1";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << read_file(dir / "py.out");
+  // `plot movie`: the side view over time, as MP4 (ffmpeg) or GIF, and a strip of frames.
+  const Result movie = cli({"plot", "movie", (dir / "out").string()});
+  ASSERT_EQ(movie.code, 0) << movie.err;
+  const bool mp4 = std::filesystem::exists(dir / "out" / "movie.mp4");
+  EXPECT_GT(std::filesystem::file_size(dir / "out" / (mp4 ? "movie.mp4" : "movie.gif")), 10000u);
+  EXPECT_GT(std::filesystem::file_size(dir / "out" / "movie-strip.png"), 10000u);
   // An onset run writes the frames of its ramp, from the prepared bed to its final state.
   const auto onset = write(dir, "onset.toml",
                            testkit::tiny_bed("",

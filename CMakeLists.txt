@@ -31,6 +31,12 @@ endif()
 if(SEDONSET_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  # GCC 12 at -O1 with the sanitizers reports std::variant's vector members as "maybe
+  # uninitialized" when a KeySpec is built (a known false positive of that combination);
+  # the release build keeps the warning.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    list(APPEND SEDONSET_WARNINGS -Wno-maybe-uninitialized)
+  endif()
 endif()
 
 find_package(CLI11 REQUIRED)

@@ -5,8 +5,8 @@
 #include <sstream>
 
 #include "io/files.hpp"
-#include "run/run.hpp"
 #include "io/run_plan.hpp"
+#include "run/run.hpp"
 
 namespace sedonset {
 

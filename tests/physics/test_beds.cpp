@@ -8,8 +8,8 @@
 
 #include "helpers.hpp"
 #include "io/files.hpp"
-#include "run/run.hpp"
 #include "io/run_plan.hpp"
+#include "run/run.hpp"
 
 using namespace sedonset;
 

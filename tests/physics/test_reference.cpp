@@ -23,8 +23,8 @@
 #include "core/state_hash.hpp"
 #include "helpers.hpp"
 #include "io/files.hpp"
-#include "run/run.hpp"
 #include "io/run_plan.hpp"
+#include "run/run.hpp"
 
 using namespace sedonset;
 

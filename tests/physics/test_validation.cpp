@@ -11,8 +11,8 @@
 #include "helpers.hpp"
 #include "io/files.hpp"
 #include "io/presets.hpp"
-#include "run/run.hpp"
 #include "io/run_plan.hpp"
+#include "run/run.hpp"
 
 using namespace sedonset;
 

@@ -547,14 +547,12 @@ def plot_movie(run_dir, strip_frames=4):
         ax_bed.clear()
         ax_u.clear()
         v = np.linalg.norm(c["velo"], axis=1)
-        patches = []
-        for x, z, d in zip(c["pos"][:, 0], c["pos"][:, 2], c["diameter"]):
+        patches, colours = [], []
+        for x, z, d, s in zip(c["pos"][:, 0], c["pos"][:, 2], c["diameter"], v):
             for shift in (-lx, 0.0, lx):  # periodic images at the edges
                 if -d < x + shift < lx + d:
                     patches.append(Circle((x + shift, z), d / 2))
-        colours = []
-        for x, d, s in zip(c["pos"][:, 0], c["diameter"], v):
-            colours += [cmap(min(s / vmax, 1.0))] * sum(1 for sh in (-lx, 0.0, lx) if -d < x + sh < lx + d)
+                    colours.append(cmap(min(s / vmax, 1.0)))
         ax_bed.add_collection(PatchCollection(patches, facecolor=colours, edgecolor="k", linewidth=0.2))
         ax_bed.set_xlim(0, lx)
         ax_bed.set_ylim(0, top)
@@ -565,7 +563,7 @@ def plot_movie(run_dir, strip_frames=4):
         ax_u.scatter(c["u_fluid"], c["pos"][:, 2], s=4, c="C0")
         ax_u.set_xlim(0, umax)
         ax_u.set_ylim(0, top)
-        ax_u.set_xlabel("fluid speed v0 f(φ)", fontsize=8)
+        ax_u.set_xlabel("fluid v0 f(φ) (sqrt(g'D))", fontsize=8)
         ax_u.tick_params(labelleft=False, labelsize=7)
 
     def layout(n):

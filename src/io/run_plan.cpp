@@ -168,7 +168,7 @@ PlanResult make_plan(Config cfg) {
   } else {
     K = cfg.real("contact.stiffness");
   }
-  p.engine.normal = NormalLaw::from_restitution(K > 0.0 ? K : 5000.0, e_n);
+  p.engine.normal = NormalLaw::from_restitution(K, e_n);
   p.engine.relative_damping = cfg.text("contact.damping") == "relative";
   if (p.engine.relative_damping && p.engine.friction != Friction::kNone)
     err.push_back(

@@ -11,7 +11,8 @@
 #   the base row) | table SECTION (print only)
 #   RE_LOW / RE_HIGH (environment) change the two Re* values (default 0.3 and 190);
 #   RUN_RE=190 runs the rows at that Re* only (the table still shows both);
-#   ONLY='regex' runs only the rows whose name matches (e.g. ONLY='base|N = 400').
+#   ONLY='regex' runs only the rows whose name matches (e.g. ONLY='base|N = 400');
+#   SEDONSET_BIN=path runs that binary instead of build/sedonset.
 # The table is also kept in docs/data/validation/SECTION.csv, the record that
 # VALIDATION.md's tables are made from: a row whose study folder is absent (the folders
 # live outside the repository and may be gone) keeps its recorded line; a row that ran
@@ -28,7 +29,9 @@ fi
 out=${2:-runs/validation}
 re_low=${RE_LOW:-0.3}
 re_high=${RE_HIGH:-190}
-bin=build/sedonset
+# SEDONSET_BIN: a copy of the binary for long background runs, so a rebuild of build/
+# does not change the program under a running section.
+bin=${SEDONSET_BIN:-build/sedonset}
 [ -x "$bin" ] || make build >/dev/null
 
 # name|arguments after `threshold S-1-quick` (the base preset)

@@ -54,7 +54,8 @@ endfunction()
 # The fluid model as pure math (geometry of overlaps, (Θ, Re*) → coefficients, f(φ)),
 # below the engine: core uses it, it uses nothing of core.
 sedonset_library(sedonset_fluid src/fluid/fluid_params.cpp)
-sedonset_library(sedonset_core src/core/neighbor_list.cpp src/core/packing.cpp src/core/engine.cpp src/core/asperity.cpp)
+sedonset_library(sedonset_core src/core/neighbor_list.cpp src/core/packing.cpp src/core/engine.cpp src/core/engine_state.cpp
+                 src/core/asperity.cpp)
 target_link_libraries(sedonset_core PUBLIC sedonset_fluid OpenMP::OpenMP_CXX fmt::fmt)
 
 sedonset_library(sedonset_protocol src/protocol/lattice.cpp src/protocol/observables.cpp src/protocol/cessation.cpp src/protocol/blowup.cpp
@@ -72,7 +73,7 @@ add_custom_command(
   DEPENDS ${SEDONSET_PRESET_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_presets.cmake
   COMMENT "Embedding presets")
 sedonset_library(sedonset_io src/io/config.cpp src/io/config_schema.cpp src/io/run_plan.cpp src/io/files.cpp src/io/run_output.cpp
-                 src/io/bed_file.cpp ${SEDONSET_PRESETS_CPP})
+                 src/io/bed_file.cpp src/io/checkpoint.cpp ${SEDONSET_PRESETS_CPP})
 target_link_libraries(sedonset_io PUBLIC sedonset_protocol tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
 
 # One run, driven: engine from a plan, its protocol, its folder.

@@ -37,8 +37,8 @@ test-asan: deps
 	@cmake --build $(ASAN_BUILD) -j $(JOBS)
 	cd $(ASAN_BUILD) && ctest --output-on-failure -j $(JOBS) -LE validation
 
-# libFuzzer (clang, ASan, UBSan) over config parsing and validation and the bed-file
-# reader, FUZZ_RUNS inputs from the committed corpus fuzz/corpus; any crash or sanitizer
+# libFuzzer (clang, ASan, UBSan) over config parsing and validation, the bed-file and
+# checkpoint readers, FUZZ_RUNS inputs from the committed corpus fuzz/corpus; any crash or sanitizer
 # report fails, and its input is saved in $(FUZZ_BUILD)/crash-*.
 test-fuzz: deps
 	@CC=clang-14 CXX=clang++-14 cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O2 -g" \
@@ -46,7 +46,7 @@ test-fuzz: deps
 	  -DSEDONSET_BENCH=OFF -DSEDONSET_NATIVE=OFF -DSEDONSET_MPI=OFF >/dev/null
 	@cmake --build $(FUZZ_BUILD) -j $(JOBS) --target sedonset_fuzz
 	@rm -rf $(FUZZ_BUILD)/corpus && mkdir -p $(FUZZ_BUILD)/corpus
-	$(FUZZ_BUILD)/sedonset_fuzz -runs=$(FUZZ_RUNS) -max_len=4096 -artifact_prefix=$(FUZZ_BUILD)/ \
+	$(FUZZ_BUILD)/sedonset_fuzz -runs=$(FUZZ_RUNS) -max_len=8192 -artifact_prefix=$(FUZZ_BUILD)/ \
 	  $(FUZZ_BUILD)/corpus fuzz/corpus
 
 validation: build

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -28,6 +27,8 @@ struct RunArgs {
   std::int64_t seed = -1;
   bool quiet = false;
   bool force = false;
+  bool resume = false;
+  double stop_at = HUGE_VAL;
   int threads = 1;
 };
 
@@ -38,7 +39,8 @@ int cmd_run(const RunArgs& a, std::ostream& out, std::ostream& err) {
   const std::optional<RunPlan> plan = load_plan(a.config, overrides, err, &stem);
   if (!plan) return 2;
   const std::filesystem::path dir = a.out.empty() ? std::filesystem::path("runs") / stem : std::filesystem::path(a.out);
-  if (std::filesystem::exists(dir / "summary.json") && !a.force) {
+  const bool resumable = a.resume && std::filesystem::exists(dir / kCheckpointFile);
+  if (std::filesystem::exists(dir / "summary.json") && !a.force && !resumable) {
     err << fmt::format(
         "sedonset: {} already holds a finished run; choose another --out or pass --force to overwrite it\n",
         dir.string());
@@ -49,17 +51,16 @@ int cmd_run(const RunArgs& a, std::ostream& out, std::ostream& err) {
   opt.progress = !a.quiet && isatty(STDERR_FILENO);
   opt.interrupt = &g_interrupted;
   opt.threads = a.threads;
-  g_interrupted.store(false);
-  auto old = std::signal(SIGINT, on_interrupt);
+  opt.resume = a.resume ? RunOptions::Resume::kRequired : RunOptions::Resume::kNever;
+  opt.stop_at = a.stop_at;
+  InterruptScope scope;
   RunOutcome o;
   try {
     o = execute_run(*plan, opt, err);
   } catch (const std::exception& e) {
-    std::signal(SIGINT, old);
     err << "sedonset: " << e.what() << "\n";
     return 2;
   }
-  std::signal(SIGINT, old);
   if (o.onset) {
     const OnsetResult& ramp = o.onset->ramp;
     if (!ramp.message.empty()) err << "sedonset: " << ramp.message << "\n";
@@ -190,6 +191,11 @@ std::vector<Command> run_commands() {
          c.add_option("--seed", ra->seed, "random seed (overrides run.seed)")->check(CLI::NonNegativeNumber);
          c.add_flag("--quiet", ra->quiet, "no progress line and no summary line");
          c.add_flag("--force", ra->force, "overwrite a finished run in --out");
+         c.add_flag("--resume", ra->resume,
+                    "continue from --out's checkpoint.ckpt (cessation runs; starts afresh when there is none)");
+         c.add_option("--stop-at", ra->stop_at,
+                      "stop at this simulated time (t0) as on SIGTERM, writing a checkpoint for --resume")
+             ->check(CLI::NonNegativeNumber);
          c.add_option("--threads", ra->threads, "OpenMP threads for this run (same results for any number)")
              ->check(CLI::Range(1, 1024));
        },

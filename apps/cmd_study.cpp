@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <csignal>
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -29,19 +28,6 @@
 namespace sedonset {
 
 namespace {
-
-/// Restores the previous SIGINT/SIGTERM handlers and shuts MPI down on every path out.
-struct StudyScope {
-  using Handler = void (*)(int);
-  Handler old_int, old_term;
-  StudyScope() : old_int(std::signal(SIGINT, on_interrupt)), old_term(std::signal(SIGTERM, on_interrupt)) {
-    g_interrupted.store(false);
-  }
-  ~StudyScope() {
-    std::signal(SIGINT, old_int);
-    std::signal(SIGTERM, old_term);
-  }
-};
 
 /// study.mobile_fraction and study.blowup: how a level's members vote.
 VerdictRule verdict_rule(const Config& c) {
@@ -117,7 +103,7 @@ int onset_study(const StudyArgs& a, const Config& c, Executor& ex, StudyInput in
 
 /// threshold and sweep: parse → validate → (MPI) executor → study.
 int cmd_study(const std::string& kind, StudyArgs a, std::ostream& out, std::ostream& err) {
-  StudyScope scope;
+  InterruptScope scope;
   int jobs = a.jobs;
   if (jobs <= 0) jobs = launched_under_mpi() ? 1 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   ExecutorChoice ec;

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include <atomic>
+#include <csignal>
 #include <functional>
 #include <iosfwd>
 #include <optional>
@@ -35,6 +36,22 @@ std::vector<Command> analysis_commands();  ///< profiles, weibull, plot, phi-lay
 /// their next check and every finished file is kept.
 extern std::atomic<bool> g_interrupted;
 extern "C" void on_interrupt(int);
+
+/// on_interrupt for SIGINT and SIGTERM (a cluster's time limit) while it lives, the
+/// previous handlers restored on every path out; g_interrupted starts false.
+struct InterruptScope {
+  using Handler = void (*)(int);
+  Handler old_int, old_term;
+  InterruptScope() : old_int(std::signal(SIGINT, on_interrupt)), old_term(std::signal(SIGTERM, on_interrupt)) {
+    g_interrupted.store(false);
+  }
+  ~InterruptScope() {
+    std::signal(SIGINT, old_int);
+    std::signal(SIGTERM, old_term);
+  }
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+};
 
 /// A config argument is a file, or the name of a built-in preset; false (with the
 /// message written to err) when it is neither, is empty or cannot be read.

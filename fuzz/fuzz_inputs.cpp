@@ -1,7 +1,10 @@
 // libFuzzer target over what sedonset reads from users and from disk (issue #16): the
-// config parser and validator (parse → validate → plan), and the bed-file reader. The
-// first byte chooses: even, the rest is a config (TOML); odd, a bed file (extended XYZ)
-// read against a fixed 2D or 3D plan. Bad input must come back as error messages or a
+// config parser and validator (parse → validate → plan), the bed-file reader and the
+// checkpoint reader. The first byte chooses: even, the rest is a config (TOML); 1 or 3
+// (mod 8), a bed file (extended XYZ) read against a fixed 2D or 3D plan; 5 or 7, an
+// engine state loaded into that plan's engine, either a whole checkpoint file (header
+// and checksum checked) or its fields alone (so that mutations reach the field reader
+// and the engine's own checks, past the checksum). Bad input must come back as error messages or a
 // std::runtime_error naming the problem; anything else (another exception, a crash, a
 // sanitizer report) is a finding. `make test` runs it on fuzz/corpus (README "Testing").
 #include <cstddef>
@@ -9,7 +12,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/engine.hpp"
 #include "io/bed_file.hpp"
+#include "io/checkpoint.hpp"
 #include "io/run_plan.hpp"
 
 namespace {
@@ -42,14 +47,39 @@ void fuzz_bed(const std::string& text, int dim) {
   }
 }
 
+template <int D>
+void fuzz_state(const std::string& bytes) {
+  try {
+    Engine<D> e = build_engine<D>(plan_of(D), 1);
+    const bool file = bytes.rfind("SEDONSET CHECKPOINT\n", 0) == 0;
+    StateReader r = file ? parse_checkpoint(bytes, "fuzz.ckpt") : StateReader(bytes, "fuzz.state");
+    e.load(r);
+    r.finish();
+  } catch (const StateError&) {
+    // the clear error a bad checkpoint must give
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
   const std::string text(reinterpret_cast<const char*>(data + 1), size - 1);
-  if (data[0] % 2 == 0)
-    fuzz_config(text);
-  else
-    fuzz_bed(text, data[0] % 4 == 1 ? 2 : 3);
+  switch (data[0] % 8) {
+    case 1:
+      fuzz_bed(text, 2);
+      break;
+    case 3:
+      fuzz_bed(text, 3);
+      break;
+    case 5:
+      fuzz_state<2>(text);
+      break;
+    case 7:
+      fuzz_state<3>(text);
+      break;
+    default:
+      fuzz_config(text);
+  }
   return 0;
 }

@@ -22,7 +22,7 @@ sedonset_test(test_unit unit
   analysis/test_shields_fits.cpp analysis/test_threshold_search.cpp analysis/test_power_fits.cpp analysis/test_weibull.cpp analysis/test_lift_fit.cpp analysis/test_bed_profiles.cpp
   protocol/test_onset.cpp protocol/test_hops.cpp)
 sedonset_test(test_physics physics
-  physics/test_collisions.cpp physics/test_friction.cpp physics/test_gear6.cpp physics/test_asperity_dynamics.cpp physics/test_drag.cpp physics/test_invariants.cpp physics/test_beds.cpp physics/test_reference.cpp
+  physics/test_collisions.cpp physics/test_friction.cpp physics/test_gear6.cpp physics/test_asperity_dynamics.cpp physics/test_drag.cpp physics/test_invariants.cpp physics/test_beds.cpp physics/test_reference.cpp physics/test_checkpoint.cpp
   io/test_cli.cpp study/test_study.cpp study/test_onset_study.cpp study/test_comparison_studies.cpp)
 target_compile_definitions(test_physics PRIVATE SEDONSET_PYTHON="${SEDONSET_PYTHON}"
                            SEDONSET_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEDONSET_BINARY="$<TARGET_FILE:sedonset>")
@@ -39,6 +39,12 @@ target_compile_definitions(test_validation PRIVATE SEDONSET_SOURCE_DIR="${PROJEC
 add_test(NAME Layering.IncludesFollowTheArchitecture
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.sh ${PROJECT_SOURCE_DIR}/src)
 set_tests_properties(Layering.IncludesFollowTheArchitecture PROPERTIES LABELS unit)
+
+# SIGTERM mid-run, then --resume: the files of the run that never stopped.
+add_test(NAME Checkpoint.SigtermThenResumeGivesIdenticalFiles
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/io/sigterm_resume.sh $<TARGET_FILE:sedonset>
+                 ${CMAKE_CURRENT_BINARY_DIR}/sigterm_resume)
+set_tests_properties(Checkpoint.SigtermThenResumeGivesIdenticalFiles PROPERTIES LABELS physics)
 
 # A small threshold study under `mpirun -np 2` must equal the local one.
 if(SEDONSET_MPI AND MPIEXEC_EXECUTABLE)

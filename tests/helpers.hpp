@@ -1,7 +1,9 @@
 // Small builders shared by the tests: an engine with chosen physics switched on or off.
 #pragma once
 
+#include <algorithm>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -10,6 +12,8 @@
 
 #include "core/engine.hpp"
 #include "core/rng.hpp"
+#include "core/state_hash.hpp"
+#include "io/files.hpp"
 
 namespace sedonset::testkit {
 
@@ -40,6 +44,27 @@ inline std::filesystem::path temp_dir(const std::string& name) {
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p;
+}
+
+/// The run's files, each hashed whole, in name order; summary.json without its wall
+/// time and speed (the only fields that differ between identical runs).
+inline std::uint64_t files_hash(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& f : std::filesystem::directory_iterator(dir)) files.push_back(f.path());
+  std::sort(files.begin(), files.end());
+  std::uint64_t h = fnv1a("");
+  for (const auto& f : files) {
+    std::string text = read_file(f);
+    if (f.filename() == "summary.json") {
+      nlohmann::ordered_json j = nlohmann::ordered_json::parse(text);
+      j.erase("wall_seconds");
+      j.erase("particle_steps_per_second");
+      text = j.dump(2);
+    }
+    h = fnv1a(f.filename().string(), h);
+    h = fnv1a(text, h);
+  }
+  return h;
 }
 
 /// Positions with the periodic wraps undone, indexed by stable grain id: comparable

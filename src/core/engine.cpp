@@ -247,6 +247,11 @@ void Engine<D>::rebuild() {
 template <int D>
 void Engine<D>::rebuild_lists() {
   lists_.build(g_, box_);
+  set_pair_constants();
+}
+
+template <int D>
+void Engine<D>::set_pair_constants() {
   // Per-pair constants of the contact law, 1/D_ij and m_ij: two divisions per pair and
   // build instead of per pair and step.
   const PairList& list = lists_.contact();

@@ -15,6 +15,7 @@
 #include "core/grains.hpp"
 #include "core/neighbor_list.hpp"
 #include "core/packing.hpp"
+#include "core/state_io.hpp"
 #include "fluid/fluid_params.hpp"
 
 namespace sedonset {
@@ -106,6 +107,16 @@ class Engine {
   /// second time), so the new Θ acts from the next step's force evaluation on.
   void set_fluid_coefficients(double B1, double B2, double v0);
 
+  /// The whole state that the next step depends on, for checkpoints (core/state_io.hpp):
+  /// the grains in memory order, the carried arrays (Gear-6 derivatives included), the
+  /// lists of the last build, the Cundall–Strack springs, time, step and sort counts, and
+  /// the fluid coefficients an onset ramp changes. An engine built from the same plan and
+  /// then loaded makes bit for bit the steps the saved one would have made, with any
+  /// number of threads. load() throws StateError when the state is not for this engine
+  /// (number of grains, asperities, lists out of range).
+  void save(StateWriter& w) const;
+  void load(StateReader& r);
+
   double time() const { return time_; }
   long steps() const { return steps_; }
   const Grains<D>& grains() const { return g_; }
@@ -168,6 +179,9 @@ class Engine {
   void rebuild();
   /// Builds the lists and the per-pair constants that go with them.
   void rebuild_lists();
+  void set_pair_constants();  ///< 1/D_ij and m_ij of every contact-list pair
+  template <class A>
+  void transfer(A& a);  ///< save() and load(): one list of the fields
 
   Grains<D> g_;
   Box<D> box_;

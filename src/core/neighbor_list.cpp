@@ -263,6 +263,30 @@ void NeighborLists<D>::build_stencil(const int* nc, const int* reach, bool half_
 }
 
 template <int D>
+std::string NeighborLists<D>::after_load(std::size_t n) {
+  for (PairList* l : {&contact_, &probe_}) {
+    const char* name = l == &contact_ ? "contact list" : "probe list";
+    if (l->start.size() != n + 1) return std::string(name) + " is not for " + std::to_string(n) + " grains";
+    if (l->image.size() != l->j.size()) return std::string(name) + ": images and partners differ in number";
+    if (l->start[0] != 0 || l->start[n] != l->j.size()) return std::string(name) + ": rows do not span the pairs";
+    for (std::size_t i = 0; i < n; ++i)
+      if (l->start[i + 1] < l->start[i]) return std::string(name) + ": rows out of order";
+    for (std::size_t q = 0; q < l->j.size(); ++q)
+      if (l->j[q] >= n || l->image[q] >= shift_.size()) return std::string(name) + ": a pair out of range";
+    index_rows(*l);
+  }
+  if (x_build_.size() != n) return "build positions are not for " + std::to_string(n) + " grains";
+  if (cell_items_.size() != n) return "cell order is not for " + std::to_string(n) + " grains";
+  std::vector<char> seen(n, 0);
+  for (std::uint32_t i : cell_items_) {
+    if (i >= n || seen[i]) return "cell order is not a permutation";
+    seen[i] = 1;
+  }
+  if (builds_ < 1) return "no build";
+  return "";
+}
+
+template <int D>
 void NeighborLists<D>::index_rows(PairList& l) {
   const std::size_t n = l.start.size() - 1;
   // Slots of grain j: the pairs that name it as partner, in the order of their first grain.

@@ -18,6 +18,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/box.hpp"
@@ -92,6 +93,27 @@ class NeighborLists {
   /// that are close in space close in memory (spatial sorting).
   const std::vector<std::uint32_t>& cell_order() const { return cell_items_; }
 
+  /// The lists of the last build, for checkpoints (core/state_io.hpp): both lists, the
+  /// build's positions and cell order, and the build count; enough for the next step to
+  /// be the one the saved run would have made. Loading checks every index against the
+  /// n grains (StateError), so a damaged file cannot make a pass read out of range.
+  template <class A>
+  void transfer(A& a, std::size_t n) {
+    for (PairList* l : {&contact_, &probe_}) {
+      const char* tag = l == &contact_ ? "lists.contact." : "lists.probe.";
+      a.field(std::string(tag) + "start", l->start);
+      a.field(std::string(tag) + "j", l->j);
+      a.field(std::string(tag) + "image", l->image);
+    }
+    a.field("lists.x_build", x_build_);
+    a.field("lists.cell_order", cell_items_);
+    a.field("lists.builds", builds_);
+    if constexpr (A::kLoading) {
+      const std::string why = after_load(n);
+      if (!why.empty()) a.invalid("neighbor lists: " + why);
+    }
+  }
+
   /// Every pair from a list, as sorted keys with i ≤ j (for tests).
   std::vector<PairKey> keys(const PairList& list) const;
 
@@ -111,6 +133,9 @@ class NeighborLists {
   }
   /// The per-cell stencils for a grid of nc cells with the given reach (in cells).
   void build_stencil(const int* nc, const int* reach, bool half_stencil, double list_cut, double min_cell);
+  /// Checks lists just loaded for n grains and rebuilds their slots (row, mirror: a
+  /// function of start and j); returns what is wrong ("" when nothing is).
+  std::string after_load(std::size_t n);
   /// Fills row and mirror of a freshly built half list.
   void index_rows(PairList& l);
 

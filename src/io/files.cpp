@@ -45,6 +45,33 @@ StreamingFile::StreamingFile(std::filesystem::path path) : path_(std::move(path)
   if (!out_) throw std::runtime_error("cannot write " + part_.string() + os_reason());
 }
 
+StreamingFile::StreamingFile(std::filesystem::path path, std::uintmax_t offset)
+    : path_(std::move(path)), part_(part_of(path_)) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(part_, ec);
+  if (ec) throw std::runtime_error("cannot resume " + part_.string() + ": " + ec.message());
+  if (size < offset)
+    throw std::runtime_error(fmt::format("cannot resume {}: it holds {} bytes, the checkpoint expects at least {}",
+                                         part_.string(), size, offset));
+  std::filesystem::resize_file(part_, offset, ec);
+  if (ec) throw std::runtime_error("cannot resume " + part_.string() + ": " + ec.message());
+  // in | out: opened without truncation, so tellp() counts from the file's start.
+  out_.open(part_, std::ios::binary | std::ios::in | std::ios::out);
+  out_.seekp(0, std::ios::end);
+  if (!out_) throw std::runtime_error("cannot write " + part_.string() + os_reason());
+}
+
+std::uintmax_t StreamingFile::offset() {
+  errno = 0;
+  out_.flush();
+  if (!out_) {
+    const std::string why = os_reason();
+    throw std::runtime_error("cannot write " + part_.string() +
+                             (why.empty() ? ": the stream failed (disk full, or a file size limit?)" : why));
+  }
+  return static_cast<std::uintmax_t>(out_.tellp());
+}
+
 void StreamingFile::commit() {
   if (committed_) return;
   errno = 0;

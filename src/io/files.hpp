@@ -2,6 +2,7 @@
 // when complete, so a reader (or a resumed study) sees a whole file or none.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -19,7 +20,14 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& con
 class StreamingFile {
  public:
   explicit StreamingFile(std::filesystem::path path);
+  /// Continues the NAME.part of an interrupted run from byte `offset` (what its checkpoint
+  /// recorded), dropping what was written after it. Throws std::runtime_error naming the
+  /// file when NAME.part is missing or shorter than `offset`.
+  StreamingFile(std::filesystem::path path, std::uintmax_t offset);
   std::ofstream& stream() { return out_; }
+  /// Bytes written so far, flushed to the file first: what a checkpoint records.
+  /// Throws std::runtime_error when the stream has failed (a full disk).
+  std::uintmax_t offset();
   void commit();
 
  private:

@@ -275,6 +275,8 @@ PlanResult make_plan(Config cfg) {
   cs.output_interval = cfg.real("output.interval");
   cs.frame_interval = cfg.real("output.trajectory_interval");
   cs.average_window = cfg.real("output.average_window");
+  p.checkpoint_interval = cfg.real("output.checkpoint_interval");
+  p.checkpoint_wall = cfg.real("output.checkpoint_wall");
   cs.a_thresh = cfg.real("run.a_thresh");
   cs.v_thresh = cfg.real("run.v_thresh") * (fm.enabled ? p.coeffs.v0 : 1.0);
   cs.theta = fi.theta;

@@ -37,6 +37,8 @@ struct RunPlan {
   double asperity_inertia_per_mass = 0.0;  ///< D_i² units; asperity clusters only
   double tau_c_asperity = 0.0;             ///< collision time of two mean clusters' asperities, t0
   double v_init = 0.0;                     ///< sqrt(g'D)
+  double checkpoint_interval = 0.0;        ///< output.checkpoint_interval, t0 (0: none by simulated time)
+  double checkpoint_wall = 600.0;          ///< output.checkpoint_wall, s (0: none by wall time)
   double lattice_spacing = 1.0;            ///< factor on the smallest lattice spacing
   double lattice_z0 = 0.0;                 ///< D, gap under the initial lattice
   std::uint64_t seed = 1;

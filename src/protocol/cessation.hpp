@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -55,8 +56,52 @@ struct CessationHooks {
   std::function<void(const Sample&, double wall_seconds)> on_check;  ///< every check (progress)
   std::function<void()> on_frame;                                    ///< every frame_interval, and at t = 0
   const std::atomic<bool>* interrupt = nullptr;                      ///< set by a signal handler
+  /// Checkpoints (run/run.cpp writes them): on_checkpoint is called at a check once
+  /// checkpoint_interval t0 of simulated time or checkpoint_wall seconds have passed
+  /// since the last one (0: never by that measure), and at an interruption before
+  /// anything of it is sampled, so that a resumed run continues the files exactly.
+  std::function<void()> on_checkpoint;
+  double checkpoint_interval = 0.0;
+  double checkpoint_wall = 0.0;
+  /// The run acts as interrupted at the first check at or after this simulated time
+  /// (a run split over several jobs; the tests of exact restart).
+  double stop_at = HUGE_VAL;
 };
 
+/// The cessation protocol as a loop that can be saved between two steps and continued:
+/// the samples, the profile frames and the flights of the hop tracker travel in a
+/// checkpoint with the engine's state. A run loaded from a checkpoint of the same plan
+/// returns what the run that never stopped returns, bit for bit (wall time apart).
+template <int D>
+class CessationRun {
+ public:
+  CessationRun(Engine<D>& engine, const CessationSettings& s, CessationHooks hooks);
+
+  /// Runs to the end: from the start, or after load() from where the checkpoint was taken.
+  CessationResult run();
+
+  /// The loop's state (not the engine's: Engine::save), for a checkpoint taken in on_checkpoint.
+  void save(StateWriter& w) const;
+  void load(StateReader& r);
+
+ private:
+  template <class A>
+  void transfer(A& a);
+  Sample take_sample();
+  CessationResult finish(CessationResult r);
+
+  Engine<D>& e_;
+  CessationSettings s_;
+  CessationHooks hooks_;
+  ProfileAccumulator profiles_;
+  HopTracker<D> hops_;
+  std::vector<Sample> samples_;
+  double wall_before_ = 0.0;  ///< wall seconds of the sessions before the checkpoint
+  long next_checkpoint_ = 0;  ///< step from which a checkpoint by simulated time is due
+  bool resumed_ = false;
+};
+
+/// CessationRun(engine, s, hooks).run().
 template <int D>
 CessationResult run_cessation(Engine<D>& engine, const CessationSettings& s, const CessationHooks& hooks);
 

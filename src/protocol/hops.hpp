@@ -45,6 +45,15 @@ class HopTracker {
 
   const std::vector<Hop>& hops() const { return hops_; }
 
+  /// Flights under way and hops so far, for checkpoints (core/state_io.hpp).
+  template <class A>
+  void transfer(A& a, std::size_t n) {
+    a.field("hops.flights", flight_);
+    a.field("hops.hops", hops_);
+    if constexpr (A::kLoading)
+      if (!flight_.empty() && flight_.size() != n) a.invalid("hop flights are not for this bed's grains");
+  }
+
  private:
   struct Flight {
     bool airborne = false;

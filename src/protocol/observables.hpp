@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "core/engine.hpp"
@@ -46,6 +47,27 @@ class ProfileAccumulator {
 
   /// Average over the kept samples with t ≥ t_from (the last sample if none is).
   Profiles average(double t_from) const;
+
+  /// The kept frames and the decimation state, for checkpoints (core/state_io.hpp).
+  template <class A>
+  void transfer(A& a) {
+    a.field("profiles.offered", offered_);
+    a.field("profiles.stride", stride_);
+    std::uint64_t frames = frames_.size();
+    a.field("profiles.frames", frames);
+    if constexpr (A::kLoading) {
+      if (frames > capacity_ || stride_ < 1) a.invalid("profile frames out of range");
+      frames_.resize(static_cast<std::size_t>(frames));
+    }
+    for (Frame& fr : frames_) {
+      a.field("profiles.t", fr.t);
+      for (std::vector<double>* v : {&fr.phi, &fr.solid, &fr.vx, &fr.ax, &fr.fluid}) {
+        a.field("profiles.bins", *v);
+        if constexpr (A::kLoading)
+          if (v->size() != bins_) a.invalid("a profile frame of another bin count");
+      }
+    }
+  }
 
  private:
   struct Frame {

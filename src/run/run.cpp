@@ -9,6 +9,7 @@
 #include <ostream>
 
 #include "core/state_hash.hpp"
+#include "io/checkpoint.hpp"
 #include "io/files.hpp"
 #include "io/run_output.hpp"
 
@@ -16,27 +17,49 @@ namespace sedonset {
 
 namespace {
 
+/// The fields a cessation checkpoint starts with, before the engine's and the loop's.
+struct CheckpointHead {
+  std::string kind = "cessation";
+  std::string config;  ///< the run's config.toml: a checkpoint resumes only the very same run
+  std::uint64_t timeseries_bytes = 0, trajectory_bytes = 0;
+  template <class A>
+  void transfer(A& a) {
+    a.field("checkpoint.kind", kind);
+    a.field("checkpoint.config", config);
+    a.field("checkpoint.timeseries_bytes", timeseries_bytes);
+    a.field("checkpoint.trajectory_bytes", trajectory_bytes);
+  }
+};
+
+/// StreamingFile(path, offset), after an interrupted run that committed `path` itself.
+std::optional<StreamingFile> continue_file(const std::filesystem::path& path, std::uint64_t offset) {
+  namespace fs = std::filesystem;
+  const fs::path part = path.string() + ".part";
+  if (!fs::exists(part) && fs::exists(path)) fs::rename(path, part);
+  return std::optional<StreamingFile>(std::in_place, path, offset);
+}
+
 template <int D>
 RunOutcome run_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& log) {
   namespace fs = std::filesystem;
+  using Resume = RunOptions::Resume;
   const fs::path dir = opt.out_dir;
   fs::create_directories(dir);
-  write_file_atomic(dir / "config.toml", resolved_toml(plan, false));
+  const fs::path checkpoint_file = dir / kCheckpointFile;
+  CheckpointHead head;
+  head.config = resolved_toml(plan, false);
 
-  Engine<D> engine = build_engine<D>(plan, opt.threads);
-  StreamingFile ts(dir / "timeseries.csv");
-  ts.stream() << "t,q_star,mobile,kinetic_energy,a_max,v_max,z_top,z_max_mobile\n";
-
+  std::optional<Engine<D>> engine;
+  std::optional<CessationRun<D>> run;
+  std::optional<StreamingFile> ts, trajectory;  // trajectory: output.trajectory_interval > 0
+  const bool frames = plan.cessation.frame_interval > 0.0;
   CessationHooks hooks;
   hooks.interrupt = opt.interrupt;
-  std::optional<StreamingFile> trajectory;  // output.trajectory_interval > 0
-  if (plan.cessation.frame_interval > 0.0) {
-    trajectory.emplace(dir / "trajectory.xyz");
-    hooks.on_frame = [&] { trajectory->stream() << xyz_frame(engine); };
-  }
+  hooks.stop_at = opt.stop_at;
+  if (frames) hooks.on_frame = [&] { trajectory->stream() << xyz_frame(*engine); };
   hooks.on_sample = [&](const Sample& s) {
-    ts.stream() << fmt::format("{:.10g},{:.10g},{},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", s.t, s.q_star, s.mobile,
-                               s.kinetic_energy, s.a_max, s.v_max, s.z_top, s.z_max_mobile);
+    ts->stream() << fmt::format("{:.10g},{:.10g},{},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", s.t, s.q_star, s.mobile,
+                                s.kinetic_energy, s.a_max, s.v_max, s.z_top, s.z_max_mobile);
   };
   if (opt.progress) {
     double last_print = -1.0;
@@ -50,13 +73,64 @@ RunOutcome run_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& log
           << std::flush;
     };
   }
+  hooks.checkpoint_interval = plan.checkpoint_interval;
+  hooks.checkpoint_wall = plan.checkpoint_wall;
+  hooks.on_checkpoint = [&] {
+    head.timeseries_bytes = ts->offset();
+    head.trajectory_bytes = trajectory ? trajectory->offset() : 0;
+    StateWriter w;
+    head.transfer(w);
+    engine->save(w);
+    run->save(w);
+    write_checkpoint(checkpoint_file, w);
+  };
 
-  CessationResult r = run_cessation(engine, plan.cessation, hooks);
+  // Resume: the checkpoint's head, then the engine and the loop, then the files cut back
+  // to what the checkpoint had seen. Anything wrong is an error (--resume) or a fresh start.
+  bool resumed = false;
+  if (opt.resume != Resume::kNever && fs::exists(checkpoint_file)) {
+    try {
+      StateReader r = read_checkpoint(checkpoint_file);
+      CheckpointHead saved;
+      saved.transfer(r);
+      if (saved.kind != head.kind) r.invalid("a checkpoint of a " + saved.kind + " run");
+      if (saved.config != head.config)
+        r.invalid("written for another configuration than this run's (config.toml differs)");
+      engine.emplace(build_engine<D>(plan, opt.threads));
+      run.emplace(*engine, plan.cessation, hooks);
+      engine->load(r);
+      run->load(r);
+      r.finish();
+      ts = continue_file(dir / "timeseries.csv", saved.timeseries_bytes);
+      if (frames) trajectory = continue_file(dir / "trajectory.xyz", saved.trajectory_bytes);
+      resumed = true;
+      if (opt.progress) log << fmt::format("  resuming at t = {:.6g}\n", engine->time());
+    } catch (const std::exception& e) {
+      if (opt.resume == Resume::kRequired)
+        throw std::runtime_error(std::string(e.what()) + "; remove it or run without --resume to start afresh");
+      log << "sedonset: " << e.what() << "; starting afresh\n";
+    }
+  }
+  if (!resumed) {
+    std::error_code ec;
+    fs::remove(checkpoint_file, ec);  // a stale checkpoint must never be resumed later
+    engine.emplace(build_engine<D>(plan, opt.threads));
+    run.emplace(*engine, plan.cessation, hooks);
+    ts.emplace(dir / "timeseries.csv");
+    ts->stream() << "t,q_star,mobile,kinetic_energy,a_max,v_max,z_top,z_max_mobile\n";
+    if (frames) trajectory.emplace(dir / "trajectory.xyz");
+  }
+  write_file_atomic(dir / "config.toml", head.config);
+
+  CessationResult r = run->run();
   if (opt.progress) log << "\n";
-  ts.commit();
+  ts->commit();
   if (trajectory) trajectory->commit();
   write_file_atomic(dir / "profiles.csv", profiles_csv(r.profiles));
-  write_file_atomic(dir / "final.xyz", xyz_frame(engine));
+  write_file_atomic(dir / "final.xyz", xyz_frame(*engine));
+  if (r.status == RunStatus::kInterrupted)
+    r.message += fmt::format("; {} holds a checkpoint: the same command with --resume continues the run",
+                             checkpoint_file.string());
 
   const auto& c = plan.coeffs;
   nlohmann::ordered_json j;
@@ -79,13 +153,17 @@ RunOutcome run_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& log
   j["theta"] = plan.fluid_inputs.theta;
   add_run_fields(j, plan, r.steps);
   for (const NamedValue& nv : named_values(c)) j[nv.name] = nv.value;
-  j["neighbor_builds"] = engine.lists().builds();
+  j["neighbor_builds"] = engine->lists().builds();
   j["message"] = r.message;
-  j["state_hash"] = hex64(state_hash(engine.grains()));  // core/state_hash.hpp
+  j["state_hash"] = hex64(state_hash(engine->grains()));  // core/state_hash.hpp
   j["wall_seconds"] = r.wall_seconds;
   j["particle_steps_per_second"] =
       r.wall_seconds > 0 ? static_cast<double>(plan.n) * static_cast<double>(r.steps) / r.wall_seconds : 0.0;
   write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
+  if (r.status != RunStatus::kInterrupted) {
+    std::error_code ec;
+    fs::remove(checkpoint_file, ec);  // the run is complete: nothing to resume
+  }
 
   RunOutcome out{std::move(r), std::nullopt, 0};
   if (out.result.status == RunStatus::kFailed) out.exit_code = 3;

@@ -7,10 +7,12 @@
 //   bed.xyz          the prepared bed (onset)
 //   final.xyz        extended XYZ of the final state (OVITO, ASE)
 //   summary.json     outcome and derived parameters
+//   checkpoint.ckpt  while a cessation run is unfinished: where --resume continues
 // Every file is written under a temporary name and renamed when complete.
 #pragma once
 
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <iosfwd>
@@ -28,7 +30,20 @@ struct RunOptions {
   bool progress = false;  ///< progress line on the log stream
   const std::atomic<bool>* interrupt = nullptr;
   int threads = 1;  ///< OpenMP threads of the engine (results do not depend on it)
+  /// Continue from out_dir/checkpoint.ckpt when there is one (cessation runs): kNever
+  /// starts afresh (and removes a stale checkpoint); kIfValid resumes from a checkpoint of
+  /// this very configuration and starts afresh otherwise, saying why on the log (studies);
+  /// kRequired (`--resume`) makes a damaged or foreign checkpoint an error, and starts
+  /// afresh only when there is none.
+  enum class Resume { kNever, kIfValid, kRequired } resume = Resume::kNever;
+  /// Act as interrupted at the first check at or after this simulated time, t0 (a
+  /// checkpoint is written: the run is split over jobs). Cessation runs.
+  double stop_at = HUGE_VAL;
 };
+
+/// The checkpoint file of a run folder (io/checkpoint.hpp). It exists while a run is
+/// unfinished and is removed when the run ends.
+inline constexpr const char* kCheckpointFile = "checkpoint.ckpt";
 
 /// What an onset run (run.protocol = "onset") adds: the preparation and the ramp.
 struct OnsetOutcome {

@@ -48,6 +48,7 @@ RunRecord perform_run(const RunSpec& spec, const std::atomic<bool>* interrupt) {
     opt.out_dir = spec.dir;
     opt.interrupt = interrupt;
     opt.threads = 1;
+    opt.resume = RunOptions::Resume::kIfValid;  // a run interrupted earlier continues from its checkpoint
     std::ostringstream log;
     const RunOutcome o = execute_run(*pr.plan, opt, log);
     r.status = to_string(o.result.status);

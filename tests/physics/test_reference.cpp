@@ -62,27 +62,6 @@ const std::vector<Case>& cases() {
   return all;
 }
 
-/// The run's files, each hashed whole, in name order; summary.json without its wall
-/// time and speed (the only fields that differ between identical runs).
-std::uint64_t files_hash(const std::filesystem::path& dir) {
-  std::vector<std::filesystem::path> files;
-  for (const auto& f : std::filesystem::directory_iterator(dir)) files.push_back(f.path());
-  std::sort(files.begin(), files.end());
-  std::uint64_t h = fnv1a("");
-  for (const auto& f : files) {
-    std::string text = read_file(f);
-    if (f.filename() == "summary.json") {
-      nlohmann::ordered_json j = nlohmann::ordered_json::parse(text);
-      j.erase("wall_seconds");
-      j.erase("particle_steps_per_second");
-      text = j.dump(2);
-    }
-    h = fnv1a(f.filename().string(), h);
-    h = fnv1a(text, h);
-  }
-  return h;
-}
-
 struct Hashes {
   std::string state, files;
   bool operator==(const Hashes&) const = default;
@@ -102,7 +81,7 @@ Hashes run_case(const Case& c, int threads, const std::string& test) {
   const RunOutcome out = execute_run(*p.plan, opt, log);
   EXPECT_EQ(out.exit_code, 0) << c.name << ": " << log.str();
   const auto summary = nlohmann::json::parse(read_file(opt.out_dir / "summary.json"));
-  return {summary.value("state_hash", std::string("(none)")), hex64(files_hash(opt.out_dir))};
+  return {summary.value("state_hash", std::string("(none)")), hex64(testkit::files_hash(opt.out_dir))};
 }
 
 std::filesystem::path stored_file() {

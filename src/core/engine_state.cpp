@@ -1,0 +1,81 @@
+// Engine::save and Engine::load: the engine's whole dynamic state as named fields of a
+// checkpoint (core/state_io.hpp, io/checkpoint.hpp), written and read by one template.
+#include <string>
+#include <vector>
+
+#include "core/engine.hpp"
+
+namespace sedonset {
+
+template <int D>
+template <class A>
+void Engine<D>::transfer(A& a) {
+  const std::size_t n = g_.size();
+  int dim = D;
+  std::uint64_t grains = n;
+  a.field("engine.dim", dim);
+  a.field("engine.grains", grains);
+  if constexpr (A::kLoading)
+    if (dim != D || grains != n)
+      a.invalid("the state is of " + std::to_string(grains) + " grains in " + std::to_string(dim) + "D, this run has " +
+                std::to_string(n) + " in " + std::to_string(D) + "D");
+  int k = 0;
+  g_.for_each_array([&](auto& v) {
+    a.field("grains." + std::to_string(k++), v);
+    if constexpr (A::kLoading)
+      if (v.size() != n)
+        a.invalid("grain array " + std::to_string(k - 1) + " is not for " + std::to_string(n) + " grains");
+  });
+  k = 0;
+  carried_.for_each_array([&](auto& v) {
+    a.field("carried." + std::to_string(k++), v);
+    if constexpr (A::kLoading)
+      if (!v.empty() && v.size() != n)
+        a.invalid("carried array " + std::to_string(k - 1) + " is not for " + std::to_string(n) + " grains");
+  });
+  lists_.transfer(a, n);
+  a.field("engine.springs", history_.values());
+  a.field("engine.asperity_offsets", asp_off_);
+  a.field("engine.gear_started", gear_started_);
+  a.field("engine.time", time_);
+  a.field("engine.steps", steps_);
+  a.field("engine.sorts", sorts_);
+  a.field("engine.max_overlap", max_overlap_);
+  a.field("engine.B1", p_.fluid.B1);
+  a.field("engine.B2", p_.fluid.B2);
+  a.field("engine.v0", p_.fluid.v0);
+  if constexpr (A::kLoading) {
+    if (p_.friction != Friction::kNone && history_.values().size() != lists_.contact().pairs())
+      a.invalid("the springs are not those of the contact list");
+    const std::size_t asp = p_.friction == Friction::kAsperity ? n * static_cast<std::size_t>(p_.asperity.n) : 0;
+    if (asp_off_.size() != asp) a.invalid("the asperity offsets are not for this bed's clusters");
+    std::vector<char> seen(n, 0);
+    for (std::uint32_t id : g_.id) {
+      if (id >= n || seen[id]) a.invalid("grain ids are not a permutation");
+      seen[id] = 1;
+    }
+    if (p_.integrator == Integrator::kGear6 && gear_started_)
+      for (const auto& r : carried_.gear)
+        if (r.size() != n) a.invalid("Gear-6 derivatives missing");
+    if (p_.friction != Friction::kNone && carried_.wp.size() != n) a.invalid("predicted spins missing");
+    if (p_.friction == Friction::kAsperity && carried_.floor_touch.size() != n) a.invalid("floor contacts missing");
+    set_pair_constants();
+  }
+}
+
+template <int D>
+void Engine<D>::save(StateWriter& w) const {
+  const_cast<Engine*>(this)->transfer(w);  // the writer only reads what it is given
+}
+
+template <int D>
+void Engine<D>::load(StateReader& r) {
+  transfer(r);
+}
+
+template void Engine<2>::save(StateWriter&) const;
+template void Engine<3>::save(StateWriter&) const;
+template void Engine<2>::load(StateReader&);
+template void Engine<3>::load(StateReader&);
+
+}  // namespace sedonset

@@ -1,0 +1,245 @@
+// Exact restart (issue #16): an engine saved after n steps and loaded into a fresh engine
+// of the same plan makes, over n more steps, bit for bit the steps of the run that never
+// stopped, for both integrators, every contact law and any thread count; a damaged,
+// truncated or foreign checkpoint is a clear StateError, never a wrong start.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/state_hash.hpp"
+#include "helpers.hpp"
+#include "io/checkpoint.hpp"
+#include "io/files.hpp"
+#include "io/run_plan.hpp"
+#include "run/run.hpp"
+
+using namespace sedonset;
+
+namespace {
+
+struct Bed {
+  std::string name, toml;
+};
+
+// Beds whose first 2 × 600 steps pass through list rebuilds and re-sorts (checked below),
+// with the fluid on: every carried array and the springs are exercised.
+const std::vector<Bed>& beds() {
+  static const std::vector<Bed> all = {
+      {"3d-frictionless-lift",
+       "[system]\nn = 40\nfill_height = 3.0\n[fluid]\ntheta = 0.5\nre_star = 10.0\nlift = 0.5\n"},
+      {"3d-cundall-strack",
+       "[system]\nn = 40\nfill_height = 3.0\n[contact]\nfriction = \"cundall-strack\"\nmu = 0.5\n"
+       "restitution = 0.5\n[fluid]\ntheta = 0.3\nre_star = 100.0\n"},
+      {"2d-asperity",
+       "[system]\ndim = 2\nn = 24\nfill_height = 3.0\n[contact]\nrestitution = 0.5\nfriction = \"asperity\"\n"
+       "[grain]\nasperities = 3\na_over_d = 0.4\n[fluid]\ntheta = 0.3\nre_star = 10.0\ndrag = \"linear\"\n"},
+      {"2d-gear6-cundall-strack",
+       "[system]\ndim = 2\nn = 24\nfill_height = 3.0\n[contact]\nrestitution = 0.5\nfriction = \"cundall-strack\"\n"
+       "mu = 0.5\n[fluid]\ntheta = 0.3\nre_star = 10.0\ndrag = \"linear\"\n[run]\nintegrator = \"gear6\"\n"},
+      {"3d-gear6-frictionless",
+       "[system]\nn = 40\nfill_height = 3.0\n[fluid]\ntheta = 0.5\nre_star = 10.0\n[run]\nintegrator = \"gear6\"\n"},
+  };
+  return all;
+}
+
+RunPlan plan_of(const Bed& b) {
+  PlanResult p = plan_from_text(b.toml, b.name, {});
+  if (!p.plan) throw std::runtime_error(b.name + ": " + (p.errors.empty() ? "no plan" : p.errors.front()));
+  return *p.plan;
+}
+
+/// Every bit of the dynamic state that state_hash does not cover, in id order too: the
+/// forces and torques of the last evaluation and φ (the next step starts from them).
+template <int D>
+std::uint64_t full_hash(const Engine<D>& e) {
+  const Grains<D>& g = e.grains();
+  std::uint64_t h = state_hash(g);
+  std::vector<std::size_t> slot(g.size());
+  for (std::size_t k = 0; k < g.size(); ++k) slot[g.id[k]] = k;
+  for (std::size_t k : slot) {
+    h = fnv1a(&g.f[k], sizeof g.f[k], h);
+    h = fnv1a(&g.torque[k], sizeof g.torque[k], h);
+    h = fnv1a(&g.phi[k], sizeof g.phi[k], h);
+  }
+  const double t = e.time();
+  return fnv1a(&t, sizeof t, h);
+}
+
+template <int D>
+void check_restart(const Bed& b, int threads_before, int threads_after) {
+  const RunPlan plan = plan_of(b);
+  constexpr long kSteps = 600;
+  Engine<D> straight = build_engine<D>(plan, 1);
+  for (long k = 0; k < 2 * kSteps; ++k) straight.step();
+
+  Engine<D> first = build_engine<D>(plan, threads_before);
+  for (long k = 0; k < kSteps; ++k) first.step();
+  const auto file = testkit::temp_dir("checkpoint_engine_" + b.name) / "state.ckpt";
+  StateWriter w;
+  first.save(w);
+  write_checkpoint(file, w);
+
+  Engine<D> resumed = build_engine<D>(plan, threads_after);
+  StateReader r = read_checkpoint(file);
+  resumed.load(r);
+  r.finish();
+  EXPECT_EQ(resumed.steps(), kSteps);
+  for (long k = 0; k < kSteps; ++k) resumed.step();
+  EXPECT_EQ(hex64(full_hash(resumed)), hex64(full_hash(straight))) << b.name;
+  EXPECT_EQ(resumed.lists().builds(), straight.lists().builds()) << b.name;
+  EXPECT_EQ(resumed.sorts(), straight.sorts()) << b.name;
+  // The restart must have had something to carry: lists rebuilt on both sides of it.
+  EXPECT_GT(first.lists().builds(), 1) << b.name;
+  EXPECT_GT(straight.lists().builds(), first.lists().builds()) << b.name;
+}
+
+void check_restart(const Bed& b, int before, int after) {
+  if (plan_of(b).dim == 2)
+    check_restart<2>(b, before, after);
+  else
+    check_restart<3>(b, before, after);
+}
+
+std::string valid_checkpoint_bytes(const std::filesystem::path& dir) {
+  Engine<2> e = build_engine<2>(plan_of(beds()[2]), 1);
+  for (int k = 0; k < 10; ++k) e.step();
+  StateWriter w;
+  e.save(w);
+  write_checkpoint(dir / "ok.ckpt", w);
+  return read_file(dir / "ok.ckpt");
+}
+
+/// The StateError message of loading `bytes` into the asperity bed's engine ("" if none).
+std::string load_error(const std::string& bytes) {
+  try {
+    Engine<2> e = build_engine<2>(plan_of(beds()[2]), 1);
+    StateReader r = parse_checkpoint(bytes, "x.ckpt");
+    e.load(r);
+    r.finish();
+  } catch (const StateError& err) {
+    return err.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Checkpoint, EngineResumesBitIdenticallyOnOneThread) {
+  for (const Bed& b : beds()) check_restart(b, 1, 1);
+}
+
+TEST(Checkpoint, EngineResumesBitIdenticallyOnOtherThreadCounts) {
+  for (const Bed& b : beds()) {
+    check_restart(b, 2, 1);
+    check_restart(b, 1, 2);
+  }
+}
+
+TEST(Checkpoint, DamagedFilesAreClearErrors) {
+  const std::string ok = valid_checkpoint_bytes(testkit::temp_dir("checkpoint_damaged"));
+  EXPECT_EQ(load_error(ok), "");
+  EXPECT_NE(load_error("").find("not a sedonset checkpoint"), std::string::npos);
+  EXPECT_NE(load_error(ok.substr(0, 30)).find("truncated"), std::string::npos);
+  EXPECT_NE(load_error(ok.substr(0, ok.size() - 1)).find("truncated"), std::string::npos);
+  EXPECT_NE(load_error(ok + "x").find("extra bytes"), std::string::npos);
+  // A flipped bit in the state, at several places: the checksum finds each.
+  for (std::size_t at : {std::size_t{40}, ok.size() / 2, ok.size() - 1}) {
+    std::string bad = ok;
+    bad[at] = static_cast<char>(bad[at] ^ 0x10);
+    EXPECT_NE(load_error(bad).find("damaged"), std::string::npos) << "bit flipped at byte " << at;
+  }
+  std::string version = ok;
+  version[20] = 9;  // the format version's low byte
+  EXPECT_NE(load_error(version).find("format version 9"), std::string::npos);
+}
+
+TEST(Checkpoint, AStateOfAnotherBedIsRefused) {
+  // A valid file of the 3D bed loaded into the 2D asperity bed: named, not misread.
+  Engine<3> e3 = build_engine<3>(plan_of(beds()[0]), 1);
+  StateWriter w;
+  e3.save(w);
+  const auto dir = testkit::temp_dir("checkpoint_foreign");
+  write_checkpoint(dir / "3d.ckpt", w);
+  const std::string err = load_error(read_file(dir / "3d.ckpt"));
+  EXPECT_NE(err.find("40 grains in 3D"), std::string::npos) << err;
+}
+
+// The run around the engine: a cessation run stopped at t = 2 (as SIGTERM stops it, with a
+// checkpoint) and resumed on another thread count writes the very files of the run that
+// never stopped: timeseries.csv, profiles.csv, trajectory.xyz, final.xyz, summary.json
+// (wall time apart), for every contact law and both integrators.
+namespace {
+
+std::string run_toml(const Bed& b) {
+  return b.toml + (b.toml.find("[run]") == std::string::npos ? "[run]\n" : "") +
+         "t_max = 5.0\n[output]\ninterval = 0.5\ntrajectory_interval = 1.0\naverage_window = 0.8\n";
+}
+
+RunOutcome run_into(const std::string& toml, const std::filesystem::path& dir, int threads,
+                    RunOptions::Resume resume = RunOptions::Resume::kNever, double stop_at = HUGE_VAL) {
+  PlanResult p = plan_from_text(toml, "bed", {});
+  if (!p.plan) throw std::runtime_error(p.errors.empty() ? "no plan" : p.errors.front());
+  RunOptions opt;
+  opt.out_dir = dir;
+  opt.threads = threads;
+  opt.resume = resume;
+  opt.stop_at = stop_at;
+  std::ostringstream log;
+  return execute_run(*p.plan, opt, log);
+}
+
+}  // namespace
+
+TEST(Checkpoint, AResumedRunWritesTheFilesOfTheRunThatNeverStopped) {
+  using R = RunOptions::Resume;
+  for (const Bed& b : beds()) {
+    const std::string toml = run_toml(b);
+    const auto straight = testkit::temp_dir("checkpoint_run_straight_" + b.name);
+    const auto split = testkit::temp_dir("checkpoint_run_split_" + b.name);
+    EXPECT_EQ(run_into(toml, straight, 1).exit_code, 0) << b.name;
+    const RunOutcome first = run_into(toml, split, 1, R::kNever, 2.0);
+    EXPECT_EQ(first.exit_code, 130) << b.name;
+    EXPECT_TRUE(std::filesystem::exists(split / kCheckpointFile)) << b.name;
+    EXPECT_NE(testkit::files_hash(split), testkit::files_hash(straight)) << b.name << ": stopped early, yet the same";
+    const RunOutcome second = run_into(toml, split, 2, R::kRequired);
+    EXPECT_EQ(second.exit_code, 0) << b.name << ": " << second.result.message;
+    EXPECT_FALSE(std::filesystem::exists(split / kCheckpointFile)) << b.name << ": a finished run keeps no checkpoint";
+    EXPECT_EQ(hex64(testkit::files_hash(split)), hex64(testkit::files_hash(straight))) << b.name;
+  }
+}
+
+TEST(Checkpoint, ARunIsSplitOverThreeJobs) {
+  using R = RunOptions::Resume;
+  const std::string toml = run_toml(beds()[1]);
+  const auto straight = testkit::temp_dir("checkpoint_three_straight");
+  const auto split = testkit::temp_dir("checkpoint_three_split");
+  run_into(toml, straight, 1);
+  EXPECT_EQ(run_into(toml, split, 1, R::kRequired, 1.5).exit_code, 130);  // no checkpoint yet: starts afresh
+  EXPECT_EQ(run_into(toml, split, 1, R::kRequired, 3.5).exit_code, 130);
+  EXPECT_EQ(run_into(toml, split, 2, R::kRequired).exit_code, 0);
+  EXPECT_EQ(hex64(testkit::files_hash(split)), hex64(testkit::files_hash(straight)));
+}
+
+TEST(Checkpoint, ACheckpointOfAnotherConfigurationIsNotResumed) {
+  using R = RunOptions::Resume;
+  const std::string toml = run_toml(beds()[2]);
+  const auto dir = testkit::temp_dir("checkpoint_other_config");
+  ASSERT_EQ(run_into(toml, dir, 1, R::kNever, 2.0).exit_code, 130);
+  std::string other = toml;
+  other.replace(other.find("restitution = 0.5"), 17, "restitution = 0.6");
+  // --resume: an error that says why; a study (kIfValid): a fresh start, as a fresh run.
+  try {
+    run_into(other, dir, 1, R::kRequired);
+    ADD_FAILURE() << "resumed a checkpoint of another configuration";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("another configuration"), std::string::npos) << e.what();
+  }
+  const auto fresh = testkit::temp_dir("checkpoint_other_config_fresh");
+  ASSERT_EQ(run_into(other, fresh, 1).exit_code, 0);
+  ASSERT_EQ(run_into(other, dir, 1, R::kIfValid).exit_code, 0);
+  EXPECT_EQ(hex64(testkit::files_hash(dir)), hex64(testkit::files_hash(fresh)));
+}

@@ -90,7 +90,8 @@ void add_study_options(CLI::App* cmd, StudyArgs& a, const std::string& kind) {
                     "sizes in D, comma-separated: W or fill height per study.size_axis (default study.size_min … max)")
         ->delimiter(',')
         ->allow_extra_args(false);
-    cmd->add_option("--bed", a.beds, "a prepared bed (bed.xyz of an earlier run) per member, repeatable")
+    cmd->add_option("--bed", a.beds,
+                    "a prepared bed (bed.ckpt or bed.xyz of an earlier onset run) per member, repeatable")
         ->allow_extra_args(false);
     cmd->add_option("--theta-c", a.theta_c, "Θc for the Weibull excess Θ_f − Θc (default: fitted)")
         ->check(CLI::PositiveNumber);

@@ -19,6 +19,21 @@ void Engine<D>::transfer(A& a) {
     if (dim != D || grains != n)
       a.invalid("the state is of " + std::to_string(grains) + " grains in " + std::to_string(dim) + "D, this run has " +
                 std::to_string(n) + " in " + std::to_string(D) + "D");
+  // The box and the contact law: a state is only read into an engine of the same bed.
+  Vec<D> box = box_.length;
+  auto friction = static_cast<int>(p_.friction);
+  int asperities = p_.friction == Friction::kAsperity ? p_.asperity.n : 0;
+  a.field("engine.box", box);
+  a.field("engine.friction", friction);
+  a.field("engine.asperities", asperities);
+  if constexpr (A::kLoading) {
+    for (int c = 0; c < Box<D>::kPeriodic; ++c)
+      if (box[c] != box_.length[c]) a.invalid("the state is of a box of another size than this run's");
+    if (friction != static_cast<int>(p_.friction))
+      a.invalid("the state is of another contact law (contact.friction) than this run's");
+    if (asperities != (p_.friction == Friction::kAsperity ? p_.asperity.n : 0))
+      a.invalid("the state is of clusters of another number of asperities than this run's");
+  }
   int k = 0;
   g_.for_each_array([&](auto& v) {
     a.field("grains." + std::to_string(k++), v);

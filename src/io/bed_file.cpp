@@ -3,11 +3,15 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "core/state_hash.hpp"
+#include "io/checkpoint.hpp"
 #include "io/files.hpp"
 
 namespace sedonset {
@@ -74,6 +78,20 @@ Grains<D> parse_bed_xyz(const std::string& text, const std::string& name, const 
                              am.a));
   }
 
+  // Files since the checksum key (io/run_output.cpp) are checked whole before any row is
+  // read; older files have none.
+  const std::string checksum = header_value(header, "checksum");
+  if (!checksum.empty()) {
+    std::size_t begin = static_cast<std::size_t>(in.tellg()), end = begin;
+    for (std::size_t k = 0; k < n && end != std::string::npos; ++k) {
+      end = text.find('\n', end);
+      if (end != std::string::npos) ++end;
+    }
+    if (end == std::string::npos) throw fail(fmt::format("truncated: fewer than the {} grain rows the count says", n));
+    if (checksum != "fnv1a-" + hex64(fnv1a(std::string_view(text).substr(begin, end - begin))))
+      throw fail("damaged: its checksum does not match its grain rows");
+  }
+
   std::vector<bool> seen(n, false);
   struct Row {
     Vec<D> x, v;
@@ -116,6 +134,44 @@ Grains<D> parse_bed_xyz(const std::string& text, const std::string& name, const 
   g.vp = g.v;
   return g;
 }
+
+bool is_bed_state(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  char head[8] = {};
+  in.read(head, sizeof head);
+  return in.gcount() == sizeof head && std::string(head, sizeof head) == "SEDONSET";
+}
+
+namespace {
+constexpr const char* kBedKind = "bed";
+}
+
+template <int D>
+void write_bed_state(const std::filesystem::path& file, const Engine<D>& e) {
+  StateWriter w;
+  w.field("checkpoint.kind", std::string(kBedKind));
+  e.save(w);
+  write_checkpoint(file, w);
+}
+
+template <int D>
+void read_bed_state(const std::filesystem::path& file, Engine<D>& e) {
+  try {
+    StateReader r = read_checkpoint(file);
+    std::string kind;
+    r.field("checkpoint.kind", kind);
+    if (kind != kBedKind) r.invalid("not a bed state (a checkpoint of a " + kind + " run)");
+    e.load(r);
+    r.finish();
+  } catch (const StateError& err) {
+    throw std::runtime_error(std::string("onset.bed = ") + err.what());
+  }
+}
+
+template void write_bed_state<2>(const std::filesystem::path&, const Engine<2>&);
+template void write_bed_state<3>(const std::filesystem::path&, const Engine<3>&);
+template void read_bed_state<2>(const std::filesystem::path&, Engine<2>&);
+template void read_bed_state<3>(const std::filesystem::path&, Engine<3>&);
 
 template Grains<2> read_bed_xyz<2>(const std::filesystem::path&, const RunPlan&);
 template Grains<3> read_bed_xyz<3>(const std::filesystem::path&, const RunPlan&);

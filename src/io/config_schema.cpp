@@ -195,7 +195,8 @@ const std::vector<KeySpec>& schema() {
       integer("onset.prep_attempts", 5, 1, 1000, "",
               "cessation runs (seeds run.seed + 1000003 k) tried to get a bed that stops"),
       special("onset.bed", Kind::kText, Missing::kOptional, 0.0, 0.0, false, false, "",
-              "extended XYZ of a prepared bed (a run's bed.xyz): start the ramp from it, no preparation"),
+              "a prepared bed: an onset run's bed.ckpt (its whole state, springs included) or extended XYZ (a "
+              "run's bed.xyz); start the ramp from it, no preparation"),
 
       real1("output.interval", 1.0, 0.0, 1e6, true, false, "t0",
             "time between rows of timeseries.csv and profile samples"),
@@ -270,7 +271,8 @@ const std::vector<KeySpec>& schema() {
               "onset: Θc of the Weibull excess Θ_f − Θc (--theta-c; absent: fitted)"),
       special("study.reference", Kind::kText, Missing::kOptional, 0, 0, false, false, "",
               "hysteresis: a second config whose cessation Θc is compared (--reference)"),
-      list("study.beds", Kind::kTextList, 0, 0, false, "", "onset: a prepared bed file (bed.xyz) per member (--bed)"),
+      list("study.beds", Kind::kTextList, 0, 0, false, "",
+           "onset: a prepared bed file (bed.ckpt or bed.xyz) per member (--bed)"),
   };
   return keys;
 }

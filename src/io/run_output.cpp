@@ -24,11 +24,7 @@ std::string xyz_frame(const Engine<D>& e) {
   const bool clusters = e.params().friction == Friction::kAsperity;
   const std::string shape =
       clusters ? fmt::format(" asperities={} asperity_diameter={:.10g} asperity_ring={:.10g}", am.n, am.d, am.a) : "";
-  std::string out = fmt::format(
-      "{}\nLattice=\"{:.10g} 0 0 0 {:.10g} 0 0 0 {:.10g}\" "
-      "Properties=species:S:1:pos:R:3:velo:R:3:diameter:R:1:radius:R:1:size_class:S:1:id:I:1{}"
-      ":omega:R:3:phi:R:1:u_fluid:R:1 pbc=\"T {} F\" Time={:.10g} dim={}{}\n",
-      g.size(), box.length[0], ly, top, clusters ? ":orientation:R:1" : "", D == 3 ? "T" : "F", e.time(), D, shape);
+  std::string rows;
   // Rows in id order, whatever the current (spatially sorted) memory order.
   std::vector<std::size_t> by_id(g.size());
   for (std::size_t k = 0; k < g.size(); ++k) by_id[g.id[k]] = k;
@@ -38,10 +34,10 @@ std::string xyz_frame(const Engine<D>& e) {
     const double y = D == 3 ? x[1] : 0.0;
     const double vy = D == 3 ? g.v[i][1] : 0.0;
     const bool small = g.species[i] == Species::kSmall;
-    out += fmt::format("{} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {} {}", small ? "H" : "He",
-                       x[0], y, x[kZ<D>], g.v[i][0], vy, g.v[i][kZ<D>], g.diameter[i], 0.5 * g.diameter[i],
-                       small ? "small" : "large", g.id[i]);
-    if (clusters) out += fmt::format(" {:.10g}", g.orientation[i]);
+    rows += fmt::format("{} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {:.10g} {} {}", small ? "H" : "He",
+                        x[0], y, x[kZ<D>], g.v[i][0], vy, g.v[i][kZ<D>], g.diameter[i], 0.5 * g.diameter[i],
+                        small ? "small" : "large", g.id[i]);
+    if (clusters) rows += fmt::format(" {:.10g}", g.orientation[i]);
     // Spin as a vector in the frame of pos: a disk's spin ω (turning x̂ towards ẑ) is the
     // vector (0, −ω, 0). φ and the fluid speed are those of the last refresh.
     Vec<3> w{};
@@ -49,9 +45,17 @@ std::string xyz_frame(const Engine<D>& e) {
       w = g.omega[i];
     else
       w[1] = g.omega[i] == 0.0 ? 0.0 : -g.omega[i];  // no "-0" in the file
-    out += fmt::format(" {:.10g} {:.10g} {:.10g} {:.10g} {:.10g}\n", w[0], w[1], w[2], g.phi[i], g.u_fluid[i]);
+    rows += fmt::format(" {:.10g} {:.10g} {:.10g} {:.10g} {:.10g}\n", w[0], w[1], w[2], g.phi[i], g.u_fluid[i]);
   }
-  return out;
+  // A checksum of the rows (FNV-1a, core/state_hash.hpp) in the comment line: a reader
+  // of the file as a bed (io/bed_file.cpp) finds a flipped bit; viewers ignore the key.
+  std::string out = fmt::format(
+      "{}\nLattice=\"{:.10g} 0 0 0 {:.10g} 0 0 0 {:.10g}\" "
+      "Properties=species:S:1:pos:R:3:velo:R:3:diameter:R:1:radius:R:1:size_class:S:1:id:I:1{}"
+      ":omega:R:3:phi:R:1:u_fluid:R:1 pbc=\"T {} F\" Time={:.10g} dim={}{} checksum=fnv1a-{}\n",
+      g.size(), box.length[0], ly, top, clusters ? ":orientation:R:1" : "", D == 3 ? "T" : "F", e.time(), D, shape,
+      hex64(fnv1a(rows)));
+  return out + rows;
 }
 
 void add_run_fields(nlohmann::ordered_json& j, const RunPlan& plan, long steps) {

@@ -117,7 +117,17 @@ RunOutcome onset_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& l
     if constexpr (D == 3) box.length[1] = plan.ly;
     EngineParams params = plan.engine;
     params.threads = opt.threads;
-    engine.emplace(read_bed_xyz<D>(plan.bed_file, plan), box, params);
+    if (is_bed_state(plan.bed_file)) {
+      // The whole state of the prepared bed: the ramp is the one it would have had.
+      engine.emplace(build_engine<D>(plan, opt.threads));
+      read_bed_state(plan.bed_file, *engine);
+    } else {
+      engine.emplace(read_bed_xyz<D>(plan.bed_file, plan), box, params);
+      if (plan.engine.friction == Friction::kCundallStrack)
+        oo.note =
+            "the bed was read from extended XYZ: its tangential springs start unloaded (onset.bed = DIR/bed.ckpt "
+            "keeps them)";
+    }
     oo.bed_from_file = true;
   } else {
     CessationHooks hooks;
@@ -153,6 +163,7 @@ RunOutcome onset_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& l
   }
   if (oo.ramp.status != OnsetStatus::kFailed) {
     write_file_atomic(dir / "bed.xyz", xyz_frame(*engine));
+    write_bed_state(dir / "bed.ckpt", *engine);
     // 2. The ramp.
     const long steps0 = engine->steps();
     std::function<void(double, double)> on_level;
@@ -202,6 +213,7 @@ RunOutcome onset_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& l
   j["theta_last"] = r.levels.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(r.levels.back().theta);
   j["bed_from_file"] = oo.bed_from_file;
   if (oo.bed_from_file) j["bed_file"] = plan.bed_file;
+  if (!oo.note.empty()) j["note"] = oo.note;
   j["prep_runs"] = oo.prep_runs;
   j["prep_seed"] = oo.prep_seed;
   j["prep_t_stop"] = oo.prep_t_stop >= 0 ? nlohmann::ordered_json(oo.prep_t_stop) : nlohmann::ordered_json(nullptr);

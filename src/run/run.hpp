@@ -55,6 +55,7 @@ struct OnsetOutcome {
   long steps = 0;               ///< steps of the ramp
   double wall_seconds = 0.0;    ///< preparation and ramp
   std::string state_hash;       ///< of the final state (core/state_hash.hpp); empty without a ramp
+  std::string note;             ///< what the user should know about the start (summary.json "note")
 };
 
 struct RunOutcome {

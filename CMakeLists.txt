@@ -77,7 +77,7 @@ sedonset_library(sedonset_io src/io/config.cpp src/io/config_schema.cpp src/io/r
 target_link_libraries(sedonset_io PUBLIC sedonset_protocol tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
 
 # One run, driven: engine from a plan, its protocol, its folder.
-sedonset_library(sedonset_run src/run/run.cpp src/run/onset_run.cpp)
+sedonset_library(sedonset_run src/run/run.cpp src/run/onset_run.cpp src/run/resume.cpp)
 target_link_libraries(sedonset_run PUBLIC sedonset_io)
 
 # An interpreter that has numpy and matplotlib (Debian python3-* packages live in

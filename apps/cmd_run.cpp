@@ -191,8 +191,7 @@ std::vector<Command> run_commands() {
          c.add_option("--seed", ra->seed, "random seed (overrides run.seed)")->check(CLI::NonNegativeNumber);
          c.add_flag("--quiet", ra->quiet, "no progress line and no summary line");
          c.add_flag("--force", ra->force, "overwrite a finished run in --out");
-         c.add_flag("--resume", ra->resume,
-                    "continue from --out's checkpoint.ckpt (cessation runs; starts afresh when there is none)");
+         c.add_flag("--resume", ra->resume, "continue from --out's checkpoint.ckpt (starts afresh when there is none)");
          c.add_option("--stop-at", ra->stop_at,
                       "stop at this simulated time (t0) as on SIGTERM, writing a checkpoint for --resume")
              ->check(CLI::NonNegativeNumber);

@@ -202,11 +202,10 @@ const std::vector<KeySpec>& schema() {
             "time between rows of timeseries.csv and profile samples"),
       real1("output.trajectory_interval", 0.0, 0.0, 1e9, false, false, "t0",
             "time between frames of trajectory.xyz (extended XYZ for OVITO and ASE; README \"Trajectories\"); 0 = off"),
-      real1(
-          "output.checkpoint_interval", 0.0, 0.0, 1e12, false, false, "t0",
-          "simulated time between checkpoints of a cessation run (README \"Checkpoints\"); 0 = none by simulated time"),
+      real1("output.checkpoint_interval", 0.0, 0.0, 1e12, false, false, "t0",
+            "simulated time between checkpoints of a run (README \"Checkpoints\"); 0 = none by simulated time"),
       real1("output.checkpoint_wall", 600.0, 0.0, 1e9, false, false, "s",
-            "wall-clock time between checkpoints of a cessation run; 0 = none by wall time (SIGTERM and SIGINT "
+            "wall-clock time between checkpoints of a run; 0 = none by wall time (SIGTERM and SIGINT "
             "always write one)"),
       real1("output.average_window", 0.1, 0.0, 1.0, true, false, "",
             "final fraction of the run averaged for q_star, profiles and z_max"),

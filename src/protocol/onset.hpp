@@ -14,6 +14,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -95,62 +96,137 @@ double mobilisation_time(const std::vector<double>& t, const std::vector<double>
 /// The ramp levels: Θ_k = Θ_start (1 + step)^k up to theta_max (inclusive).
 std::vector<double> ramp_levels(const OnsetSettings& s);
 
-template <class Bed>
-OnsetResult run_ramp(Bed& bed, const OnsetSettings& s, const std::atomic<bool>* interrupt = nullptr) {
+/// Where a ramp is between two checks: enough to continue it from a checkpoint exactly
+/// (the result so far, the level, the dwell or the hold under way).
+struct RampState {
   OnsetResult r;
+  int level = -1;      ///< index of the level under way (−1: not started)
+  bool hold = false;   ///< holding Θ on motion at that level
+  double dwelt = 0.0;  ///< t0 of dwell done at that level
+  double t_hold = 0.0;
+  std::vector<double> ht, hq;  ///< the hold's flux history (for t_m)
+
+  template <class A>
+  void transfer(A& a) {
+    a.field("ramp.levels", r.levels);
+    a.field("ramp.history", r.history);
+    a.field("ramp.level", level);
+    a.field("ramp.hold", hold);
+    a.field("ramp.dwelt", dwelt);
+    a.field("ramp.t_hold", t_hold);
+    a.field("ramp.ht", ht);
+    a.field("ramp.hq", hq);
+    if constexpr (A::kLoading)
+      if (level < 0 || static_cast<std::size_t>(level) + 1 != r.levels.size() || ht.size() != hq.size())
+        a.invalid("a ramp state out of range");
+  }
+};
+
+/// Checkpoints and splitting of a ramp (run/onset_run.cpp): on_checkpoint(state) is
+/// called after a check when due() says so, and at an interruption before the ramp
+/// stops; the ramp also stops as interrupted at the first check at or after stop_at.
+struct RampHooks {
+  const std::atomic<bool>* interrupt = nullptr;
+  std::function<bool()> due;
+  std::function<void(const RampState&)> on_checkpoint;
+  double stop_at = HUGE_VAL;
+};
+
+/// The ramp, from its start or (resume != nullptr) from a saved state, on a bed whose own
+/// state was restored with it. A bed may offer restore_theta(θ): what set_theta(θ) sets
+/// outside the engine (its thresholds), without touching the engine (a resumed ramp).
+template <class Bed>
+OnsetResult run_ramp(Bed& bed, const OnsetSettings& s, const RampHooks& hooks, RampState* resume = nullptr) {
+  RampState fresh;
+  RampState& st = resume ? *resume : fresh;
+  OnsetResult& r = st.r;
   const std::vector<double> thetas = ramp_levels(s);
-  auto record = [&](const OnsetCheck& c, double theta, int level, bool hold) {
-    r.history.push_back({c.t, theta, level, hold, c.q_star, c.a_max, c.v_max, c.mobile});
+  auto record = [&](const OnsetCheck& c, bool hold) {
+    r.history.push_back(
+        {c.t, thetas[static_cast<std::size_t>(st.level)], st.level, hold, c.q_star, c.a_max, c.v_max, c.mobile});
   };
-  auto stop = [&](OnsetStatus st, std::string msg) {
-    r.status = st;
+  auto stop = [&](OnsetStatus status, std::string msg) {
+    r.status = status;
     r.message = std::move(msg);
     r.t_end = bed.time();
     if (!r.levels.empty()) r.levels.back().t_end = r.t_end;
     return r;
   };
-  const double eps = 1e-9 * s.check_interval;
-  for (std::size_t k = 0; k < thetas.size(); ++k) {
-    const double theta = thetas[k];
-    const int level = static_cast<int>(k);
+  // The next level; false when the ramp has climbed them all.
+  auto next_level = [&] {
+    if (st.level >= 0) r.levels.back().t_end = bed.time();
+    if (static_cast<std::size_t>(++st.level) == thetas.size()) return false;
+    const double theta = thetas[static_cast<std::size_t>(st.level)];
     bed.set_theta(theta);
     r.levels.push_back({theta, bed.time(), bed.time(), false, 0.0, false});
-    double dwelt = 0.0;
-    while (dwelt < s.dwell - eps) {
-      const OnsetCheck c = bed.advance(std::min(s.check_interval, s.dwell - dwelt));
-      dwelt += std::min(s.check_interval, s.dwell - dwelt);
-      if (!c.ok) return stop(OnsetStatus::kFailed, c.message);
-      record(c, theta, level, false);
-      if (interrupt && interrupt->load()) return stop(OnsetStatus::kInterrupted, "interrupted");
-      if (is_static(c, s.a_thresh)) continue;
-      // Motion: hold Θ until the bed is static again or the motion is sustained.
-      RampLevel& lv = r.levels.back();
-      lv.moved = true;
-      const double t_hold = c.t;
-      std::vector<double> ht{c.t}, hq{c.q_star};
-      bool again_static = false;
-      while (!again_static) {
-        const OnsetCheck h = bed.advance(s.check_interval);
-        if (!h.ok) return stop(OnsetStatus::kFailed, h.message);
-        record(h, theta, level, true);
-        ht.push_back(h.t);
-        hq.push_back(h.q_star);
-        lv.hold = h.t - t_hold;
-        if (interrupt && interrupt->load()) return stop(OnsetStatus::kInterrupted, "interrupted");
-        again_static = is_static(h, s.a_thresh);
-        if (!again_static && lv.hold >= s.hold_max - eps) {
-          lv.failed = true;
-          r.theta_f = theta;
-          r.t_hold_start = t_hold;
-          r.t_m = mobilisation_time(ht, hq, t_hold, t_hold + 0.5 * s.hold_max, s.t_m_fraction, &r.q_steady);
-          return stop(OnsetStatus::kMobilised, "");
-        }
-      }
-      break;  // static again: resume the ramp at the next level
-    }
-    r.levels.back().t_end = bed.time();
+    st.hold = false;
+    st.dwelt = 0.0;
+    return true;
+  };
+  auto interrupted = [&] {
+    const bool now = (hooks.interrupt && hooks.interrupt->load()) || bed.time() >= hooks.stop_at;
+    if (now && hooks.on_checkpoint) hooks.on_checkpoint(st);
+    return now;
+  };
+  auto checkpoint_if_due = [&] {
+    if (hooks.on_checkpoint && hooks.due && hooks.due()) hooks.on_checkpoint(st);
+  };
+  const double eps = 1e-9 * s.check_interval;
+  if (!resume) {
+    if (!next_level()) return stop(OnsetStatus::kStatic, "");
+  } else if constexpr (requires { bed.restore_theta(0.0); }) {
+    bed.restore_theta(thetas[static_cast<std::size_t>(st.level)]);
   }
-  return stop(OnsetStatus::kStatic, "");
+  for (;;) {
+    RampLevel& lv = r.levels.back();
+    if (!st.hold) {
+      if (st.dwelt >= s.dwell - eps) {  // the dwell is over, static: the next level
+        if (!next_level()) return stop(OnsetStatus::kStatic, "");
+        continue;
+      }
+      const double step = std::min(s.check_interval, s.dwell - st.dwelt);
+      const OnsetCheck c = bed.advance(step);
+      st.dwelt += step;
+      if (!c.ok) return stop(OnsetStatus::kFailed, c.message);
+      record(c, false);
+      // Each check updates the state first, so that a checkpoint taken after it (an
+      // interruption, or one that is due) continues exactly.
+      if (!is_static(c, s.a_thresh)) {
+        // Motion: hold Θ until the bed is static again or the motion is sustained.
+        lv.moved = true;
+        st.hold = true;
+        st.t_hold = c.t;
+        st.ht = {c.t};
+        st.hq = {c.q_star};
+      }
+    } else {
+      const OnsetCheck h = bed.advance(s.check_interval);
+      if (!h.ok) return stop(OnsetStatus::kFailed, h.message);
+      record(h, true);
+      st.ht.push_back(h.t);
+      st.hq.push_back(h.q_star);
+      lv.hold = h.t - st.t_hold;
+      if (is_static(h, s.a_thresh)) {  // static again: the ramp goes on at the next level
+        if (!next_level()) return stop(OnsetStatus::kStatic, "");
+      } else if (lv.hold >= s.hold_max - eps) {
+        lv.failed = true;
+        r.theta_f = lv.theta;
+        r.t_hold_start = st.t_hold;
+        r.t_m = mobilisation_time(st.ht, st.hq, st.t_hold, st.t_hold + 0.5 * s.hold_max, s.t_m_fraction, &r.q_steady);
+        return stop(OnsetStatus::kMobilised, "");
+      }
+    }
+    if (interrupted()) return stop(OnsetStatus::kInterrupted, "interrupted");
+    checkpoint_if_due();
+  }
+}
+
+/// A ramp from its start, interrupted by `interrupt` (the tests' scripted beds).
+template <class Bed>
+OnsetResult run_ramp(Bed& bed, const OnsetSettings& s, const std::atomic<bool>* interrupt = nullptr) {
+  RampHooks hooks;
+  hooks.interrupt = interrupt;
+  return run_ramp(bed, s, hooks);
 }
 
 }  // namespace sedonset

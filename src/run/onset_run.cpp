@@ -12,9 +12,11 @@
 
 #include "core/state_hash.hpp"
 #include "io/bed_file.hpp"
+#include "io/checkpoint.hpp"
 #include "io/files.hpp"
 #include "io/run_output.hpp"
 #include "protocol/blowup.hpp"
+#include "run/resume.hpp"
 #include "run/run.hpp"
 
 namespace sedonset {
@@ -34,11 +36,15 @@ class EngineBed {
   }
 
   void set_theta(double theta) {
-    FluidInputs fi = plan_.fluid_inputs;
-    fi.theta = theta;
-    const FluidCoefficients c = derive_coefficients(fi);
+    const FluidCoefficients c = coefficients(theta);
     e_.set_fluid_coefficients(c.B1, c.B2, c.v0);
     v_thresh_ = plan_.onset.v_thresh * c.v0;
+    if (on_level_) on_level_(theta, e_.time());
+  }
+
+  /// A ramp resumed at level θ: the engine's coefficients came back with its state.
+  void restore_theta(double theta) {
+    v_thresh_ = plan_.onset.v_thresh * coefficients(theta).v0;
     if (on_level_) on_level_(theta, e_.time());
   }
 
@@ -71,6 +77,12 @@ class EngineBed {
   double time() const { return e_.time(); }
 
  private:
+  FluidCoefficients coefficients(double theta) const {
+    FluidInputs fi = plan_.fluid_inputs;
+    fi.theta = theta;
+    return derive_coefficients(fi);
+  }
+
   Engine<D>& e_;
   const RunPlan& plan_;
   std::function<void(double, double)> on_level_;
@@ -91,6 +103,18 @@ nlohmann::ordered_json number_or_null(double v) {
   return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
 }
 
+/// What an onset checkpoint holds besides the engine and the ramp: how the bed came to be.
+template <class A>
+void transfer_outcome(A& a, OnsetOutcome& oo, long& steps0, double& wall_before) {
+  a.field("onset.bed_from_file", oo.bed_from_file);
+  a.field("onset.prep_runs", oo.prep_runs);
+  a.field("onset.prep_seed", oo.prep_seed);
+  a.field("onset.prep_t_stop", oo.prep_t_stop);
+  a.field("onset.note", oo.note);
+  a.field("onset.steps0", steps0);
+  a.field("onset.wall_seconds", wall_before);
+}
+
 template <int D>
 RunOutcome onset_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& log) {
   namespace fs = std::filesystem;
@@ -98,20 +122,42 @@ RunOutcome onset_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& l
   const auto start = clock::now();
   const fs::path dir = opt.out_dir;
   fs::create_directories(dir);
-  write_file_atomic(dir / "config.toml", resolved_toml(plan, false));
+  const fs::path checkpoint_file = dir / kCheckpointFile;
+  CheckpointHead head{"onset", resolved_toml(plan, false)};
 
   RunOutcome out;
   OnsetOutcome oo;
   std::optional<Engine<D>> engine;
+  RampState saved_ramp;
+  long steps0 = 0;           // engine steps when the ramp began
+  double wall_before = 0.0;  // wall seconds of the sessions before a resume
+  auto wall = [&] { return wall_before + std::chrono::duration<double>(clock::now() - start).count(); };
   auto finish = [&](int code) {
-    oo.wall_seconds = std::chrono::duration<double>(clock::now() - start).count();
+    oo.wall_seconds = wall();
     out.onset = oo;
     out.exit_code = code;
     return out;
   };
+  const bool frames = plan.cessation.frame_interval > 0.0;
+  std::optional<StreamingFile> trajectory;  // the ramp's frames (output.trajectory_interval)
+
+  // 0. A checkpoint of this run's ramp: continue it (the preparation is not checkpointed;
+  // an interruption during it starts the run afresh).
+  const bool resumed = resume_from(opt, checkpoint_file, head, log, [&](StateReader& r, const CheckpointHead& saved) {
+    transfer_outcome(r, oo, steps0, wall_before);
+    engine.emplace(build_engine<D>(plan, opt.threads));
+    engine->load(r);
+    saved_ramp.transfer(r);
+    if (frames) trajectory = continue_file(dir / "trajectory.xyz", saved.trajectory_bytes);
+    if (opt.progress) log << fmt::format("  resuming the ramp at t = {:.6g}\n", engine->time());
+  });
+  if (!resumed) remove_checkpoint(checkpoint_file);
+  write_file_atomic(dir / "config.toml", head.config);
 
   // 1. The static bed.
-  if (!plan.bed_file.empty()) {
+  if (resumed) {
+    // the bed, its ramp so far and their files came back with the checkpoint
+  } else if (!plan.bed_file.empty()) {
     Box<D> box;
     box.length[0] = plan.lx;
     if constexpr (D == 3) box.length[1] = plan.ly;
@@ -132,6 +178,7 @@ RunOutcome onset_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& l
   } else {
     CessationHooks hooks;
     hooks.interrupt = opt.interrupt;
+    hooks.stop_at = opt.stop_at;
     for (int k = 0; k < plan.onset.prep_attempts; ++k) {
       RunPlan prep = plan;
       prep.seed = plan.seed + 1000003ULL * static_cast<std::uint64_t>(k);
@@ -162,10 +209,12 @@ RunOutcome onset_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& l
     }
   }
   if (oo.ramp.status != OnsetStatus::kFailed) {
-    write_file_atomic(dir / "bed.xyz", xyz_frame(*engine));
-    write_bed_state(dir / "bed.ckpt", *engine);
+    if (!resumed) {
+      write_file_atomic(dir / "bed.xyz", xyz_frame(*engine));
+      write_bed_state(dir / "bed.ckpt", *engine);
+      steps0 = engine->steps();
+    }
     // 2. The ramp.
-    const long steps0 = engine->steps();
     std::function<void(double, double)> on_level;
     if (opt.progress)
       on_level = [&](double theta, double t) {
@@ -173,21 +222,44 @@ RunOutcome onset_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& l
                            plan.onset.theta_max)
             << std::flush;
       };
-    std::optional<StreamingFile> trajectory;  // the ramp's frames (output.trajectory_interval)
     std::function<void()> on_frame;
-    long last_frame = -1;
-    if (plan.cessation.frame_interval > 0.0) {
-      trajectory.emplace(dir / "trajectory.xyz");
-      on_frame = [&] {
-        trajectory->stream() << xyz_frame(*engine);
-        last_frame = engine->steps();
-      };
-      on_frame();
+    if (frames) {
+      on_frame = [&] { trajectory->stream() << xyz_frame(*engine); };
+      if (!resumed) {
+        trajectory.emplace(dir / "trajectory.xyz");
+        on_frame();
+      }
     }
     EngineBed<D> bed(*engine, plan, on_level, on_frame);
-    oo.ramp = run_ramp(bed, plan.onset, opt.interrupt);
+    RampHooks hooks;
+    hooks.interrupt = opt.interrupt;
+    hooks.stop_at = opt.stop_at;
+    const long checkpoint_every =
+        plan.checkpoint_interval > 0.0 ? std::max(1L, std::lround(plan.checkpoint_interval / plan.engine.dt)) : 0;
+    long next_checkpoint = engine->steps() + checkpoint_every;
+    double wall_checkpoint = wall();
+    hooks.due = [&] {
+      return (checkpoint_every && engine->steps() >= next_checkpoint) ||
+             (plan.checkpoint_wall > 0.0 && wall() - wall_checkpoint >= plan.checkpoint_wall);
+    };
+    hooks.on_checkpoint = [&](const RampState& st) {
+      CheckpointHead h = head;
+      h.trajectory_bytes = trajectory ? trajectory->offset() : 0;
+      double wall_now = wall();
+      StateWriter w;
+      h.transfer(w);
+      transfer_outcome(w, oo, steps0, wall_now);
+      engine->save(w);
+      const_cast<RampState&>(st).transfer(w);  // the writer only reads what it is given
+      write_checkpoint(checkpoint_file, w);
+      next_checkpoint = engine->steps() + checkpoint_every;
+      wall_checkpoint = wall_now;
+    };
+    oo.ramp = run_ramp(bed, plan.onset, hooks, resumed ? &saved_ramp : nullptr);
     if (trajectory) {
-      if (last_frame != engine->steps()) on_frame();  // the last frame is the final state
+      // The last frame is the final state (frames fall on whole multiples of the interval).
+      const long frame_every = std::max(1L, std::lround(plan.cessation.frame_interval / plan.engine.dt));
+      if (engine->steps() != steps0 && engine->steps() % frame_every != 0) on_frame();
       trajectory->commit();
     }
     oo.steps = engine->steps() - steps0;
@@ -195,9 +267,12 @@ RunOutcome onset_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& l
     write_file_atomic(dir / "ramp.csv", ramp_csv(oo.ramp));
     write_file_atomic(dir / "final.xyz", xyz_frame(*engine));
     oo.state_hash = hex64(state_hash(engine->grains()));
+    if (oo.ramp.status == OnsetStatus::kInterrupted)
+      oo.ramp.message += fmt::format("; {} holds a checkpoint: the same command with --resume continues the ramp",
+                                     checkpoint_file.string());
   }
   const OnsetResult& r = oo.ramp;
-  oo.wall_seconds = std::chrono::duration<double>(clock::now() - start).count();
+  oo.wall_seconds = wall();
 
   nlohmann::ordered_json j;
   j["protocol"] = "onset";
@@ -232,6 +307,7 @@ RunOutcome onset_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& l
                       {"failed", l.failed}});
   j["levels"] = std::move(levels);
   write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
+  if (r.status != OnsetStatus::kInterrupted) remove_checkpoint(checkpoint_file);  // complete: nothing to resume
 
   switch (r.status) {
     case OnsetStatus::kFailed:

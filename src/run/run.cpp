@@ -12,42 +12,19 @@
 #include "io/checkpoint.hpp"
 #include "io/files.hpp"
 #include "io/run_output.hpp"
+#include "run/resume.hpp"
 
 namespace sedonset {
 
 namespace {
 
-/// The fields a cessation checkpoint starts with, before the engine's and the loop's.
-struct CheckpointHead {
-  std::string kind = "cessation";
-  std::string config;  ///< the run's config.toml: a checkpoint resumes only the very same run
-  std::uint64_t timeseries_bytes = 0, trajectory_bytes = 0;
-  template <class A>
-  void transfer(A& a) {
-    a.field("checkpoint.kind", kind);
-    a.field("checkpoint.config", config);
-    a.field("checkpoint.timeseries_bytes", timeseries_bytes);
-    a.field("checkpoint.trajectory_bytes", trajectory_bytes);
-  }
-};
-
-/// StreamingFile(path, offset), after an interrupted run that committed `path` itself.
-std::optional<StreamingFile> continue_file(const std::filesystem::path& path, std::uint64_t offset) {
-  namespace fs = std::filesystem;
-  const fs::path part = path.string() + ".part";
-  if (!fs::exists(part) && fs::exists(path)) fs::rename(path, part);
-  return std::optional<StreamingFile>(std::in_place, path, offset);
-}
-
 template <int D>
 RunOutcome run_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& log) {
   namespace fs = std::filesystem;
-  using Resume = RunOptions::Resume;
   const fs::path dir = opt.out_dir;
   fs::create_directories(dir);
   const fs::path checkpoint_file = dir / kCheckpointFile;
-  CheckpointHead head;
-  head.config = resolved_toml(plan, false);
+  CheckpointHead head{"cessation", resolved_toml(plan, false)};
 
   std::optional<Engine<D>> engine;
   std::optional<CessationRun<D>> run;
@@ -87,33 +64,17 @@ RunOutcome run_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& log
 
   // Resume: the checkpoint's head, then the engine and the loop, then the files cut back
   // to what the checkpoint had seen. Anything wrong is an error (--resume) or a fresh start.
-  bool resumed = false;
-  if (opt.resume != Resume::kNever && fs::exists(checkpoint_file)) {
-    try {
-      StateReader r = read_checkpoint(checkpoint_file);
-      CheckpointHead saved;
-      saved.transfer(r);
-      if (saved.kind != head.kind) r.invalid("a checkpoint of a " + saved.kind + " run");
-      if (saved.config != head.config)
-        r.invalid("written for another configuration than this run's (config.toml differs)");
-      engine.emplace(build_engine<D>(plan, opt.threads));
-      run.emplace(*engine, plan.cessation, hooks);
-      engine->load(r);
-      run->load(r);
-      r.finish();
-      ts = continue_file(dir / "timeseries.csv", saved.timeseries_bytes);
-      if (frames) trajectory = continue_file(dir / "trajectory.xyz", saved.trajectory_bytes);
-      resumed = true;
-      if (opt.progress) log << fmt::format("  resuming at t = {:.6g}\n", engine->time());
-    } catch (const std::exception& e) {
-      if (opt.resume == Resume::kRequired)
-        throw std::runtime_error(std::string(e.what()) + "; remove it or run without --resume to start afresh");
-      log << "sedonset: " << e.what() << "; starting afresh\n";
-    }
-  }
+  const bool resumed = resume_from(opt, checkpoint_file, head, log, [&](StateReader& r, const CheckpointHead& saved) {
+    engine.emplace(build_engine<D>(plan, opt.threads));
+    run.emplace(*engine, plan.cessation, hooks);
+    engine->load(r);
+    run->load(r);
+    ts = continue_file(dir / "timeseries.csv", saved.timeseries_bytes);
+    if (frames) trajectory = continue_file(dir / "trajectory.xyz", saved.trajectory_bytes);
+    if (opt.progress) log << fmt::format("  resuming at t = {:.6g}\n", engine->time());
+  });
   if (!resumed) {
-    std::error_code ec;
-    fs::remove(checkpoint_file, ec);  // a stale checkpoint must never be resumed later
+    remove_checkpoint(checkpoint_file);  // a stale checkpoint must never be resumed later
     engine.emplace(build_engine<D>(plan, opt.threads));
     run.emplace(*engine, plan.cessation, hooks);
     ts.emplace(dir / "timeseries.csv");
@@ -160,10 +121,7 @@ RunOutcome run_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& log
   j["particle_steps_per_second"] =
       r.wall_seconds > 0 ? static_cast<double>(plan.n) * static_cast<double>(r.steps) / r.wall_seconds : 0.0;
   write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
-  if (r.status != RunStatus::kInterrupted) {
-    std::error_code ec;
-    fs::remove(checkpoint_file, ec);  // the run is complete: nothing to resume
-  }
+  if (r.status != RunStatus::kInterrupted) remove_checkpoint(checkpoint_file);  // complete: nothing to resume
 
   RunOutcome out{std::move(r), std::nullopt, 0};
   if (out.result.status == RunStatus::kFailed) out.exit_code = 3;

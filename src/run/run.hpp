@@ -7,7 +7,7 @@
 //   bed.xyz          the prepared bed (onset)
 //   final.xyz        extended XYZ of the final state (OVITO, ASE)
 //   summary.json     outcome and derived parameters
-//   checkpoint.ckpt  while a cessation run is unfinished: where --resume continues
+//   checkpoint.ckpt  while a run is unfinished: where --resume continues
 // Every file is written under a temporary name and renamed when complete.
 #pragma once
 
@@ -30,14 +30,15 @@ struct RunOptions {
   bool progress = false;  ///< progress line on the log stream
   const std::atomic<bool>* interrupt = nullptr;
   int threads = 1;  ///< OpenMP threads of the engine (results do not depend on it)
-  /// Continue from out_dir/checkpoint.ckpt when there is one (cessation runs): kNever
+  /// Continue from out_dir/checkpoint.ckpt when there is one (cessation runs, onset ramps): kNever
   /// starts afresh (and removes a stale checkpoint); kIfValid resumes from a checkpoint of
   /// this very configuration and starts afresh otherwise, saying why on the log (studies);
   /// kRequired (`--resume`) makes a damaged or foreign checkpoint an error, and starts
   /// afresh only when there is none.
   enum class Resume { kNever, kIfValid, kRequired } resume = Resume::kNever;
   /// Act as interrupted at the first check at or after this simulated time, t0 (a
-  /// checkpoint is written: the run is split over jobs). Cessation runs.
+  /// checkpoint is written, except during an onset run's preparation: the run is split
+  /// over jobs).
   double stop_at = HUGE_VAL;
 };
 

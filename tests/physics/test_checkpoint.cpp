@@ -337,3 +337,33 @@ TEST(Checkpoint, ABitFlipInBedXyzIsFoundAndOldFilesStillRead) {
     EXPECT_NE(std::string(err.what()).find("truncated"), std::string::npos) << err.what();
   }
 }
+
+// Onset runs checkpoint their ramp: stopped half-way through the ramp and resumed (on
+// another thread count), the run writes the files of the one that never stopped, with
+// frictionless and Cundall–Strack beds; stopped during the preparation, it starts afresh
+// and still ends the same.
+TEST(Checkpoint, AResumedOnsetRampWritesTheFilesOfTheRampThatNeverStopped) {
+  using R = RunOptions::Resume;
+  for (const std::string friction : {"", "friction = \"cundall-strack\"\nmu = 0.5\n"}) {
+    const std::string toml = "[system]\ndim = 2\nn = 24\nfill_height = 3.0\n[contact]\nrestitution = 0.5\n" + friction +
+                             "[fluid]\nre_star = 10.0\ndrag = \"linear\"\n"
+                             "[run]\nprotocol = \"onset\"\nt_max = 60.0\n"
+                             "[output]\ntrajectory_interval = 1.5\n"
+                             "[onset]\ntheta_prep = 0.06\ntheta_max = 0.6\ndwell = 2.0\nhold_max = 5.0\n";
+    const auto straight = testkit::temp_dir("checkpoint_onset_straight");
+    const auto split = testkit::temp_dir("checkpoint_onset_split");
+    ASSERT_EQ(run_into(toml, straight, 1).exit_code, 0);
+    const auto s = nlohmann::json::parse(read_file(straight / "summary.json"));
+    const double t_prep = s.at("prep_t_stop").get<double>(), t_end = s.at("t_end").get<double>();
+    ASSERT_GT(t_end, t_prep + 4.0) << "a ramp too short to stop in";
+    EXPECT_EQ(run_into(toml, split, 1, R::kNever, 0.5 * t_prep).exit_code, 130);  // in the preparation
+    EXPECT_FALSE(std::filesystem::exists(split / kCheckpointFile));
+    EXPECT_EQ(run_into(toml, split, 1, R::kRequired, 0.5 * (t_prep + t_end)).exit_code, 130);  // in the ramp
+    EXPECT_TRUE(std::filesystem::exists(split / kCheckpointFile));
+    EXPECT_NE(testkit::files_hash(split), testkit::files_hash(straight));
+    const RunOutcome last = run_into(toml, split, 2, R::kRequired);
+    EXPECT_EQ(last.exit_code, 0) << (last.onset ? last.onset->ramp.message : "");
+    EXPECT_FALSE(std::filesystem::exists(split / kCheckpointFile));
+    EXPECT_EQ(hex64(testkit::files_hash(split)), hex64(testkit::files_hash(straight))) << friction;
+  }
+}

@@ -141,21 +141,57 @@ RunOutcome onset_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& l
   const bool frames = plan.cessation.frame_interval > 0.0;
   std::optional<StreamingFile> trajectory;  // the ramp's frames (output.trajectory_interval)
 
-  // 0. A checkpoint of this run's ramp: continue it (the preparation is not checkpointed;
-  // an interruption during it starts the run afresh).
+  // 0. A checkpoint of this run: continue its preparation or its ramp, whichever it was in.
+  enum Phase : int { kPrep = 0, kRamp = 1 };
+  int phase = kPrep, attempt = 0;
+  auto prep_plan = [&](int k) {
+    RunPlan prep = plan;
+    prep.seed = plan.seed + 1000003ULL * static_cast<std::uint64_t>(k);
+    return prep;
+  };
+  std::optional<CessationRun<D>> prep_run;
+  CessationHooks prep_hooks;
+  prep_hooks.interrupt = opt.interrupt;
+  prep_hooks.stop_at = opt.stop_at;
+  prep_hooks.checkpoint_interval = plan.checkpoint_interval;
+  prep_hooks.checkpoint_wall = plan.checkpoint_wall;
+  prep_hooks.on_checkpoint = [&] {
+    double wall_now = wall();
+    int ph = kPrep;
+    StateWriter w;
+    CheckpointHead h = head;
+    h.transfer(w);
+    transfer_outcome(w, oo, steps0, wall_now);
+    w.field("onset.phase", ph);
+    w.field("onset.prep_attempt", attempt);
+    engine->save(w);
+    prep_run->save(w);
+    write_checkpoint(checkpoint_file, w);
+  };
   const bool resumed = resume_from(opt, checkpoint_file, head, log, [&](StateReader& r, const CheckpointHead& saved) {
     transfer_outcome(r, oo, steps0, wall_before);
-    engine.emplace(build_engine<D>(plan, opt.threads));
+    r.field("onset.phase", phase);
+    r.field("onset.prep_attempt", attempt);
+    if ((phase != kPrep && phase != kRamp) || attempt < 0 || attempt >= plan.onset.prep_attempts)
+      r.invalid("an onset phase out of range");
+    engine.emplace(build_engine<D>(phase == kPrep ? prep_plan(attempt) : plan, opt.threads));
     engine->load(r);
-    saved_ramp.transfer(r);
-    if (frames) trajectory = continue_file(dir / "trajectory.xyz", saved.trajectory_bytes);
-    if (opt.progress) log << fmt::format("  resuming the ramp at t = {:.6g}\n", engine->time());
+    if (phase == kPrep) {
+      prep_run.emplace(*engine, plan.cessation, prep_hooks);
+      prep_run->load(r);
+    } else {
+      saved_ramp.transfer(r);
+      if (frames) trajectory = continue_file(dir / "trajectory.xyz", saved.trajectory_bytes);
+    }
+    if (opt.progress)
+      log << fmt::format("  resuming the {} at t = {:.6g}\n", phase == kPrep ? "preparation" : "ramp", engine->time());
   });
   if (!resumed) remove_checkpoint(checkpoint_file);
+  const bool resumed_ramp = resumed && phase == kRamp;
   write_file_atomic(dir / "config.toml", head.config);
 
   // 1. The static bed.
-  if (resumed) {
+  if (resumed_ramp) {
     // the bed, its ramp so far and their files came back with the checkpoint
   } else if (!plan.bed_file.empty()) {
     Box<D> box;
@@ -176,25 +212,29 @@ RunOutcome onset_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& l
     }
     oo.bed_from_file = true;
   } else {
-    CessationHooks hooks;
-    hooks.interrupt = opt.interrupt;
-    hooks.stop_at = opt.stop_at;
-    for (int k = 0; k < plan.onset.prep_attempts; ++k) {
-      RunPlan prep = plan;
-      prep.seed = plan.seed + 1000003ULL * static_cast<std::uint64_t>(k);
-      engine.emplace(build_engine<D>(prep, opt.threads));
+    // New seeds until a bed stops; a resumed preparation continues its own attempt.
+    for (int k = attempt; k < plan.onset.prep_attempts; ++k) {
+      attempt = k;
+      if (!prep_run) {  // else: the attempt a checkpoint was taken in
+        engine.emplace(build_engine<D>(prep_plan(k), opt.threads));
+        prep_run.emplace(*engine, plan.cessation, prep_hooks);
+      }
       if (opt.progress)
-        log << fmt::format("\r  preparing a bed at Θ = {:g} (seed {}) ...   ", plan.onset.theta_prep, prep.seed)
+        log << fmt::format("\r  preparing a bed at Θ = {:g} (seed {}) ...   ", plan.onset.theta_prep, prep_plan(k).seed)
             << std::flush;
-      out.result = run_cessation(*engine, plan.cessation, hooks);
+      out.result = prep_run->run();
+      prep_run.reset();
       oo.prep_runs = k + 1;
       if (out.result.status == RunStatus::kInterrupted) {
         oo.ramp.status = OnsetStatus::kInterrupted;
-        oo.ramp.message = out.result.message;
+        oo.ramp.message = out.result.message + fmt::format(
+                                                   "; {} holds a checkpoint: the same command with --resume "
+                                                   "continues the preparation",
+                                                   checkpoint_file.string());
         return finish(130);
       }
       if (out.result.status == RunStatus::kStopped) {
-        oo.prep_seed = prep.seed;
+        oo.prep_seed = prep_plan(k).seed;
         oo.prep_t_stop = out.result.t_stop;
         break;
       }
@@ -209,7 +249,7 @@ RunOutcome onset_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& l
     }
   }
   if (oo.ramp.status != OnsetStatus::kFailed) {
-    if (!resumed) {
+    if (!resumed_ramp) {
       write_file_atomic(dir / "bed.xyz", xyz_frame(*engine));
       write_bed_state(dir / "bed.ckpt", *engine);
       steps0 = engine->steps();
@@ -225,7 +265,7 @@ RunOutcome onset_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& l
     std::function<void()> on_frame;
     if (frames) {
       on_frame = [&] { trajectory->stream() << xyz_frame(*engine); };
-      if (!resumed) {
+      if (!resumed_ramp) {
         trajectory.emplace(dir / "trajectory.xyz");
         on_frame();
       }
@@ -246,16 +286,19 @@ RunOutcome onset_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& l
       CheckpointHead h = head;
       h.trajectory_bytes = trajectory ? trajectory->offset() : 0;
       double wall_now = wall();
+      int ph = kRamp;
       StateWriter w;
       h.transfer(w);
       transfer_outcome(w, oo, steps0, wall_now);
+      w.field("onset.phase", ph);
+      w.field("onset.prep_attempt", attempt);
       engine->save(w);
       const_cast<RampState&>(st).transfer(w);  // the writer only reads what it is given
       write_checkpoint(checkpoint_file, w);
       next_checkpoint = engine->steps() + checkpoint_every;
       wall_checkpoint = wall_now;
     };
-    oo.ramp = run_ramp(bed, plan.onset, hooks, resumed ? &saved_ramp : nullptr);
+    oo.ramp = run_ramp(bed, plan.onset, hooks, resumed_ramp ? &saved_ramp : nullptr);
     if (trajectory) {
       // The last frame is the final state (frames fall on whole multiples of the interval).
       const long frame_every = std::max(1L, std::lround(plan.cessation.frame_interval / plan.engine.dt));

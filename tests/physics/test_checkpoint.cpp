@@ -338,14 +338,15 @@ TEST(Checkpoint, ABitFlipInBedXyzIsFoundAndOldFilesStillRead) {
   }
 }
 
-// Onset runs checkpoint their ramp: stopped half-way through the ramp and resumed (on
-// another thread count), the run writes the files of the one that never stopped, with
-// frictionless and Cundall–Strack beds; stopped during the preparation, it starts afresh
-// and still ends the same.
+// Onset runs checkpoint their preparation and their ramp: stopped half-way through each
+// and resumed (the last time on another thread count), the run writes the files of the
+// one that never stopped, with frictionless, Cundall–Strack and asperity beds.
 TEST(Checkpoint, AResumedOnsetRampWritesTheFilesOfTheRampThatNeverStopped) {
   using R = RunOptions::Resume;
-  for (const std::string friction : {"", "friction = \"cundall-strack\"\nmu = 0.5\n"}) {
-    const std::string toml = "[system]\ndim = 2\nn = 24\nfill_height = 3.0\n[contact]\nrestitution = 0.5\n" + friction +
+  const std::vector<std::string> laws = {"", "friction = \"cundall-strack\"\nmu = 0.5\n",
+                                         "friction = \"asperity\"\n[grain]\nasperities = 3\na_over_d = 0.4\n"};
+  for (const std::string& law : laws) {
+    const std::string toml = "[system]\ndim = 2\nn = 24\nfill_height = 3.0\n[contact]\nrestitution = 0.5\n" + law +
                              "[fluid]\nre_star = 10.0\ndrag = \"linear\"\n"
                              "[run]\nprotocol = \"onset\"\nt_max = 60.0\n"
                              "[output]\ntrajectory_interval = 1.5\n"
@@ -357,13 +358,13 @@ TEST(Checkpoint, AResumedOnsetRampWritesTheFilesOfTheRampThatNeverStopped) {
     const double t_prep = s.at("prep_t_stop").get<double>(), t_end = s.at("t_end").get<double>();
     ASSERT_GT(t_end, t_prep + 4.0) << "a ramp too short to stop in";
     EXPECT_EQ(run_into(toml, split, 1, R::kNever, 0.5 * t_prep).exit_code, 130);  // in the preparation
-    EXPECT_FALSE(std::filesystem::exists(split / kCheckpointFile));
+    EXPECT_TRUE(std::filesystem::exists(split / kCheckpointFile));
     EXPECT_EQ(run_into(toml, split, 1, R::kRequired, 0.5 * (t_prep + t_end)).exit_code, 130);  // in the ramp
     EXPECT_TRUE(std::filesystem::exists(split / kCheckpointFile));
     EXPECT_NE(testkit::files_hash(split), testkit::files_hash(straight));
     const RunOutcome last = run_into(toml, split, 2, R::kRequired);
     EXPECT_EQ(last.exit_code, 0) << (last.onset ? last.onset->ramp.message : "");
     EXPECT_FALSE(std::filesystem::exists(split / kCheckpointFile));
-    EXPECT_EQ(hex64(testkit::files_hash(split)), hex64(testkit::files_hash(straight))) << friction;
+    EXPECT_EQ(hex64(testkit::files_hash(split)), hex64(testkit::files_hash(straight))) << law;
   }
 }

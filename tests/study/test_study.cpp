@@ -12,6 +12,7 @@
 
 #include "helpers.hpp"
 #include "io/files.hpp"
+#include "run/run.hpp"
 #include "study/levels.hpp"
 
 using namespace sedonset;
@@ -92,9 +93,19 @@ TEST(Study, ResumeAfterAnInterruptionEqualsAnUninterruptedStudy) {
   // A run folder left half-written by a killed process (config, no summary) is redone.
   std::filesystem::create_directories(dir / "cut" / "runs" / "re_10" / "theta_0.3" / "m02");
   std::ofstream(dir / "cut" / "runs" / "re_10" / "theta_0.3" / "m02" / "config.toml") << "# half-written\n";
+  // Runs in flight at the interruption wrote checkpoints (README "Checkpoints"); the
+  // resumed study continues them, and a finished run keeps none.
+  auto checkpoints = [&] {
+    long n = 0;
+    for (const auto& f : std::filesystem::recursive_directory_iterator(dir / "cut"))
+      n += f.path().filename() == kCheckpointFile;
+    return n;
+  };
+  const long left = checkpoints();
   const auto resumed = with({"--out", (dir / "cut").string()});
   ASSERT_EQ(resumed.code, 0) << resumed.err;
   expect_same_study(dir / "full", dir / "cut");
+  EXPECT_EQ(checkpoints(), 0) << left << " checkpoints were left by the interruption";
   // The second start reused what the first had finished.
   const auto again = cli({"threshold", cfg, "--re-star", "10", "--out", (dir / "cut").string(), "--no-plot"});
   ASSERT_EQ(again.code, 0);

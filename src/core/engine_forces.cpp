@@ -1,0 +1,241 @@
+// The force evaluation of Engine<D>: contacts (normal law, Cundall–Strack friction,
+// relative damping), asperity clusters, the floor, gravity and the model fluid
+// (MODEL.md §3–4), in the pair-slot scheme of core/neighbor_list.hpp that keeps every
+// sum in one order whatever the number of threads.
+#include <algorithm>
+#include <cmath>
+
+#include "core/engine.hpp"
+#include "core/one_grain_forces.hpp"
+#include "core/parallel.hpp"
+
+namespace sedonset {
+
+template <int D>
+void Engine<D>::compute_forces() {
+  if (p_.friction == Friction::kAsperity)
+    compute_forces_asperity();
+  else if (p_.friction == Friction::kCundallStrack)
+    compute_forces_with<true>();
+  else if (p_.relative_damping)
+    compute_forces_with<false, true>();
+  else
+    compute_forces_with<false>();
+}
+
+template <int D>
+template <bool kFriction, bool kRelativeDamping>
+void Engine<D>::compute_forces_with() {
+  constexpr int Z = kZ<D>;
+  const std::size_t n = g_.size();
+  const double K = p_.normal.stiffness;
+  const double gamma = p_.normal.gamma;
+  const PairList& list = lists_.contact();
+  pair_force_.resize(list.slots());
+
+  // Normal contacts, F = [K ξ − γ m_ij (v_i − v_j)·n] n  (MODEL.md §3). Pass 1 over the
+  // pairs of each grain i sums F on i and writes −F to j's slot; pass 2 adds the slots.
+  own_force_.resize(n);
+  if constexpr (kFriction) {
+    pair_torque_.resize(list.slots());
+    own_torque_.resize(n);
+  }
+  std::vector<Vec<D>>& springs = history_.values();
+  const double max_pair = parallel_max(team_, n, [&](std::size_t i) {
+    const Vec<D> xi_pos = g_.x[i];
+    const double ri = 0.5 * g_.diameter[i];
+    double max_xi = 0.0;
+    Vec<D> fi{};
+    Spin<D> ti{};
+    for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
+      const std::uint32_t j = list.j[q];
+      Vec<D>& Fj = pair_force_[list.mirror[q]];
+      const Vec<D> d = xi_pos - (g_.x[j] + lists_.shift(list.image[q]));
+      const double rj = 0.5 * g_.diameter[j];
+      const double dij = ri + rj;
+      const double r2 = norm2(d);
+      if (r2 >= dij * dij) {
+        Fj = Vec<D>{};
+        if constexpr (kFriction) {
+          pair_torque_[list.mirror[q]] = Spin<D>{};
+          springs[q] = Vec<D>{};  // the history lives as long as the contact
+        }
+        continue;
+      }
+      const double r = std::sqrt(r2);
+      const Vec<D> nrm = d * (1.0 / r);
+      const double xi = 1.0 - r * pair_inv_dij_[q];
+      max_xi = std::max(max_xi, xi);
+      const Vec<D> dv = g_.vp[i] - g_.vp[j];
+      const double vn = dot(dv, nrm);
+      Vec<D> F = nrm * p_.normal.force(xi, pair_mass_[q], vn);
+      // The whole-velocity reading of the study's −γ m_ij (v_i − v_j)·r̂_ij: its
+      // tangential part damps sliding too, −γ m_ij (Δv − v_n n).
+      if constexpr (kRelativeDamping) F -= (dv - nrm * vn) * (gamma * pair_mass_[q]);
+      if constexpr (kFriction) {
+        // Contact point at arms a_i = R_i (1 − ξ), a_j = R_j (1 − ξ) from the centres
+        // (the study's R_i to first order in ξ; a_i + a_j = r exactly, so the pair's torques
+        // conserve angular momentum to round-off). Its relative velocity is
+        // v_c = v_i − v_j − (a_i ω_i + a_j ω_j) × n, and v_t its tangential part.
+        const double ai = ri * (1.0 - xi), aj = rj * (1.0 - xi);
+        const Vec<D> vc = dv - spin_cross(carried_.wp[i] * ai + carried_.wp[j] * aj, nrm);
+        const Vec<D> vt = vc - nrm * dot(vc, nrm);
+        const double k_t = TangentialLaw::stiffness(K, pair_inv_dij_[q]);
+        const Vec<D> Ft = p_.tangential.update(springs[q], nrm, vt, p_.dt, k_t, K * std::max(xi, 0.0));
+        F += Ft;
+        // Torques (−a_i n) × F^t on i and (a_j n) × (−F^t) = −a_j n × F^t on j.
+        const Spin<D> nxf = cross(nrm, Ft);
+        ti += nxf * (-ai);
+        pair_torque_[list.mirror[q]] = nxf * (-aj);
+      }
+      fi += F;
+      Fj = -F;
+    }
+    own_force_[i] = fi;
+    if constexpr (kFriction) own_torque_[i] = ti;
+    return max_xi;
+  });
+
+  // Pass 2 and the one-grain forces: gravity, the fluid (MODEL.md §4),
+  // F_f = B1_i w + B2_i |w| w + λ (B1_i v0 + B2_i v0²) l_i ẑ, w = u_i x̂ − v_i, and the
+  // floor as a mirror image, F = K (1 − 2z/D_i) − γ m_i v_z with reduced mass m_i
+  // (MODEL.md §2); the horizontal force on a touching grain is taken up by the floor's
+  // infinite friction.
+  const bool fluid = p_.fluid.enabled;
+  const double max_floor = parallel_max(team_, n, [&](std::size_t i) {
+    double max_xi = 0.0;
+    Vec<D> f = own_force_[i];
+    f[Z] -= g_.mass[i] * p_.gravity;
+    if (!carried_.external.empty()) f += carried_.external[i];
+    for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) f += pair_force_[k];
+    if constexpr (kFriction) {
+      Spin<D> t = own_torque_[i];
+      for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) t += pair_torque_[k];
+      g_.torque[i] = t;
+    }
+    if (fluid)
+      add_fluid_force(f, g_.vp[i], g_.u_fluid[i], carried_.b1[i], carried_.b2[i], carried_.lift_force[i], g_.lift[i]);
+    if (p_.floor) {
+      const double z = g_.x[i][Z];
+      const double ri = 0.5 * g_.diameter[i];
+      if (z < ri) {
+        const double xi = floor_overlap(z, ri);
+        max_xi = std::max(max_xi, xi);
+        f[Z] += floor_normal_force(xi, g_.vp[i][Z], K, gamma, g_.mass[i]);
+        hold_force_on_floor(f);
+      }
+    }
+    g_.f[i] = f;
+    return max_xi;
+  });
+  max_overlap_ = std::max(max_pair, max_floor);
+}
+
+template <int D>
+void Engine<D>::compute_forces_asperity() {
+  // Asperity clusters (MODEL.md §3): every asperity pair of two grains interacts by the
+  // normal law with the asperity diameter, d_ij = (d_i + d_j)/2, and the grains' reduced
+  // mass; the force acts at the asperities, so grain i gets the torque off_ik × F. The
+  // floor pushes each asperity below z = d_i/2 (mirror image). Forces are central on the
+  // asperity pair, so linear and angular momentum are conserved to round-off.
+  if constexpr (D == 2) {
+    constexpr int Z = kZ<D>;
+    const std::size_t n = g_.size();
+    const int na = p_.asperity.n;
+    const double K = p_.normal.stiffness, gamma = p_.normal.gamma;
+    const PairList& list = lists_.contact();
+    pair_force_.resize(list.slots());
+    pair_torque_.resize(list.slots());
+    own_force_.resize(n);
+    own_torque_.resize(n);
+    asp_off_.resize(n * static_cast<std::size_t>(na));
+    parallel_for(team_, n, [&](std::size_t i) {
+      const double a = p_.asperity.a * g_.diameter[i];
+      for (int k = 0; k < na; ++k) {
+        const double t = g_.orientation[i] + 2.0 * kPi * k / na;
+        asp_off_[i * na + k] = Vec<D>{{a * std::cos(t), a * std::sin(t)}};
+      }
+    });
+    const double max_pair = parallel_max(team_, n, [&](std::size_t i) {
+      double max_xi = 0.0;
+      Vec<D> fi{};
+      Spin<D> ti{};
+      const double di = p_.asperity.d * g_.diameter[i];
+      for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
+        const std::uint32_t j = list.j[q];
+        const Vec<D> d = g_.x[i] - (g_.x[j] + lists_.shift(list.image[q]));
+        const double dij = 0.5 * (di + p_.asperity.d * g_.diameter[j]);
+        Vec<D> fj{};
+        Spin<D> tj{};
+        for (int k = 0; k < na; ++k) {
+          const Vec<D>& oi = asp_off_[i * na + k];
+          const Vec<D> vi = g_.vp[i] + spin_cross(carried_.wp[i], oi);
+          for (int l = 0; l < na; ++l) {
+            const Vec<D>& oj = asp_off_[j * na + l];
+            const Vec<D> r = d + oi - oj;
+            const double r2 = norm2(r);
+            if (r2 >= dij * dij) continue;
+            const double rr = std::sqrt(r2);
+            const Vec<D> nrm = r * (1.0 / rr);
+            const double xi = 1.0 - rr / dij;
+            max_xi = std::max(max_xi, xi);
+            const double vn = dot(vi - g_.vp[j] - spin_cross(carried_.wp[j], oj), nrm);
+            const Vec<D> F = nrm * p_.normal.force(xi, pair_mass_[q], vn);
+            fi += F;
+            ti += cross(oi, F);
+            fj -= F;
+            tj -= cross(oj, F);
+          }
+        }
+        pair_force_[list.mirror[q]] = fj;
+        pair_torque_[list.mirror[q]] = tj;
+      }
+      own_force_[i] = fi;
+      own_torque_[i] = ti;
+      return max_xi;
+    });
+    const bool fluid = p_.fluid.enabled;
+    const double max_floor = parallel_max(team_, n, [&](std::size_t i) {
+      double max_xi = 0.0;
+      Vec<D> f = own_force_[i];
+      Spin<D> t = own_torque_[i];
+      f[Z] -= g_.mass[i] * p_.gravity;
+      if (!carried_.external.empty()) f += carried_.external[i];
+      for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) f += pair_force_[k], t += pair_torque_[k];
+      if (fluid)  // drag and lift on the effective disk (MODEL.md §3)
+        add_fluid_force(f, g_.vp[i], g_.u_fluid[i], carried_.b1[i], carried_.b2[i], carried_.lift_force[i], g_.lift[i]);
+      carried_.floor_touch[i] = 0;
+      if (p_.floor) {
+        const double ri = 0.5 * p_.asperity.d * g_.diameter[i];
+        for (int k = 0; k < na; ++k) {
+          const Vec<D>& o = asp_off_[i * na + k];
+          const double z = g_.x[i][Z] + o[Z];
+          if (z >= ri) continue;
+          const double xi = floor_overlap(z, ri);
+          max_xi = std::max(max_xi, xi);
+          const double vz = g_.vp[i][Z] + spin_cross(carried_.wp[i], o)[Z];
+          Vec<D> F{};
+          F[Z] = floor_normal_force(xi, vz, K, gamma, g_.mass[i]);
+          f += F;
+          t += cross(o, F);
+          carried_.floor_touch[i] = 1;
+        }
+        // The floor's infinite friction, as for round grains: no sliding, no spin.
+        if (carried_.floor_touch[i]) hold_force_on_floor(f), t = Spin<D>{};
+      }
+      g_.f[i] = f;
+      g_.torque[i] = t;
+      return max_xi;
+    });
+    max_overlap_ = std::max(max_pair, max_floor);
+  }
+}
+
+// engine.hpp's `extern template class` stops implicit instantiation here: every member
+// defined in this file is instantiated explicitly.
+template void Engine<2>::compute_forces();
+template void Engine<3>::compute_forces();
+template void Engine<2>::compute_forces_asperity();
+template void Engine<3>::compute_forces_asperity();
+
+}  // namespace sedonset

@@ -39,6 +39,17 @@ if(SEDONSET_SANITIZE)
   endif()
 endif()
 
+# The Python module (python/sedonset_module.cpp) links the static libraries into a shared
+# object, so they are compiled position-independent when it is built; sanitizer builds
+# skip it (an ASan-instrumented module would need the runtime preloaded into Python).
+option(SEDONSET_PYTHON_MODULE "Build the sedonset Python module (pybind11)" ON)
+if(SEDONSET_SANITIZE)
+  set(SEDONSET_PYTHON_MODULE OFF)
+endif()
+if(SEDONSET_PYTHON_MODULE)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -128,6 +139,22 @@ target_link_libraries(sedonset_cli PUBLIC sedonset_study CLI11::CLI11)
 add_executable(sedonset apps/main.cpp)
 target_link_libraries(sedonset PRIVATE sedonset_cli)
 target_compile_options(sedonset PRIVATE ${SEDONSET_WARNINGS})
+
+# `import sedonset` from build/python with the interpreter that has numpy (README "Python").
+if(SEDONSET_PYTHON_MODULE AND SEDONSET_PYTHON)
+  set(PYTHON_EXECUTABLE ${SEDONSET_PYTHON})
+  find_package(pybind11 CONFIG)
+  if(NOT pybind11_FOUND)
+    message(WARNING "no pybind11 (apt-get install pybind11-dev python3-dev): the Python module is not built")
+    set(SEDONSET_PYTHON_MODULE OFF)
+  else()
+    pybind11_add_module(sedonset_python NO_EXTRAS python/sedonset_module.cpp)
+    set_target_properties(sedonset_python PROPERTIES OUTPUT_NAME sedonset LIBRARY_OUTPUT_DIRECTORY
+                                                                           ${PROJECT_BINARY_DIR}/python)
+    target_link_libraries(sedonset_python PRIVATE sedonset_cli)
+    target_include_directories(sedonset_python PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+  endif()
+endif()
 
 include(CTest)
 if(BUILD_TESTING)

@@ -15,6 +15,7 @@ packages=(
   libopenmpi-dev openmpi-bin      # studies on a cluster (mpirun)
   clang-14 libclang-rt-14-dev libomp-14-dev   # the libFuzzer target (make test-fuzz)
   python3-numpy python3-matplotlib python3-ase   # plots, and the extended-XYZ reader test
+  pybind11-dev python3-dev python3-pytest        # the Python module and its tests
 )
 
 missing=()

@@ -40,6 +40,15 @@ add_test(NAME Layering.IncludesFollowTheArchitecture
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.sh ${PROJECT_SOURCE_DIR}/src)
 set_tests_properties(Layering.IncludesFollowTheArchitecture PROPERTIES LABELS unit)
 
+# The Python module (python/sedonset_module.cpp), by pytest with the interpreter it was
+# built for.
+if(TARGET sedonset_python)
+  add_test(NAME Python.Module COMMAND ${SEDONSET_PYTHON} -m pytest -q -p no:cacheprovider
+                                      ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.Module PROPERTIES LABELS physics ENVIRONMENT
+                       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SEDONSET_BINARY=$<TARGET_FILE:sedonset>")
+endif()
+
 # SIGTERM mid-run, then --resume: the files of the run that never stopped.
 add_test(NAME Checkpoint.SigtermThenResumeGivesIdenticalFiles
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/io/sigterm_resume.sh $<TARGET_FILE:sedonset>

@@ -4,6 +4,8 @@
 // truncated or foreign checkpoint is a clear StateError, never a wrong start.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -367,4 +369,27 @@ TEST(Checkpoint, AResumedOnsetRampWritesTheFilesOfTheRampThatNeverStopped) {
     EXPECT_FALSE(std::filesystem::exists(split / kCheckpointFile));
     EXPECT_EQ(hex64(testkit::files_hash(split)), hex64(testkit::files_hash(straight))) << law;
   }
+}
+
+// The fuzz target's engine-state seeds (fuzz/corpus) must be valid states of the current
+// layout, or the fuzzer never gets past the first field: after a layout change,
+// fuzz/make_state_corpus.sh rewrites them.
+TEST(Checkpoint, TheFuzzCorpusStatesAreOfTheCurrentLayout) {
+  const std::string dir = std::string(SEDONSET_SOURCE_DIR) + "/fuzz/corpus/";
+  auto plan = [](int dim) {
+    return *plan_from_text(fmt::format("[system]\ndim = {}\nn = 8\n[fluid]\ntheta = 0.1\nre_star = 10.0\n", dim), "p",
+                           {})
+                .plan;
+  };
+  auto load = [&](auto& engine, const std::string& file, bool whole) {
+    const std::string bytes = read_file(dir + file).substr(1);  // the fuzzer's selector byte
+    StateReader r = whole ? parse_checkpoint(bytes, file) : StateReader(bytes, file);
+    engine.load(r);
+    r.finish();
+  };
+  Engine<2> e2 = build_engine<2>(plan(2), 1);
+  Engine<3> e3 = build_engine<3>(plan(3), 1);
+  EXPECT_NO_THROW(load(e2, "engine-state-2d.bin", false)) << "run fuzz/make_state_corpus.sh";
+  EXPECT_NO_THROW(load(e2, "checkpoint-2d.ckpt", true)) << "run fuzz/make_state_corpus.sh";
+  EXPECT_NO_THROW(load(e3, "engine-state-3d.bin", false)) << "run fuzz/make_state_corpus.sh";
 }

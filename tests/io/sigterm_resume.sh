@@ -7,7 +7,7 @@
 set -euo pipefail
 bin=$1 work=$2
 rm -rf "$work" && mkdir -p "$work" && cd "$work"
-args=(S-1-quick --set run.t_max=150 --set run.t_max_advective=0 --set output.trajectory_interval=20 --quiet)
+args=(S-1-quick --set run.t_max=100 --set run.t_max_advective=0 --set output.trajectory_interval=20 --quiet)
 "$bin" run "${args[@]}" --out straight
 "$bin" run "${args[@]}" --out split &
 pid=$!

@@ -39,6 +39,11 @@ target_compile_definitions(test_validation PRIVATE SEDONSET_SOURCE_DIR="${PROJEC
 add_test(NAME Layering.IncludesFollowTheArchitecture
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.sh ${PROJECT_SOURCE_DIR}/src)
 set_tests_properties(Layering.IncludesFollowTheArchitecture PROPERTIES LABELS unit)
+# Every key the code names as a string is a key of the schema.
+add_test(NAME Layering.KeyNamesInTheCodeAreSchemaKeys
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_keys.sh ${PROJECT_SOURCE_DIR}/src
+                 ${PROJECT_SOURCE_DIR}/apps $<TARGET_FILE:sedonset>)
+set_tests_properties(Layering.KeyNamesInTheCodeAreSchemaKeys PROPERTIES LABELS unit)
 
 # The Python module (python/sedonset_module.cpp), by pytest with the interpreter it was
 # built for.

@@ -106,13 +106,13 @@ nlohmann::ordered_json number_or_null(double v) {
 /// What an onset checkpoint holds besides the engine and the ramp: how the bed came to be.
 template <class A>
 void transfer_outcome(A& a, OnsetOutcome& oo, long& steps0, double& wall_before) {
-  a.field("onset.bed_from_file", oo.bed_from_file);
-  a.field("onset.prep_runs", oo.prep_runs);
-  a.field("onset.prep_seed", oo.prep_seed);
-  a.field("onset.prep_t_stop", oo.prep_t_stop);
-  a.field("onset.note", oo.note);
-  a.field("onset.steps0", steps0);
-  a.field("onset.wall_seconds", wall_before);
+  a.field("onset_run.bed_from_file", oo.bed_from_file);
+  a.field("onset_run.prep_runs", oo.prep_runs);
+  a.field("onset_run.prep_seed", oo.prep_seed);
+  a.field("onset_run.prep_t_stop", oo.prep_t_stop);
+  a.field("onset_run.note", oo.note);
+  a.field("onset_run.steps0", steps0);
+  a.field("onset_run.wall_seconds", wall_before);
 }
 
 template <int D>
@@ -162,16 +162,16 @@ RunOutcome onset_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& l
     CheckpointHead h = head;
     h.transfer(w);
     transfer_outcome(w, oo, steps0, wall_now);
-    w.field("onset.phase", ph);
-    w.field("onset.prep_attempt", attempt);
+    w.field("onset_run.phase", ph);
+    w.field("onset_run.prep_attempt", attempt);
     engine->save(w);
     prep_run->save(w);
     write_checkpoint(checkpoint_file, w);
   };
   const bool resumed = resume_from(opt, checkpoint_file, head, log, [&](StateReader& r, const CheckpointHead& saved) {
     transfer_outcome(r, oo, steps0, wall_before);
-    r.field("onset.phase", phase);
-    r.field("onset.prep_attempt", attempt);
+    r.field("onset_run.phase", phase);
+    r.field("onset_run.prep_attempt", attempt);
     if ((phase != kPrep && phase != kRamp) || attempt < 0 || attempt >= plan.onset.prep_attempts)
       r.invalid("an onset phase out of range");
     engine.emplace(build_engine<D>(phase == kPrep ? prep_plan(attempt) : plan, opt.threads));
@@ -290,8 +290,8 @@ RunOutcome onset_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& l
       StateWriter w;
       h.transfer(w);
       transfer_outcome(w, oo, steps0, wall_now);
-      w.field("onset.phase", ph);
-      w.field("onset.prep_attempt", attempt);
+      w.field("onset_run.phase", ph);
+      w.field("onset_run.prep_attempt", attempt);
       engine->save(w);
       const_cast<RampState&>(st).transfer(w);  // the writer only reads what it is given
       write_checkpoint(checkpoint_file, w);

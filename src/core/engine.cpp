@@ -82,6 +82,27 @@ void Engine<D>::refresh_fluid() {
     local_packing(g_, lists_, p_.d_large, lift, packing_scratch_, p_.threads, p_.fluid.phi_mode);
   parallel_for(team_, g_.size(),
                [&](std::size_t i) { g_.u_fluid[i] = p_.fluid.v0 * p_.fluid.profile.template f<D>(g_.phi[i]); });
+  if (p_.fluid.phi_skip > 0.0) {
+    carried_.x_phi.resize(g_.size());
+    parallel_for(team_, g_.size(), [&](std::size_t i) { carried_.x_phi[i] = continuous_position(i); });
+  }
+}
+
+template <int D>
+void Engine<D>::refresh_fluid_on_schedule() {
+  if (!p_.fluid.enabled || p_.fluid.still) return;
+  const double skip = p_.fluid.phi_skip;
+  if (skip > 0.0 && carried_.x_phi.size() == g_.size()) {
+    // Positions are continuous (x + image L), so a wrap at a list rebuild is no motion.
+    const double moved2 = parallel_max(
+        team_, g_.size(), [&](std::size_t i) { return norm2(continuous_position(i) - carried_.x_phi[i]); });
+    if (moved2 < skip * skip) {
+      ++phi_skips_;
+      return;
+    }
+  }
+  ++phi_refreshes_;
+  refresh_fluid();
 }
 
 template <int D>
@@ -146,7 +167,7 @@ void Engine<D>::step_gear6() {
   if (lists_.needs_rebuild(g_)) rebuild();
   ++steps_;
   time_ += dt;
-  if (steps_ % p_.fluid.phi_interval == 0) refresh_fluid();
+  if (steps_ % p_.fluid.phi_interval == 0) refresh_fluid_on_schedule();
   compute_forces();
   parallel_for(team_, n, [&](std::size_t i) {
     const Vec<D> delta = g_.f[i] * (half_dt2 * g_.inv_mass[i]) - r2[i];
@@ -196,7 +217,7 @@ void Engine<D>::step_verlet() {
   });
   ++steps_;
   time_ += dt;
-  if (steps_ % p_.fluid.phi_interval == 0) refresh_fluid();
+  if (steps_ % p_.fluid.phi_interval == 0) refresh_fluid_on_schedule();
   compute_forces();
   // Second half kick: v(t + dt) = v(t + dt/2) + a(t + dt) dt/2. The floor has infinite
   // friction: a touching grain's horizontal velocity and spin are held at zero (its

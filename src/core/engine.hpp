@@ -30,7 +30,10 @@ struct FluidModel {
   double lambda = 0.0;  ///< lift/drag ratio λ
   FluidProfile profile{0.5, 0.7, 5.0};
   PhiMode phi_mode = PhiMode::kLocal;
-  int phi_interval = 1;    ///< steps between refreshes of φ (MODEL.md §4 allows a few)
+  int phi_interval = 1;  ///< steps between refreshes of φ (MODEL.md §4 allows a few)
+  /// D: a scheduled refresh of φ is skipped while no grain has moved this far since the
+  /// last refresh (a bed at rest keeps its φ); 0: every refresh is made.
+  double phi_skip = 0.0;
   double layer_dz = 0.25;  ///< bin height of the `layer` φ(z), D
 };
 
@@ -73,15 +76,16 @@ struct CarriedArrays {
   std::array<std::vector<Spin<D>>, 4> gear_spin;
   std::vector<Spin<D>> angle;              ///< 2D: mirrors Grains::orientation; 3D: ∫ω dt
   std::vector<unsigned char> floor_touch;  ///< asperity clusters: an asperity touches the floor
+  std::vector<Vec<D>> x_phi;               ///< fluid.phi_skip: continuous positions at the last φ refresh
 
   template <class Visit>
   void for_each_array(Visit&& visit) {
     visit(b1), visit(b2), visit(lift_force), visit(wp), visit(external);
     for (auto& a : gear) visit(a);
     for (auto& a : gear_spin) visit(a);
-    visit(angle), visit(floor_touch);
+    visit(angle), visit(floor_touch), visit(x_phi);
   }
-  static constexpr std::size_t kArrays = 15;
+  static constexpr std::size_t kArrays = 16;
 };
 
 template <int D>
@@ -100,6 +104,9 @@ class Engine {
 
   /// Recomputes φ_i, l_i and u_i now (also done on the φ schedule inside step()).
   void refresh_fluid();
+  /// Scheduled refreshes of φ made and skipped (fluid.phi_skip) since this engine was built.
+  long phi_refreshes() const { return phi_refreshes_; }
+  long phi_skips() const { return phi_skips_; }
 
   /// New fluid coefficients of the mean grain (the onset ramp changes Θ at fixed Re*):
   /// the per-grain drag and lift constants and u_i now. The forces of the last
@@ -163,11 +170,19 @@ class Engine {
     if (p_.friction == Friction::kAsperity) return p_.floor && carried_.floor_touch[i] != 0;
     return p_.floor && g_.x[i][kZ<D>] < 0.5 * g_.diameter[i];
   }
+  /// x_i + image_i L: the position with the periodic wraps undone.
+  Vec<D> continuous_position(std::size_t i) const {
+    Vec<D> x = g_.x[i];
+    for (int a = 0; a < Box<D>::kPeriodic; ++a) x[a] += g_.image[i][a] * box_.length[a];
+    return x;
+  }
   /// Asperity k of grain i relative to the grain centre, at the last force evaluation.
   Vec<D> asperity_offset(std::size_t i, int k) const { return asp_off_[i * p_.asperity.n + k]; }
 
  private:
   void compute_forces();
+  /// The φ schedule's refresh, skipped while no grain has moved fluid.phi_skip since the last.
+  void refresh_fluid_on_schedule();
   void set_grain_fluid_constants();  ///< carried_.b1, b2, lift_force from p_.fluid
   void step_verlet();
   void step_gear6();
@@ -204,6 +219,7 @@ class Engine {
   long sorts_ = 0;
   int team_ = 1;  // threads for the per-grain loops (team_size of p_.threads and N)
   double max_overlap_ = 0.0;
+  long phi_refreshes_ = 0, phi_skips_ = 0;
 };
 
 extern template class Engine<2>;

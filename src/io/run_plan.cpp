@@ -242,6 +242,7 @@ PlanResult make_plan(Config cfg) {
                 : phi == "centres" ? PhiMode::kCentres
                                    : PhiMode::kLocal;
   fm.phi_interval = static_cast<int>(cfg.integer("fluid.phi_interval"));
+  fm.phi_skip = cfg.real("fluid.phi_skip");
   fm.layer_dz = cfg.real("fluid.layer_dz");
 
   // Explicit drag is accurate only if dt resolves the viscous time of the smallest grain,

@@ -44,6 +44,8 @@ const std::vector<Bed>& beds() {
       {"2d-gear6-cundall-strack",
        "[system]\ndim = 2\nn = 24\nfill_height = 3.0\n[contact]\nrestitution = 0.5\nfriction = \"cundall-strack\"\n"
        "mu = 0.5\n[fluid]\ntheta = 0.3\nre_star = 10.0\ndrag = \"linear\"\n[run]\nintegrator = \"gear6\"\n"},
+      {"3d-phi-skip",  // the φ-skip reference positions travel in the checkpoint too
+       "[system]\nn = 40\nfill_height = 3.0\n[fluid]\ntheta = 0.05\nre_star = 10.0\nphi_skip = 0.01\n"},
       {"3d-gear6-frictionless",
        "[system]\nn = 40\nfill_height = 3.0\n[fluid]\ntheta = 0.5\nre_star = 10.0\n[run]\nintegrator = \"gear6\"\n"},
   };

@@ -1,0 +1,89 @@
+// fluid.phi_skip (issue #14): a scheduled φ refresh is skipped while no grain has moved
+// δ since the last one. A bed at rest then keeps its φ and steps ~3× faster; the
+// trajectory stays within a stated tolerance of the exact one, and φ is never staler
+// than the motion δ allows.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <string>
+
+#include "helpers.hpp"
+#include "io/run_plan.hpp"
+#include "protocol/cessation.hpp"
+
+using namespace sedonset;
+
+namespace {
+
+const char* kBed =
+    "[system]\nn = 100\nfill_height = 3.0\n[fluid]\ntheta = 0.02\nre_star = 190.0\n[run]\nt_max = 200.0\n";
+
+RunPlan plan_with(const std::string& toml, double skip) {
+  PlanResult p = plan_from_text(toml, "bed", {"fluid.phi_skip=" + std::to_string(skip)});
+  if (!p.plan) throw std::runtime_error(p.errors.empty() ? "no plan" : p.errors.front());
+  return *p.plan;
+}
+
+/// A copy of `from`'s whole state in an engine of `plan` (the checkpoint path).
+Engine<3> copy_into(const RunPlan& plan, const Engine<3>& from) {
+  Engine<3> e = build_engine<3>(plan, 1);
+  StateWriter w;
+  from.save(w);
+  StateReader r(w.bytes(), "copy");
+  e.load(r);
+  r.finish();
+  return e;
+}
+
+}  // namespace
+
+TEST(PhiSkip, ABedAtRestKeepsItsPhiAndStaysOnTheExactTrajectory) {
+  const RunPlan exact_plan = plan_with(kBed, 0.0), skip_plan = plan_with(kBed, 0.01);
+  Engine<3> settling = build_engine<3>(exact_plan, 1);
+  const CessationResult settled = run_cessation(settling, exact_plan.cessation, {});
+  ASSERT_EQ(settled.status, RunStatus::kStopped) << "the bed must be at rest to start with";
+  Engine<3> exact = copy_into(exact_plan, settling), skipping = copy_into(skip_plan, settling);
+  const long steps = 20000;  // ≈ 28 t0
+  for (long k = 0; k < steps; ++k) exact.step(), skipping.step();
+  // Nearly every refresh is skipped: nothing moves by 0.01 D in a bed at rest.
+  EXPECT_GT(skipping.phi_skips(), 9 * skipping.phi_refreshes());
+  EXPECT_EQ(exact.phi_skips(), 0);
+  double dx = 0.0;
+  const auto xa = testkit::unwrapped_by_id(exact), xb = testkit::unwrapped_by_id(skipping);
+  for (std::size_t i = 0; i < xa.size(); ++i) dx = std::max(dx, std::sqrt(norm2(xa[i] - xb[i])));
+  // Tolerance: the grains creep by less than δ = 0.01 D over the whole run (or a
+  // refresh would have been made), so the two trajectories differ by less than that.
+  EXPECT_LT(dx, 0.01);
+  RecordProperty("max_displacement_difference", std::to_string(dx));
+  std::cout << "max |x_skip − x_exact| = " << dx << " D; skips " << skipping.phi_skips() << ", refreshes "
+            << skipping.phi_refreshes() << "\n";
+}
+
+TEST(PhiSkip, PhiIsNeverStalerThanTheMotionAllows) {
+  // A moving bed: refreshes are skipped between motions of δ. At every step the skipped
+  // φ is compared with a fresh one of the same state.
+  const char* moving = "[system]\nn = 100\nfill_height = 3.0\n[fluid]\ntheta = 0.3\nre_star = 190.0\n";
+  const double skip = 0.02;
+  const RunPlan exact_plan = plan_with(moving, 0.0), skip_plan = plan_with(moving, skip);
+  Engine<3> e = build_engine<3>(skip_plan, 1);
+  double worst = 0.0;
+  for (int k = 0; k < 3000; ++k) {
+    e.step();
+    if (k % 100 != 99) continue;
+    Engine<3> fresh = copy_into(exact_plan, e);
+    fresh.refresh_fluid();
+    for (std::size_t i = 0; i < e.grains().size(); ++i)
+      worst = std::max(worst, std::abs(e.grains().phi[i] - fresh.grains().phi[i]));
+  }
+  EXPECT_GT(e.phi_skips(), 0);
+  EXPECT_GT(e.phi_refreshes(), 0);
+  RecordProperty("worst_phi_error", std::to_string(worst));
+  std::cout << "worst |Δφ| = " << worst << " with δ = " << skip << ", skips " << e.phi_skips() << ", refreshes "
+            << e.phi_refreshes() << "\n";
+  // Bound: a grain moved by s changes the solid volume in a probe by at most its
+  // cross-section times s (π/4 D² s), i.e. φ by 0.056 s for the 3D probe of radius
+  // 1.5 D; each of the ≈ 20 grains a probe reaches moved less than δ: |Δφ| < 1.1 δ.
+  EXPECT_LT(worst, 1.1 * skip);
+}

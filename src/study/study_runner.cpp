@@ -216,8 +216,10 @@ int interrupted_exit(StudyRunner& runner, const StudyInput& in, std::ostream& lo
   drain(runner);
   runner.write_runs_csv();
   runner.finish_progress();
-  log << fmt::format("sedonset: interrupted; {} finished runs are kept in {}. Run the same command again to resume.\n",
-                     runner.results().size(), in.out.string());
+  log << fmt::format(
+      "sedonset: interrupted; {} finished runs are kept in {}, and the runs that were under way keep checkpoints. "
+      "Run the same command again to resume.\n",
+      runner.results().size(), in.out.string());
   return 130;
 }
 

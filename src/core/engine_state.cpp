@@ -69,9 +69,17 @@ void Engine<D>::transfer(A& a) {
       if (id >= n || seen[id]) a.invalid("grain ids are not a permutation");
       seen[id] = 1;
     }
-    if (p_.integrator == Integrator::kGear6 && gear_started_)
+    // Every carried array a step reads must be there for every grain.
+    for (const auto* v : {&carried_.b1, &carried_.b2, &carried_.lift_force})
+      if (v->size() != n) a.invalid("fluid constants missing");
+    if (p_.integrator == Integrator::kGear6 && gear_started_) {
       for (const auto& r : carried_.gear)
         if (r.size() != n) a.invalid("Gear-6 derivatives missing");
+      if (carried_.angle.size() != n) a.invalid("Gear-6 angles missing");
+      if (p_.friction != Friction::kNone)
+        for (const auto& r : carried_.gear_spin)
+          if (r.size() != n) a.invalid("Gear-6 spin derivatives missing");
+    }
     if (p_.friction != Friction::kNone && carried_.wp.size() != n) a.invalid("predicted spins missing");
     if (p_.friction == Friction::kAsperity && carried_.floor_touch.size() != n) a.invalid("floor contacts missing");
     set_pair_constants();

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -394,4 +395,49 @@ TEST(Checkpoint, TheFuzzCorpusStatesAreOfTheCurrentLayout) {
   EXPECT_NO_THROW(load(e2, "engine-state-2d.bin", false)) << "run fuzz/make_state_corpus.sh";
   EXPECT_NO_THROW(load(e2, "checkpoint-2d.ckpt", true)) << "run fuzz/make_state_corpus.sh";
   EXPECT_NO_THROW(load(e3, "engine-state-3d.bin", false)) << "run fuzz/make_state_corpus.sh";
+}
+
+// A state whose fields are well formed but lack an array a step reads (here the Gear-6
+// spin derivatives of a started Cundall–Strack bed) is refused by the loader, not read
+// out of range by the next step.
+TEST(Checkpoint, AStateWithoutAnArrayTheStepReadsIsRefused) {
+  const RunPlan plan = plan_of(beds()[3]);  // 2D Gear-6 Cundall–Strack
+  Engine<2> e = build_engine<2>(plan, 1);
+  for (int k = 0; k < 20; ++k) e.step();
+  StateWriter w;
+  e.save(w);
+  // Rewrite the fields (u16 name length, name, u32 size, u64 count, bytes) with one emptied.
+  const std::string& in = w.bytes();
+  std::string out;
+  std::size_t at = 0;
+  int emptied = 0;
+  while (at < in.size()) {
+    std::uint16_t len;
+    std::memcpy(&len, in.data() + at, 2);
+    const std::string name = in.substr(at + 2, len);
+    std::uint32_t size;
+    std::uint64_t count;
+    std::memcpy(&size, in.data() + at + 2 + len, 4);
+    std::memcpy(&count, in.data() + at + 6 + len, 8);
+    const std::size_t end = at + 14 + len + size * count;
+    if (name == "carried.9") {  // gear_spin[0] (CarriedArrays::for_each_array order)
+      ASSERT_EQ(count, plan.n) << "the field is not the started spin derivative";
+      const std::uint64_t zero = 0;
+      out += in.substr(at, 6 + len);
+      out.append(reinterpret_cast<const char*>(&zero), 8);
+      ++emptied;
+    } else {
+      out += in.substr(at, end - at);
+    }
+    at = end;
+  }
+  ASSERT_EQ(emptied, 1);
+  Engine<2> fresh = build_engine<2>(plan, 1);
+  StateReader r(out, "crafted");
+  try {
+    fresh.load(r);
+    ADD_FAILURE() << "a state without the Gear-6 spin derivatives was loaded";
+  } catch (const StateError& err) {
+    EXPECT_NE(std::string(err.what()).find("Gear-6 spin derivatives missing"), std::string::npos) << err.what();
+  }
 }

@@ -117,7 +117,7 @@ add_custom_command(
   COMMENT "Embedding the plot script")
 set(SEDONSET_STUDY_SOURCES src/study/run_task.cpp src/study/executor.cpp src/study/study_runner.cpp
     src/study/levels.cpp src/study/plots.cpp src/study/threshold_study.cpp src/study/onset_study.cpp
-    src/study/comparison_studies.cpp src/study/vary.cpp src/study/plateau_study.cpp ${SEDONSET_PLOTS_CPP})
+    src/study/comparison_studies.cpp src/study/vary.cpp src/study/plateau_study.cpp src/study/study_setup.cpp ${SEDONSET_PLOTS_CPP})
 if(SEDONSET_MPI)
   if(NOT MPI_CXX_FOUND)
     message(FATAL_ERROR "SEDONSET_MPI=ON but no MPI found: apt-get install libopenmpi-dev openmpi-bin")

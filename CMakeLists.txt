@@ -55,6 +55,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(fmt REQUIRED)
 find_package(OpenMP REQUIRED)
+find_package(hwy REQUIRED)  # Highway: portable vector kernels with runtime dispatch
 
 function(sedonset_library name)
   add_library(${name} STATIC ${ARGN})
@@ -65,9 +66,17 @@ endfunction()
 # The fluid model as pure math (geometry of overlaps, (Θ, Re*) → coefficients, f(φ)),
 # below the engine: core uses it, it uses nothing of core.
 sedonset_library(sedonset_fluid src/fluid/fluid_params.cpp)
-sedonset_library(sedonset_core src/core/neighbor_list.cpp src/core/packing.cpp src/core/engine.cpp src/core/engine_forces.cpp src/core/engine_state.cpp
-                 src/core/asperity.cpp)
-target_link_libraries(sedonset_core PUBLIC sedonset_fluid OpenMP::OpenMP_CXX fmt::fmt)
+sedonset_library(sedonset_core src/core/neighbor_list.cpp src/core/packing.cpp src/core/probe_simd.cpp src/core/engine.cpp
+                 src/core/engine_forces.cpp src/core/engine_state.cpp src/core/asperity.cpp)
+target_link_libraries(sedonset_core PUBLIC sedonset_fluid OpenMP::OpenMP_CXX fmt::fmt hwy::hwy)
+# The vector probe pass must give the scalar pass's bits: no fused multiply-adds in either
+# (a native build would otherwise contract the scalar one, src/core/probe_simd.hpp).
+set_source_files_properties(src/core/packing.cpp src/core/probe_simd.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# A native build has one target, the building CPU's; Highway's default set would leave out
+# some baselines (e.g. Zen's AVX-512 flavour under GCC 12), so compile only that one.
+if(SEDONSET_NATIVE)
+  set_property(SOURCE src/core/probe_simd.cpp APPEND PROPERTY COMPILE_DEFINITIONS HWY_COMPILE_ONLY_STATIC=1)
+endif()
 
 sedonset_library(sedonset_protocol src/protocol/lattice.cpp src/protocol/observables.cpp src/protocol/cessation.cpp src/protocol/blowup.cpp
                  src/protocol/onset.cpp src/protocol/hops.cpp)

@@ -11,6 +11,7 @@
 #include <ostream>
 
 #include "command.hpp"
+#include "core/probe_simd.hpp"
 #include "io/config.hpp"
 #include "io/presets.hpp"
 #include "io/run_plan.hpp"
@@ -100,12 +101,15 @@ struct BenchArgs {
   double seconds = 5.0;  // wall time timed
   int repeats = 3;
   int threads = 1;
+  bool scalar_phi = false;  // the scalar probe pass instead of the vector one (A/B)
 };
 
 /// Settles the configured bed, then times whole steps: the number users compare.
 template <int D>
 int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
-  Engine<D> e = build_engine<D>(plan, a.threads);
+  RunPlan p = plan;
+  if (a.scalar_phi) p.engine.fluid.phi_kernel = PhiKernel::kScalar;
+  Engine<D> e = build_engine<D>(p, a.threads);
   while (e.time() < a.settle) e.step();
   std::vector<double> rates;
   for (int r = 0; r < a.repeats; ++r) {
@@ -127,6 +131,7 @@ int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
       {"seconds_each", a.seconds},
       {"threads", a.threads},
       {"settle", a.settle},
+      {"phi_kernel", a.scalar_phi ? std::string("scalar") : fmt::format("vector ({})", probe_simd_target())},
       {"contact_pairs_per_grain", static_cast<double>(e.lists().contact().pairs()) / static_cast<double>(plan.n)}};
   out << j.dump() << "\n";
   return 0;
@@ -239,6 +244,8 @@ std::vector<Command> run_commands() {
          c.add_option("--seconds", ba->seconds, "wall seconds per repetition")->check(CLI::PositiveNumber);
          c.add_option("--repeats", ba->repeats, "repetitions (the median is reported)")->check(CLI::Range(1, 100));
          c.add_option("--threads", ba->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+         c.add_flag("--scalar-phi", ba->scalar_phi,
+                    "run the scalar probe pass instead of the vector one (same bits; for A/B timing)");
        },
        [ba](std::ostream& out, std::ostream& err) {
          const std::optional<RunPlan> plan = load_plan(ba->config, ba->set, err);

@@ -58,12 +58,19 @@ void BM_LocalPacking(benchmark::State& state) {
     nl.build(g, e.box());
   }
   PackingScratch scratch;
-  for (auto _ : state) local_packing(g, nl, e.params().d_large, false, scratch);
+  const PhiKernel kernel = state.range(2) ? PhiKernel::kScalar : PhiKernel::kVector;
+  for (auto _ : state) local_packing(g, nl, e.params().d_large, false, scratch, 1, PhiMode::kLocal, kernel);
   state.counters["grains_per_s"] = benchmark::Counter(
       static_cast<double>(g.size()) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["probe_pairs_per_grain"] = static_cast<double>(nl.probe().pairs()) / static_cast<double>(g.size());
 }
-BENCHMARK(BM_LocalPacking)->Args({400, 0})->Args({4000, 0})->Args({4000, 1})->Unit(benchmark::kMicrosecond);
+// Args: N, spatially sorted, scalar reference (1) or vector kernel (0).
+BENCHMARK(BM_LocalPacking)
+    ->Args({400, 0, 0})
+    ->Args({400, 0, 1})
+    ->Args({4000, 1, 0})
+    ->Args({4000, 1, 1})
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -10,6 +10,7 @@ packages=(
   libtomlplusplus-dev             # TOML config
   nlohmann-json3-dev              # summary.json
   libfmt-dev                      # formatting
+  libhwy-dev                      # Highway: portable vector kernels (runtime dispatch)
   libgtest-dev                    # tests
   libbenchmark-dev                # benchmarks
   libopenmpi-dev openmpi-bin      # studies on a cluster (mpirun)

@@ -79,7 +79,7 @@ void Engine<D>::refresh_fluid() {
   if (p_.fluid.phi_mode == PhiMode::kLayer)
     layer_packing(g_, box_, p_.fluid.layer_dz, p_.d_large, lift, layer_scratch_);
   else
-    local_packing(g_, lists_, p_.d_large, lift, packing_scratch_, p_.threads, p_.fluid.phi_mode);
+    local_packing(g_, lists_, p_.d_large, lift, packing_scratch_, p_.threads, p_.fluid.phi_mode, p_.fluid.phi_kernel);
   parallel_for(team_, g_.size(),
                [&](std::size_t i) { g_.u_fluid[i] = p_.fluid.v0 * p_.fluid.profile.template f<D>(g_.phi[i]); });
   if (p_.fluid.phi_skip > 0.0) {

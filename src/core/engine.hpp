@@ -35,6 +35,9 @@ struct FluidModel {
   /// last refresh (a bed at rest keeps its φ); 0: every refresh is made.
   double phi_skip = 0.0;
   double layer_dz = 0.25;  ///< bin height of the `layer` φ(z), D
+  /// The probe pass's code (core/packing.hpp): vector where it applies, or the scalar
+  /// reference; the same bits either way (`sedonset bench --scalar-phi` compares them).
+  PhiKernel phi_kernel = PhiKernel::kVector;
 };
 
 /// Velocity Verlet with a predicted velocity (default), or Gear's sixth-order

@@ -4,35 +4,23 @@
 #include <cmath>
 
 #include "core/parallel.hpp"
+#include "core/probe_simd.hpp"
 #include "fluid/geometry.hpp"
 
 namespace sedonset {
 
 namespace {
 
-/// The probe pass, for one way of counting a neighbour: kLocal (the exact lens),
-/// kOthers (the same, without the grain itself) or kCentres (a whole grain when its
-/// centre lies in the probe). The mode is a template argument: no branch on it per pair.
+/// Pass 1 of the probe pass, scalar: the reference every other kernel must equal.
 template <int D, PhiMode M>
-void probe_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch,
-                   int threads) {
+void pass1_scalar(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch, int T) {
   using geometry::below_plane;
   constexpr int Z = kZ<D>;
   const std::size_t n = g.size();
   const PairList& list = nl.probe();
-  // Pass 1, over the pairs of each grain i: the part of j in i's probe (and, with lift,
-  // in its two shifted probes) is summed for i, the part of i in j's probes goes to j's
-  // slot.
   std::vector<double>& cov = scratch.phi;
   std::vector<double>& lo = scratch.below;
   std::vector<double>& hi = scratch.above;
-  cov.resize(list.slots());
-  if (lift) {
-    lo.resize(list.slots());
-    hi.resize(list.slots());
-    scratch.own_above.resize(n);
-  }
-  const int T = team_size(threads, n);
   parallel_for(T, n, [&](std::size_t i) {
     const double ri = 0.5 * g.diameter[i];
     const double pi = ri + d_large;
@@ -94,20 +82,29 @@ void probe_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, boo
       scratch.own_above[i] = own_hi;
     }
   });
-  // Pass 2, over grains: own sum, then the slots in slot order. The part of the probe
-  // below the floor counts as covered; grain i itself lies inside its probe. A self-image
-  // pair (j == i) counts once in the own sum and once in a slot: both images ±shift.
-  parallel_for(T, n, [&](std::size_t i) {
+}
+
+/// Pass 2, over grains: own sum, then the slots in slot order.
+template <int D, PhiMode M>
+void finish_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch,
+                    int T) {
+  // The part of the probe below the floor counts as covered; grain i itself lies inside
+  // its probe. A self-image pair (j == i) counts once in the own sum and once in a slot:
+  // both images ±shift.
+  using geometry::below_plane;
+  const PairList& list = nl.probe();
+  const double *cov = scratch.phi.data(), *lo = scratch.below.data(), *hi = scratch.above.data();
+  parallel_for(T, g.size(), [&](std::size_t i) {
     const double r = 0.5 * g.diameter[i];
     const double p = r + d_large;
     const double inv = 1.0 / geometry::measure<D>(p);
-    const double z = g.x[i][Z];
+    const double z = g.x[i][kZ<D>];
     const std::uint32_t b = list.row[i], e = list.row[i + 1];
     const double self = M == PhiMode::kOthers ? 0.0 : g.volume[i];
-    g.phi[i] = std::min(1.0, (self + below_plane<D>(p, z) + g.phi[i] + slot_sum(cov.data(), b, e)) * inv);
+    g.phi[i] = std::min(1.0, (self + below_plane<D>(p, z) + g.phi[i] + slot_sum(cov, b, e)) * inv);
     if (lift) {
-      const double l = below_plane<D>(p, z - r) + g.lift[i] + slot_sum(lo.data(), b, e);
-      const double h = below_plane<D>(p, z + r) + scratch.own_above[i] + slot_sum(hi.data(), b, e);
+      const double l = below_plane<D>(p, z - r) + g.lift[i] + slot_sum(lo, b, e);
+      const double h = below_plane<D>(p, z + r) + scratch.own_above[i] + slot_sum(hi, b, e);
       g.lift[i] = (std::min(1.0, l * inv) - std::min(1.0, h * inv)) / 0.3;
     } else {
       g.lift[i] = 0.0;
@@ -115,18 +112,51 @@ void probe_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, boo
   });
 }
 
+/// The probe pass, for one way of counting a neighbour: kLocal (the exact lens),
+/// kOthers (the same, without the grain itself) or kCentres (a whole grain when its
+/// centre lies in the probe). The mode is a template argument: no branch on it per pair.
+/// Pass 1, over the pairs of each grain i: the part of j in i's probe (and, with lift, in
+/// its two shifted probes) is summed for i, the part of i in j's probes goes to j's slot.
+template <int D, PhiMode M>
+void probe_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch,
+                   int threads, PhiKernel kernel) {
+  const std::size_t n = g.size();
+  const PairList& list = nl.probe();
+  scratch.phi.resize(list.slots());
+  if (lift) {
+    scratch.below.resize(list.slots());
+    scratch.above.resize(list.slots());
+    scratch.own_above.resize(n);
+  }
+  const int T = team_size(threads, n);
+  bool done = false;
+  if constexpr (D == 3 && M != PhiMode::kCentres) {
+    if (!lift && kernel == PhiKernel::kVector) {
+      const ProbeRows3 rows{g.x.data()->c, g.diameter.data(),  g.volume.data(),   list.start.data(),
+                            list.j.data(), list.mirror.data(), list.image.data(), nl.shift(0).c,
+                            d_large,       g.phi.data(),       scratch.phi.data()};
+      parallel_for(T, static_cast<std::size_t>(T), [&](std::size_t t) {
+        probe_rows_ball(rows, block_begin(n, static_cast<int>(t), T), block_begin(n, static_cast<int>(t) + 1, T));
+      });
+      done = true;
+    }
+  }
+  if (!done) pass1_scalar<D, M>(g, nl, d_large, lift, scratch, T);
+  finish_packing<D, M>(g, nl, d_large, lift, scratch, T);
+}
+
 }  // namespace
 
 template <int D>
 void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch,
-                   int threads, PhiMode mode) {
+                   int threads, PhiMode mode, PhiKernel kernel) {
   switch (mode) {
     case PhiMode::kOthers:
-      return probe_packing<D, PhiMode::kOthers>(g, nl, d_large, lift, scratch, threads);
+      return probe_packing<D, PhiMode::kOthers>(g, nl, d_large, lift, scratch, threads, kernel);
     case PhiMode::kCentres:
-      return probe_packing<D, PhiMode::kCentres>(g, nl, d_large, lift, scratch, threads);
+      return probe_packing<D, PhiMode::kCentres>(g, nl, d_large, lift, scratch, threads, kernel);
     default:
-      return probe_packing<D, PhiMode::kLocal>(g, nl, d_large, lift, scratch, threads);
+      return probe_packing<D, PhiMode::kLocal>(g, nl, d_large, lift, scratch, threads, kernel);
   }
 }
 
@@ -178,8 +208,10 @@ void layer_packing(Grains<D>& g, const Box<D>& box, double dz, double d_large, b
   }
 }
 
-template void local_packing<2>(Grains<2>&, const NeighborLists<2>&, double, bool, PackingScratch&, int, PhiMode);
-template void local_packing<3>(Grains<3>&, const NeighborLists<3>&, double, bool, PackingScratch&, int, PhiMode);
+template void local_packing<2>(Grains<2>&, const NeighborLists<2>&, double, bool, PackingScratch&, int, PhiMode,
+                               PhiKernel);
+template void local_packing<3>(Grains<3>&, const NeighborLists<3>&, double, bool, PackingScratch&, int, PhiMode,
+                               PhiKernel);
 template double layer_probe_phi<2>(const std::vector<double>&, double, double, double);
 template double layer_probe_phi<3>(const std::vector<double>&, double, double, double);
 template void layer_profile<2>(const Grains<2>&, const Box<2>&, double, std::vector<double>&);

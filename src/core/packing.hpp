@@ -35,6 +35,11 @@ inline double slot_sum(const double* v, std::uint32_t b, std::uint32_t e) {
   return s;
 }
 
+/// Which code runs the probe pass: the vector kernel (core/probe_simd.hpp: 3D, local or
+/// others, without lift; every other case runs the scalar pass) or the scalar reference
+/// always. Both give the same bits; the choice exists for tests and benchmarks.
+enum class PhiKernel { kVector, kScalar };
+
 /// Fills g.phi (and g.lift when `lift`) from the probe list, exactly. Each pair's lenses
 /// are computed once; each grain's value is the sum of its row slots in slot order, so
 /// the result does not depend on how the pairs are split over `threads`.
@@ -43,7 +48,7 @@ inline double slot_sum(const double* v, std::uint32_t b, std::uint32_t e) {
 /// whole volume of every grain whose centre lies in the probe (grain i included).
 template <int D>
 void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch,
-                   int threads = 1, PhiMode mode = PhiMode::kLocal);
+                   int threads = 1, PhiMode mode = PhiMode::kLocal, PhiKernel kernel = PhiKernel::kVector);
 
 /// The horizontally averaged profile φ(z) in bins [k dz, (k+1) dz), from exact slab
 /// intersections; `profile` is resized to cover every grain.

@@ -17,6 +17,7 @@ import struct, sys
 work = sys.argv[1]
 for d in (2, 3):
     b = open(f"{work}/c{d}/checkpoint.ckpt", "rb").read()
+    (version,) = struct.unpack_from("<I", b, 20)  # the format version this binary writes
     p = b[20 + 4 + 4 + 8 + 8:]
     at, fields = 0, []
     while at < len(p):  # name length, name, element size, count, bytes (core/state_io.hpp)
@@ -34,7 +35,7 @@ for d in (2, 3):
         h = 0xCBF29CE484222325
         for c in seg:
             h = ((h ^ c) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
-        header = b"SEDONSET CHECKPOINT\n" + struct.pack("<IIQQ", 1, 0x01020304, len(seg), h)
+        header = b"SEDONSET CHECKPOINT\n" + struct.pack("<IIQQ", version, 0x01020304, len(seg), h)
         open("corpus/checkpoint-2d.ckpt", "wb").write(bytes([selector]) + header + seg)
 PY
 echo "fuzz/corpus: engine-state seeds rewritten"

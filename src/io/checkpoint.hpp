@@ -20,7 +20,7 @@
 
 namespace sedonset {
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: hops kept per look, in the window only
 
 /// Writes the writer's fields as a checkpoint file, atomically. Throws std::runtime_error
 /// naming the file when it cannot be written.

@@ -34,7 +34,7 @@ CessationRun<D>::CessationRun(Engine<D>& engine, const CessationSettings& s, Ces
       s_(s),
       hooks_(std::move(hooks)),
       profiles_(s.profile_dz, s.profile_height, s.theta),
-      hops_(s.hop_min) {}
+      hops_(s.hop_min, s.average_window) {}
 
 template <int D>
 Sample CessationRun<D>::take_sample() {

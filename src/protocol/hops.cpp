@@ -23,6 +23,7 @@ void HopTracker<D>::update(const Engine<D>& e) {
     }
   }
   const double t = e.time();
+  HopLandings now{t, 0, 0.0, 0.0, 0.0};
   for (std::size_t i = 0; i < n; ++i) {
     Flight& f = flight_[g.id[i]];
     const double x = g.x[i][0] + g.image[i][0] * e.box().length[0];  // unwrapped
@@ -32,25 +33,44 @@ void HopTracker<D>::update(const Engine<D>& e) {
       f.z_top = std::max(f.z_top, z);
       continue;
     }
-    if (f.airborne && t - f.t0 >= min_duration_) hops_.push_back({t, t - f.t0, x - f.x0, f.z_top - f.z0});
+    if (f.airborne && t - f.t0 >= min_duration_) {
+      ++now.count;
+      now.duration += t - f.t0;
+      now.length += x - f.x0;
+      now.height += f.z_top - f.z0;
+    }
     f.airborne = false;
   }
+  if (now.count > 0) landings_.push_back(now);
+  // The same product as the run's t_from = (1 − window)·t_end: rounding is monotone, so a
+  // record before this cut is before every later t_from.
+  const double cut = (1.0 - window_) * t;
+  while (head_ < landings_.size() && landings_[head_].t_land < cut) ++head_;
+  compact(false);
 }
 
 template <int D>
-HopStats HopTracker<D>::stats(double t_from, double window, std::size_t n) const {
+void HopTracker<D>::compact(bool always) {
+  if (head_ == 0 || (!always && 2 * head_ < landings_.size())) return;
+  landings_.erase(landings_.begin(), landings_.begin() + static_cast<std::ptrdiff_t>(head_));
+  head_ = 0;
+}
+
+template <int D>
+HopStats HopTracker<D>::stats(double t_from, double span, std::size_t n) const {
   HopStats s;
   double dur = 0, len = 0, hgt = 0;
-  for (const Hop& h : hops_) {
+  for (std::size_t k = head_; k < landings_.size(); ++k) {
+    const HopLandings& h = landings_[k];
     if (h.t_land < t_from) continue;
-    ++s.hops;
+    s.hops += h.count;
     dur += h.duration, len += h.length, hgt += h.height;
   }
   const double inv = s.hops ? 1.0 / static_cast<double>(s.hops) : NAN;
   s.mean_duration = dur * inv;
   s.mean_length = len * inv;
   s.mean_height = hgt * inv;
-  s.rate = window > 0 && n > 0 ? static_cast<double>(s.hops) / (window * static_cast<double>(n)) : 0.0;
+  s.rate = span > 0 && n > 0 ? static_cast<double>(s.hops) / (span * static_cast<double>(n)) : 0.0;
   return s;
 }
 

@@ -16,11 +16,15 @@
 
 namespace sedonset {
 
-struct Hop {
+/// The hops that landed at one look (landings are seen only at looks, so grouping them
+/// by look loses nothing): their number and the sums of their durations, lengths and
+/// heights.
+struct HopLandings {
   double t_land = 0.0;    ///< t0
-  double duration = 0.0;  ///< t0
-  double length = 0.0;    ///< D, stream-wise, signed
-  double height = 0.0;    ///< D
+  long count = 0;         ///< hops
+  double duration = 0.0;  ///< Σ t0
+  double length = 0.0;    ///< Σ D, stream-wise, signed
+  double height = 0.0;    ///< Σ D
 };
 
 struct HopStats {
@@ -34,22 +38,32 @@ struct HopStats {
 template <int D>
 class HopTracker {
  public:
-  explicit HopTracker(double min_duration = 0.5) : min_duration_(min_duration) {}
+  /// `window`: the final fraction of the run that stats() will be asked about (the
+  /// averaging window; 1 = the whole run). Landings before (1 − window)·t cannot lie in
+  /// it once the run ends at t_end ≥ t and are dropped, so the memory a run keeps is one
+  /// record per look in the window, whatever the number of grains and hops.
+  explicit HopTracker(double min_duration = 0.5, double window = 1.0) : min_duration_(min_duration), window_(window) {}
 
   /// Looks at the engine's state now: who touches what. Call at a fixed interval (the
   /// interval is the resolution of take-off and landing times).
   void update(const Engine<D>& e);
 
-  /// The hops that landed at t ≥ t_from, over a window of `window` t0 and n grains.
-  HopStats stats(double t_from, double window, std::size_t n) const;
+  /// The hops that landed at t ≥ t_from (t_from ≥ (1 − window)·t_end), over a window of
+  /// `span` t0 and n grains.
+  HopStats stats(double t_from, double span, std::size_t n) const;
 
-  const std::vector<Hop>& hops() const { return hops_; }
+  /// The looks with landings that are kept, in time order.
+  std::vector<HopLandings> landings() const {
+    return {landings_.begin() + static_cast<std::ptrdiff_t>(head_), landings_.end()};
+  }
 
   /// Flights under way and hops so far, for checkpoints (core/state_io.hpp).
   template <class A>
   void transfer(A& a, std::size_t n) {
     a.field("hops.flights", flight_);
-    a.field("hops.hops", hops_);
+    if constexpr (!A::kLoading) compact();
+    a.field("hops.landings", landings_);
+    if constexpr (A::kLoading) head_ = 0;
     if constexpr (A::kLoading)
       if (!flight_.empty() && flight_.size() != n) a.invalid("hop flights are not for this bed's grains");
   }
@@ -59,10 +73,14 @@ class HopTracker {
     bool airborne = false;
     double t0 = 0.0, x0 = 0.0, z0 = 0.0, z_top = 0.0;
   };
-  double min_duration_;
+  /// Drops the records before head_ (amortised: only once they are half the vector).
+  void compact(bool always = true);
+
+  double min_duration_, window_;
   std::vector<Flight> flight_;       ///< by grain id
   std::vector<std::uint8_t> touch_;  ///< scratch, by current index
-  std::vector<Hop> hops_;
+  std::vector<HopLandings> landings_;
+  std::size_t head_ = 0;  ///< records before it lie before every possible window
 };
 
 }  // namespace sedonset

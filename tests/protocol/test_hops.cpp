@@ -35,8 +35,10 @@ void ballistic(double vx, double vz) {
     if (e.steps() % every == 0) hops.update(e);
   }
   // z(t) = 0.5 + vz t − t²/2 touches z = 0.5 again at t = 2 vz; x moves by vx t.
-  ASSERT_EQ(hops.hops().size(), 1u);
-  const Hop& hop = hops.hops()[0];
+  const std::vector<HopLandings> landed = hops.landings();
+  ASSERT_EQ(landed.size(), 1u);
+  ASSERT_EQ(landed[0].count, 1);
+  const HopLandings& hop = landed[0];
   EXPECT_NEAR(hop.duration, 2.0 * vz, look + 1e-9);
   EXPECT_NEAR(hop.length, vx * 2.0 * vz, vx * look + 1e-9);
   EXPECT_NEAR(hop.height, 0.5 * vz * vz, vz * look);  // the top is seen within one look
@@ -68,5 +70,44 @@ TEST(Hops, ShortFlightsAndRestingGrainsAreNoHops) {
     e.step();
     if (k % 10 == 0) hops.update(e);
   }
-  EXPECT_TRUE(hops.hops().empty());
+  EXPECT_TRUE(hops.landings().empty());
+}
+
+TEST(Hops, OnlyTheAveragingWindowIsKeptAndItsStatsAreExact) {
+  // Three grains bounce elastically off the floor for 200 t0 (e_n = 1, hops of 2 vz =
+  // 2, 3 and 4 t0: ≈ 230 hops). A tracker told that only the last 10 % of the run will be
+  // asked about keeps only the looks with landings in that part, and its stats for the
+  // run's window t ≥ 0.9 t_end are those of a tracker that keeps everything, bit for bit.
+  EngineParams p = testkit::bare_params(1.0);
+  p.gravity = 1.0;
+  p.floor = true;
+  Grains<3> g;
+  const double vz[] = {1.0, 1.5, 2.0};
+  for (int k = 0; k < 3; ++k) {
+    g.add({1.5 + 2.0 * k, 2.0, 0.5 + 1e-9}, 1.0, Species::kSmall);
+    g.v[static_cast<std::size_t>(k)][2] = vz[k];
+  }
+  Engine<3> e(std::move(g), testkit::cube<3>(8.0), p);
+  HopTracker<3> all(0.5, 1.0), window(0.5, 0.1);
+  while (e.time() < 200.0) {
+    e.step();
+    if (e.steps() % 10 == 0) {
+      all.update(e);
+      window.update(e);
+    }
+  }
+  const double t_end = e.time(), t_from = (1.0 - 0.1) * t_end;
+  const HopStats a = all.stats(t_from, t_end - t_from, 3), w = window.stats(t_from, t_end - t_from, 3);
+  EXPECT_GT(a.hops, 20);  // ≈ 20 t0 of three grains' hops
+  EXPECT_EQ(w.hops, a.hops);
+  EXPECT_EQ(w.mean_duration, a.mean_duration);
+  EXPECT_EQ(w.mean_length, a.mean_length);
+  EXPECT_EQ(w.mean_height, a.mean_height);
+  long total = 0;
+  for (const HopLandings& l : all.landings()) total += l.count;
+  EXPECT_GT(total, 200);
+  // Kept: the window's looks, and at most as many again before it (dropped in halves).
+  const std::vector<HopLandings> kept = window.landings();
+  EXPECT_LT(kept.size(), all.landings().size() / 4);
+  for (const HopLandings& l : kept) EXPECT_GE(l.t_land, t_from - 0.1 * t_end);
 }

@@ -1,5 +1,5 @@
-// The formats of a run's files that more than one protocol writes (README "Output
-// files"): the extended XYZ frame, the shared summary fields, profiles.csv. The runs
+// The formats of a run's files that more than one protocol writes (docs/OUTPUTS.md):
+// the extended XYZ frame, the shared summary fields, profiles.csv. The runs
 // themselves are driven in run/run.hpp.
 #pragma once
 

@@ -1,6 +1,6 @@
 // One run, driven: `execute_run` builds the engine of a RunPlan, runs its protocol
 // (cessation, or the onset ramp with its bed preparation) and writes the run directory
-// (README "Output files"):
+// (docs/OUTPUTS.md):
 //   config.toml      resolved configuration (written first: the folder alone says how to reproduce)
 //   timeseries.csv   one row per output.interval (cessation); ramp.csv (onset)
 //   profiles.csv     time-averaged z profiles (cessation)

@@ -1,5 +1,5 @@
-// The studies of MODEL.md §8 that compare threshold searches (README "Hysteresis, lift and
-// bed profiles"):
+// The studies of MODEL.md §8 that compare threshold searches (README "Onset ramps, weakest
+// links, hysteresis, lift and profiles"):
 //   sedonset lift        Θc(Re*) per λ = F_l/F_d, and the constant c of
 //                        Θc(λ) = Θc(0)/(1 + c Θc(0) λ): lift.csv, lift.png
 //   sedonset hysteresis  per e_n and Re*: Θc from cessation, then onset ramps from beds

@@ -224,12 +224,12 @@ TEST(Config, ReferenceTableListsEveryKey) {
   for (const KeySpec& k : schema()) EXPECT_NE(md.find("`" + k.key + "`"), std::string::npos) << k.key;
 }
 
-TEST(Config, ReadmeHoldsTheCurrentReferenceTable) {
-  std::ifstream in(std::string(SEDONSET_SOURCE_DIR) + "/README.md");
+TEST(Config, ConfigDocHoldsTheCurrentReferenceTable) {
+  std::ifstream in(std::string(SEDONSET_SOURCE_DIR) + "/docs/CONFIG.md");
   std::stringstream s;
   s << in.rdbuf();
   EXPECT_NE(s.str().find(schema_markdown()), std::string::npos)
-      << "README.md's configuration table is stale: paste the output of `sedonset keys`";
+      << "docs/CONFIG.md's table is stale: run scripts/update-keys-table.sh build/sedonset";
 }
 
 TEST(Config, AutoStiffnessPicksTheKOfTheClearFluidImpact) {

@@ -105,7 +105,7 @@ std::map<std::string, Hashes> read_stored() {
 
 }  // namespace
 
-// The same bits on 1, 2 and 4 threads (README "Reproducibility"), in every build.
+// The same bits on 1, 2 and 4 threads (README "Testing"), in every build.
 TEST(Reference, ThreadCountLeavesEveryCaseBitIdentical) {
   for (const Case& c : cases()) {
     const Hashes one = run_case(c, 1, "threads");

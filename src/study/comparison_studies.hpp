@@ -1,5 +1,4 @@
-// The studies of MODEL.md §8 that compare threshold searches (README "Onset ramps, weakest
-// links, hysteresis, lift and profiles"):
+// The studies of MODEL.md §8 that compare threshold searches (docs/STUDIES.md):
 //   sedonset lift        Θc(Re*) per λ = F_l/F_d, and the constant c of
 //                        Θc(λ) = Θc(0)/(1 + c Θc(0) λ): lift.csv, lift.png
 //   sedonset hysteresis  per e_n and Re*: Θc from cessation, then onset ramps from beds

@@ -2,7 +2,7 @@
 // the executor, resume and progress of every study; then the weakest-link analysis
 // (`sedonset weibull` runs the same analysis on finished onset folders).
 //
-// Outputs in the study folder (README "`sedonset onset`: ensembles per size"):
+// Outputs in the study folder (docs/STUDIES.md "`sedonset onset`: ensembles per size"):
 //   onset.csv            one row per member: Θ_f, t_m, the bed, its folder
 //   weibull.csv          per (Re*, size): the joint Weibull fit, intervals, KS test, slope
 //   weibull_collapse.csv excess Θ_f − Θc over its mean, with the empirical CDF

@@ -20,6 +20,9 @@ add_compile_options(-ffp-contract=off -fno-math-errno -fopenmp-simd)
 option(SEDONSET_NATIVE "Compile for the building machine's CPU (-march=native)" ON)
 if(SEDONSET_NATIVE)
   add_compile_options(-march=native)
+  # One Highway target, the building CPU's: its default set can leave that baseline out
+  # (GCC 12 on this machine's AVX-512 flavour), which Highway refuses to compile.
+  add_compile_definitions(HWY_COMPILE_ONLY_STATIC=1)
 endif()
 
 option(SEDONSET_WERROR "Treat warnings as errors" OFF)
@@ -72,11 +75,7 @@ target_link_libraries(sedonset_core PUBLIC sedonset_fluid OpenMP::OpenMP_CXX fmt
 # The vector probe pass must give the scalar pass's bits: no fused multiply-adds in either
 # (a native build would otherwise contract the scalar one, src/core/probe_simd.hpp).
 set_source_files_properties(src/core/packing.cpp src/core/probe_simd.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-# A native build has one target, the building CPU's; Highway's default set would leave out
-# some baselines (e.g. Zen's AVX-512 flavour under GCC 12), so compile only that one.
-if(SEDONSET_NATIVE)
-  set_property(SOURCE src/core/probe_simd.cpp APPEND PROPERTY COMPILE_DEFINITIONS HWY_COMPILE_ONLY_STATIC=1)
-endif()
+
 
 sedonset_library(sedonset_protocol src/protocol/lattice.cpp src/protocol/observables.cpp src/protocol/cessation.cpp src/protocol/blowup.cpp
                  src/protocol/onset.cpp src/protocol/hops.cpp)

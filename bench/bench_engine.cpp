@@ -5,6 +5,11 @@
 // state a study spends its time in.
 #include <benchmark/benchmark.h>
 
+#include <hwy/highway.h>
+
+#include <cmath>
+#include <vector>
+
 #include "io/presets.hpp"
 #include "io/run_plan.hpp"
 
@@ -71,6 +76,45 @@ BENCHMARK(BM_LocalPacking)
     ->Args({4000, 1, 0})
     ->Args({4000, 1, 1})
     ->Unit(benchmark::kMicrosecond);
+
+/// This machine's memory bandwidth for the roofline of docs/PERFORMANCE.md: a STREAM
+/// triad a = b + s c over three arrays of `bytes` in total (L1, L2, L3 and DRAM sizes).
+void BM_Triad(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0)) / (3 * sizeof(double));
+  std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + 0.5 * c[i];
+    benchmark::DoNotOptimize(a.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * 3 * n * sizeof(double)));
+}
+BENCHMARK(BM_Triad)->Arg(24 << 10)->Arg(512 << 10)->Arg(16 << 20)->Arg(384 << 20)->Unit(benchmark::kMicrosecond);
+
+/// The root-and-division floor of the roofline: 1/sqrt(x) over an L1-resident array,
+/// one lane at a time (arg 0; a compiler barrier per element keeps it scalar) or on whole
+/// vectors of the build's static Highway target (arg 1).
+void BM_RootDivide(benchmark::State& state) {
+  namespace hn = hwy::HWY_NAMESPACE;
+  constexpr std::size_t n = 1024;
+  std::vector<double> a(n), b(n);
+  for (std::size_t i = 0; i < n; ++i) b[i] = 1.0 + static_cast<double>(i);
+  const hn::ScalableTag<double> d;
+  for (auto _ : state) {
+    if (state.range(0) == 0) {
+      for (std::size_t i = 0; i < n; ++i) {
+        a[i] = 1.0 / std::sqrt(b[i]);
+        asm volatile("" ::: "memory");
+      }
+    } else {
+      for (std::size_t i = 0; i < n; i += hn::Lanes(d))
+        hn::StoreU(hn::Div(hn::Set(d, 1.0), hn::Sqrt(hn::LoadU(d, b.data() + i))), d, a.data() + i);
+    }
+    benchmark::DoNotOptimize(a.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n));  // roots (and divisions)
+}
+BENCHMARK(BM_RootDivide)->Arg(0)->Arg(1);
 
 }  // namespace
 

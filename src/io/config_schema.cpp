@@ -139,7 +139,8 @@ const std::vector<KeySpec>& schema() {
       special("fluid.f_max", Kind::kReal, Missing::kOptional, 0.0, 1e6, true, false, "",
               "cap on the fluid profile f(φ) (absent: none; f(0) = 12.2 in 2D, 10.6 in 3D at the defaults)"),
       integer("fluid.phi_interval", 2, 1, 1000, "steps",
-              "steps between refreshes of φ (φ changes on the rearrangement time scale; docs/PERFORMANCE.md: interval study)"),
+              "steps between refreshes of φ (φ changes on the rearrangement time scale; docs/PERFORMANCE.md: interval "
+              "study)"),
       real1("fluid.phi_skip", 0.0, 0.0, 0.5, false, false, "D",
             "a scheduled φ refresh is skipped while no grain has moved this far since the last refresh (a bed at "
             "rest keeps its φ; docs/PERFORMANCE.md \"Skipping φ in a bed at rest\"); 0 = every refresh is made"),

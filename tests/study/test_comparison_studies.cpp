@@ -85,7 +85,9 @@ TEST(LiftStudy, LiftLowersTheThresholdAndGivesAPositiveConstant) {
 
   const auto bad = cli({"lift", cfg, "--lambda", "1,2", "--out", (dir / "b").string(), "--quiet"});
   EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.err.find("study.lambdas = [1.0, 2.0]: must hold 0, the reference of the fit of c (--lambda)"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("study.lambdas = [1.0, 2.0]: must hold 0, the reference of the fit of c (--lambda)"),
+            std::string::npos)
+      << bad.err;
 }
 
 TEST(HysteresisStudy, OnsetAboveCessationForBothConfigs) {

@@ -141,10 +141,12 @@ TEST(OnsetStudy, BadInputIsAClearError) {
   const auto cfg = tiny_config(dir).string();
   const auto small = cli({"onset", cfg, "--sizes", "0.5", "--out", (dir / "a").string(), "--quiet"});
   EXPECT_EQ(small.code, 2);
-  EXPECT_NE(small.err.find("study.sizes = [0.5]: must be a non-empty list of numbers, each in [1, "), std::string::npos) << small.err;
+  EXPECT_NE(small.err.find("study.sizes = [0.5]: must be a non-empty list of numbers, each in [1, "), std::string::npos)
+      << small.err;
   const auto beds = cli({"onset", cfg, "--bed", cfg, "--out", (dir / "b").string(), "--quiet"});
   EXPECT_EQ(beds.code, 2);
-  EXPECT_NE(beds.err.find("study.beds: prepared beds have one size, but the study has 2"), std::string::npos) << beds.err;
+  EXPECT_NE(beds.err.find("study.beds: prepared beds have one size, but the study has 2"), std::string::npos)
+      << beds.err;
   const auto step = cli({"run", cfg, "--set", "onset.step=0.1", "--out", (dir / "c").string(), "--quiet"});
   EXPECT_EQ(step.code, 2);
   EXPECT_NE(step.err.find("onset.step = 0.1: must be in (0, 0.05]"), std::string::npos) << step.err;

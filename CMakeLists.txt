@@ -141,8 +141,9 @@ if(SEDONSET_MPI)
   target_link_libraries(sedonset_study PUBLIC MPI::MPI_CXX)
 endif()
 
-sedonset_library(sedonset_cli apps/cli.cpp apps/command.cpp apps/cmd_run.cpp apps/cmd_study.cpp apps/study_args.cpp apps/cmd_analysis.cpp
-                 apps/cmd_phi_layers.cpp)
+sedonset_library(sedonset_cli apps/cli.cpp apps/command.cpp apps/study_args.cpp apps/cmd_run.cpp apps/cmd_params.cpp
+                 apps/cmd_preset.cpp apps/cmd_bench.cpp apps/cmd_config.cpp apps/cmd_keys.cpp apps/cmd_study.cpp
+                 apps/cmd_phi_layers.cpp apps/cmd_mu_eff.cpp apps/cmd_profiles.cpp apps/cmd_weibull.cpp apps/cmd_plot.cpp)
 target_link_libraries(sedonset_cli PUBLIC sedonset_study CLI11::CLI11)
 add_executable(sedonset apps/main.cpp)
 target_link_libraries(sedonset PRIVATE sedonset_cli)

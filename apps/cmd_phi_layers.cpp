@@ -3,11 +3,13 @@
 #include <fmt/format.h>
 
 #include <fstream>
+#include <memory>
 #include <ostream>
 #include <sstream>
+#include <utility>
 
 #include "analysis/phi_layers.hpp"
-#include "cmd_phi_layers.hpp"
+#include "command.hpp"
 #include "io/bed_file.hpp"
 #include "io/files.hpp"
 #include "io/run_plan.hpp"
@@ -22,7 +24,6 @@ std::vector<PhiLayerRow> layers_of(const RunPlan& plan, const std::filesystem::p
   if constexpr (D == 3) box.length[1] = plan.ly;
   return phi_layers<D>(read_bed_xyz<D>(xyz, plan), box, plan.engine.d_large, plan.engine.fluid.layer_dz, dz);
 }
-}  // namespace
 
 int cmd_phi_layers(const std::string& run_dir, double dz, std::ostream& out, std::ostream& err) {
   const std::filesystem::path dir(run_dir), cfg = dir / "config.toml";
@@ -61,6 +62,18 @@ int cmd_phi_layers(const std::string& run_dir, double dz, std::ostream& out, std
   }
   out << fmt::format("written: {}\n", (dir / "phi_layers.csv").string());
   return 0;
+}
+
+}  // namespace
+
+Command phi_layers_command() {
+  auto phi = std::make_shared<std::pair<std::string, double>>("", 0.5);  // run folder, --dz
+  return {"phi-layers", "φ seen by a run's grains per layer: slab, local probe, without self, layer average (CSV)",
+          [phi](CLI::App& c) {
+            c.add_option("run_dir", phi->first, "a run folder (config.toml and final.xyz)")->required();
+            c.add_option("--dz", phi->second, "layer height, D (default 0.5)")->check(CLI::Range(0.01, 10.0));
+          },
+          [phi](std::ostream& out, std::ostream& err) { return cmd_phi_layers(phi->first, phi->second, out, err); }};
 }
 
 }  // namespace sedonset

@@ -1,8 +1,8 @@
 // The `sedonset` subcommands as data: each is a name, its one-line help, the options it
 // adds to its CLI11 subcommand (bound to arguments the command owns) and what it runs
 // once parsed. cli.cpp builds the command line from the table and dispatches, nothing
-// more; the commands live in cmd_run.cpp (one run and its config), cmd_study.cpp (the
-// studies) and cmd_analysis.cpp (analyses and plots of finished folders).
+// more. Each command lives in its own file, apps/cmd_NAME.cpp; the six studies share one
+// (cmd_study.cpp), since they are one command over a StudyKind (src/study/study_setup).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -26,9 +26,24 @@ struct Command {
   std::function<int(std::ostream& out, std::ostream& err)> run;  ///< the exit code
 };
 
-std::vector<Command> run_commands();       ///< run, config, params, preset, keys, bench
-std::vector<Command> study_commands();     ///< threshold, plateaus, sweep, lift, hysteresis, onset
-std::vector<Command> analysis_commands();  ///< profiles, weibull, plot, phi-layers, mu-eff
+// One run and its configuration.
+Command run_command();     ///< cmd_run.cpp
+Command params_command();  ///< cmd_params.cpp
+Command preset_command();  ///< cmd_preset.cpp
+Command bench_command();   ///< cmd_bench.cpp
+Command config_command();  ///< cmd_config.cpp
+Command keys_command();    ///< cmd_keys.cpp
+/// threshold, plateaus, sweep, lift, hysteresis, onset (cmd_study.cpp).
+std::vector<Command> study_commands();
+// Analyses and plots of finished folders.
+Command phi_layers_command();  ///< cmd_phi_layers.cpp
+Command mu_eff_command();      ///< cmd_mu_eff.cpp
+Command profiles_command();    ///< cmd_profiles.cpp
+Command weibull_command();     ///< cmd_weibull.cpp
+Command plot_command();        ///< cmd_plot.cpp
+
+/// Every command, in the order `sedonset --help` lists them.
+std::vector<Command> all_commands();
 
 // Shared by the commands (command.cpp).
 

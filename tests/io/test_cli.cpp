@@ -6,9 +6,11 @@
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "cli.hpp"
+#include "command.hpp"
 #include "helpers.hpp"
 #include "io/files.hpp"
 
@@ -34,6 +36,24 @@ TEST(Cli, BadConfigListsEveryErrorAndExits2) {
   EXPECT_NE(r.err.find("fluid.theta = 0: must be in (0, 100]"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("contact.restitution = 2.0: must be in (0, 1]"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));  // nothing started
+}
+
+// The command table is the command line: every entry is reachable by its name, has its
+// own --help, and `sedonset --help` lists each once.
+TEST(Cli, EveryCommandOfTheTableIsListedAndHasItsHelp) {
+  const std::vector<Command> table = all_commands();
+  ASSERT_EQ(table.size(), 17u);  // 6 run/config, 6 studies, 5 analyses
+  const Result top = cli({"--help"});
+  EXPECT_EQ(top.code, 0);
+  std::set<std::string> names;
+  for (const Command& c : table) {
+    EXPECT_TRUE(names.insert(c.name).second) << c.name << " twice";
+    EXPECT_FALSE(c.help.empty()) << c.name;
+    EXPECT_NE(top.out.find("  " + c.name + " "), std::string::npos) << c.name << " not in --help:\n" << top.out;
+    const Result h = cli({c.name, "--help"});
+    EXPECT_EQ(h.code, 0) << c.name;
+    EXPECT_NE(h.out.find(c.help.substr(0, 30)), std::string::npos) << c.name << ":\n" << h.out;
+  }
 }
 
 TEST(Cli, MissingConfigAndBadOptions) {

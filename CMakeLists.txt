@@ -116,13 +116,15 @@ target_link_libraries(sedonset_analysis PUBLIC sedonset_core fmt::fmt)
 # Studies: ensembles of runs on worker threads, or on MPI ranks (Open MPI from Debian).
 find_package(MPI COMPONENTS CXX)
 option(SEDONSET_MPI "Build the MPI executor for studies under mpirun" ${MPI_CXX_FOUND})
-set(SEDONSET_PLOTS_CPP ${PROJECT_BINARY_DIR}/generated/plot_script.cpp)
+# The plot package python/sedonset_plots/, carried inside the binary (study/plots.cpp).
+set(SEDONSET_PLOTS_CPP ${PROJECT_BINARY_DIR}/generated/plot_package.cpp)
+file(GLOB SEDONSET_PLOTS_PY CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/python/sedonset_plots/*.py)
 add_custom_command(
   OUTPUT ${SEDONSET_PLOTS_CPP}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${SEDONSET_PLOTS_CPP} -DFILE=${PROJECT_SOURCE_DIR}/python/sedonset_plots.py
-          -DNAME=kPlotScript -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
-  DEPENDS ${PROJECT_SOURCE_DIR}/python/sedonset_plots.py ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
-  COMMENT "Embedding the plot script")
+  COMMAND ${CMAKE_COMMAND} -DOUT=${SEDONSET_PLOTS_CPP} -DDIR=${PROJECT_SOURCE_DIR}/python/sedonset_plots
+          -DNAME=kPlotPackage -P ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+  DEPENDS ${SEDONSET_PLOTS_PY} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+  COMMENT "Embedding the plot package")
 set(SEDONSET_STUDY_SOURCES src/study/run_task.cpp src/study/executor.cpp src/study/study_runner.cpp
     src/study/levels.cpp src/study/plots.cpp src/study/threshold_study.cpp src/study/onset_study.cpp
     src/study/comparison_studies.cpp src/study/vary.cpp src/study/plateau_study.cpp src/study/study_setup.cpp ${SEDONSET_PLOTS_CPP})

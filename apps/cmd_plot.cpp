@@ -1,4 +1,4 @@
-// `sedonset plot`: redraw a study's figure from its CSV files (python/sedonset_plots.py).
+// `sedonset plot`: redraw a study's figure from its CSV files (python/sedonset_plots/).
 #include <filesystem>
 #include <memory>
 #include <ostream>

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <ostream>
 
@@ -14,7 +15,7 @@
 
 namespace sedonset {
 
-extern const char* const kPlotScript;  // python/sedonset_plots.py, embedded at build time
+extern const EmbeddedFile kPlotPackage[];  // python/sedonset_plots/*.py, embedded at build time
 
 std::string shell_quote(const std::string& s) {
   std::string out = "'";
@@ -43,13 +44,19 @@ bool draw_plot(const std::string& kind, const std::filesystem::path& dir, const 
         kind == "shields" ? "shields" : kind, kind, dir.string());
     return false;
   }
-  const std::filesystem::path script =
-      std::filesystem::temp_directory_path() / fmt::format("sedonset_plots_{}.py", static_cast<long>(getpid()));
-  write_file_atomic(script, kPlotScript);
-  const std::string cmd = fmt::format("{} {} {} {} {}", shell_quote(py), shell_quote(script.string()), kind,
-                                      shell_quote(dir.string()), extra);
+  // One folder per process and call: threads of one study may draw at once.
+  static std::atomic<int> calls{0};
+  const std::filesystem::path root = std::filesystem::temp_directory_path() /
+                                     fmt::format("sedonset_plots_{}_{}", static_cast<long>(getpid()), calls++);
+  std::filesystem::create_directories(root / "sedonset_plots");
+  for (const EmbeddedFile* f = kPlotPackage; f->name != nullptr; ++f)
+    write_file_atomic(root / "sedonset_plots" / f->name, f->text);
+  const std::string cmd =
+      fmt::format("PYTHONPATH={}\"${{PYTHONPATH:+:$PYTHONPATH}}\" {} -m sedonset_plots {} {} {}",
+                  shell_quote(root.string()), shell_quote(py), kind, shell_quote(dir.string()), extra);
   const int rc = std::system(cmd.c_str());
-  std::filesystem::remove(script);
+  std::error_code ignored;
+  std::filesystem::remove_all(root, ignored);
   if (rc != 0) {
     log << fmt::format("sedonset: plotting failed ({} exited with {}): {}\n", py, rc, cmd);
     return false;

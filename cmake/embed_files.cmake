@@ -1,0 +1,16 @@
+# Writes OUT: a C++ source defining `const EmbeddedFile NAME[]` (a file name and its text
+# per entry, ended by {nullptr, nullptr}) for every *.py file in DIR, sorted by name.
+file(GLOB files RELATIVE ${DIR} ${DIR}/*.py)
+list(SORT files)
+set(body "// Generated from ${DIR}.\n#include \"study/plots.hpp\"\nnamespace sedonset {\nextern const EmbeddedFile ${NAME}[];\nconst EmbeddedFile ${NAME}[] = {\n")
+foreach(f IN LISTS files)
+  file(READ ${DIR}/${f} text)
+  string(FIND "${text}" ")SEDONSET_TEXT" clash)
+  if(NOT clash EQUAL -1)
+    message(FATAL_ERROR "${DIR}/${f} holds the raw-string delimiter )SEDONSET_TEXT")
+  endif()
+  string(APPEND body "    {\"${f}\", R\"SEDONSET_TEXT(${text})SEDONSET_TEXT\"},\n")
+endforeach()
+string(APPEND body "    {nullptr, nullptr}};\n}  // namespace sedonset\n")
+file(WRITE ${OUT}.tmp "${body}")
+file(RENAME ${OUT}.tmp ${OUT})

@@ -127,37 +127,64 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
   if (static_cast<int>(parts_.size()) < T) parts_.resize(static_cast<std::size_t>(T));
   contact_.start.assign(n + 1, 0);
   probe_.start.assign(n + 1, 0);
+  // The inner loop appends without branching: every candidate is written at the end of
+  // both lists, and each end advances only when the candidate is within that list's
+  // cut-off (the order of the pairs is that of the candidates, as with push_back).
+  // Room for all of a grain's candidates is made before its row, so the loop keeps its
+  // pointers in registers.
   auto fill = [&](int t) {
     Part& part = parts_[static_cast<std::size_t>(t)];
     for (PairList* l : {&part.contact, &part.probe}) {
-      l->j.clear();
-      l->image.clear();
+      l->j.resize(l->j.capacity());
+      l->image.resize(l->image.capacity());
     }
+    auto room = [](PairList& l, std::size_t need) {
+      if (l.j.size() >= need) return;
+      const std::size_t grown = std::max(need, 2 * l.j.size());
+      l.j.resize(grown);
+      l.image.resize(grown);
+    };
+    const Vec<D>* const x = g.x.data();
+    const std::uint32_t* const items = cell_items_.data();
+    const std::uint32_t* const cstart = cell_start_.data();
+    std::size_t n_contact = 0, n_probe = 0;  // pairs so far in this share
     for (std::size_t i = block_begin(n, t, T); i < block_begin(n, t + 1, T); ++i) {
       const std::uint32_t cell = cell_of_[i];
-      const Vec<D> xi = g.x[i];
-      const std::size_t c0 = part.contact.j.size(), p0 = part.probe.j.size();
-      for (std::uint32_t s = stencil_start_[cell]; s < stencil_start_[cell + 1]; ++s) {
+      const std::uint32_t s0 = stencil_start_[cell], s1 = stencil_start_[cell + 1];
+      std::size_t candidates = 0;
+      for (std::uint32_t s = s0; s < s1; ++s) candidates += cstart[stencil_[s].cell + 1] - cstart[stencil_[s].cell];
+      room(part.contact, n_contact + candidates);
+      room(part.probe, n_probe + candidates);
+      std::uint32_t* const cj = part.contact.j.data();
+      std::uint8_t* const cimg = part.contact.image.data();
+      std::uint32_t* const pj = part.probe.j.data();
+      std::uint8_t* const pimg = part.probe.image.data();
+      const std::size_t c0 = n_contact, p0 = n_probe;
+      const Vec<D> xi = x[i];
+      for (std::uint32_t s = s0; s < s1; ++s) {
         const StencilEntry& st = stencil_[s];
         const Vec<D> xs = xi - shift_[st.code];
-        for (std::uint32_t q = cell_start_[st.cell]; q < cell_start_[st.cell + 1]; ++q) {
-          const std::uint32_t j = cell_items_[q];
+        const std::uint8_t code = st.code;
+        for (std::uint32_t q = cstart[st.cell]; q < cstart[st.cell + 1]; ++q) {
+          const std::uint32_t j = items[q];
           // Half list: each (pair, image) once; a grain's own images once, positive shift.
           if (st.filter && (j < i || (j == i && !st.positive_shift))) continue;
-          const double r2 = norm2(xs - g.x[j]);
-          if (r2 < pc2) {
-            part.probe.j.push_back(j);
-            part.probe.image.push_back(st.code);
-          }
-          if (r2 < cc2) {
-            part.contact.j.push_back(j);
-            part.contact.image.push_back(st.code);
-          }
+          const double r2 = norm2(xs - x[j]);
+          pj[n_probe] = j;
+          pimg[n_probe] = code;
+          n_probe += r2 < pc2 ? 1 : 0;
+          cj[n_contact] = j;
+          cimg[n_contact] = code;
+          n_contact += r2 < cc2 ? 1 : 0;
         }
       }
-      contact_.start[i + 1] = static_cast<std::uint32_t>(part.contact.j.size() - c0);
-      probe_.start[i + 1] = static_cast<std::uint32_t>(part.probe.j.size() - p0);
+      contact_.start[i + 1] = static_cast<std::uint32_t>(n_contact - c0);
+      probe_.start[i + 1] = static_cast<std::uint32_t>(n_probe - p0);
     }
+    part.contact.j.resize(n_contact);
+    part.contact.image.resize(n_contact);
+    part.probe.j.resize(n_probe);
+    part.probe.image.resize(n_probe);
   };
   for (PairList* l : {&contact_, &probe_}) l->start[0] = 0;
   if (T == 1) {

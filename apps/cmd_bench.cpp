@@ -34,6 +34,7 @@ int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
   Engine<D> e = build_engine<D>(p, a.threads);
   while (e.time() < a.settle) e.step();
   std::vector<double> rates;
+  const long steps0 = e.steps(), builds0 = e.lists().builds();
   for (int r = 0; r < a.repeats; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
     const long s0 = e.steps();
@@ -45,6 +46,10 @@ int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
     rates.push_back(static_cast<double>(plan.n) * static_cast<double>(e.steps() - s0) / wall);
   }
   std::sort(rates.begin(), rates.end());
+  // How often the timed steps rebuilt the lists: a bed that still creeps rebuilds, and a
+  // rebuild costs about as much as tens of steps (docs/PERFORMANCE.md).
+  const double steps_per_build = static_cast<double>(e.steps() - steps0) /
+                                 static_cast<double>(std::max(1L, e.lists().builds() - builds0));
   nlohmann::ordered_json j{
       {"n", plan.n},
       {"dim", plan.dim},
@@ -54,6 +59,7 @@ int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
       {"threads", a.threads},
       {"settle", a.settle},
       {"phi_kernel", a.scalar_phi ? std::string("scalar") : fmt::format("vector ({})", probe_simd_target())},
+      {"steps_per_list_build", steps_per_build},
       {"contact_pairs_per_grain", static_cast<double>(e.lists().contact().pairs()) / static_cast<double>(plan.n)}};
   out << j.dump() << "\n";
   return 0;

@@ -159,6 +159,11 @@ TEST(Cli, BenchTimesASettledBed) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("\"median_particle_steps_per_second\""), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"n\":60"), std::string::npos) << r.out;
+  // A bed of 60 grains one t0 after its lattice start still falls: its lists are rebuilt
+  // within every few hundred steps (each rebuild when a grain has moved skin/2 = 0.15 D).
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_GE(j.at("steps_per_list_build").get<double>(), 1.0);
+  EXPECT_LT(j.at("steps_per_list_build").get<double>(), 1000.0) << r.out;
 }
 
 TEST(Cli, ParamsJson) {

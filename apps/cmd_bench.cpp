@@ -48,8 +48,8 @@ int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
   std::sort(rates.begin(), rates.end());
   // How often the timed steps rebuilt the lists: a bed that still creeps rebuilds, and a
   // rebuild costs about as much as tens of steps (docs/PERFORMANCE.md).
-  const double steps_per_build = static_cast<double>(e.steps() - steps0) /
-                                 static_cast<double>(std::max(1L, e.lists().builds() - builds0));
+  const double steps_per_build =
+      static_cast<double>(e.steps() - steps0) / static_cast<double>(std::max(1L, e.lists().builds() - builds0));
   nlohmann::ordered_json j{
       {"n", plan.n},
       {"dim", plan.dim},

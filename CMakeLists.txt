@@ -72,10 +72,8 @@ sedonset_library(sedonset_fluid src/fluid/fluid_params.cpp)
 sedonset_library(sedonset_core src/core/neighbor_list.cpp src/core/packing.cpp src/core/probe_simd.cpp src/core/engine.cpp
                  src/core/engine_forces.cpp src/core/engine_state.cpp src/core/asperity.cpp)
 target_link_libraries(sedonset_core PUBLIC sedonset_fluid OpenMP::OpenMP_CXX fmt::fmt hwy::hwy)
-# The vector probe pass must give the scalar pass's bits: no fused multiply-adds in either
-# (a native build would otherwise contract the scalar one, src/core/probe_simd.hpp).
-set_source_files_properties(src/core/packing.cpp src/core/probe_simd.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-
+# The vector probe pass gives the scalar pass's bits because neither fuses multiply-adds:
+# -ffp-contract=off holds for every file (add_compile_options above).
 
 sedonset_library(sedonset_protocol src/protocol/lattice.cpp src/protocol/observables.cpp src/protocol/cessation.cpp src/protocol/blowup.cpp
                  src/protocol/onset.cpp src/protocol/hops.cpp)

@@ -49,7 +49,7 @@ Command plot_command() {
               return 2;
             }
             for (const std::string& c : pa->compare) extra += " --compare " + shell_quote(c);
-            if (pa->kind == "bed") extra = "'" + (std::filesystem::path(pa->dir).parent_path() / "bed").string() + "'";
+            if (pa->kind == "bed") extra = shell_quote((std::filesystem::path(pa->dir).parent_path() / "bed").string());
             return draw_plot(pa->kind, pa->dir, extra, err) ? 0 : 1;
           }};
 }

@@ -49,9 +49,10 @@ case "$section" in
       "K = 20 000|--set contact.stiffness=20000"
       # Larger beds with φ skipped while no grain has moved 0.01 D (fluid.phi_skip, which
       # leaves N = 800's bracket and the base's unchanged, VALIDATION.md §a): N = 1600
-      # costs ≈ 7000 core-s instead of ≈ 12 000. Run with RUN_RE=0.3 here.
+      # costs ≈ 7000 core-s instead of ≈ 12 000, N = 3200 ≈ 15 000. Run with RUN_RE=0.3 here.
       "N = 800, φ skip 0.01|--set system.n=800 --set fluid.phi_skip=0.01"
       "N = 1600, φ skip 0.01|--set system.n=1600 --set fluid.phi_skip=0.01"
+      "N = 3200, φ skip 0.01|--set system.n=3200 --set fluid.phi_skip=0.01"
     )
     ;;
   sensitivity)

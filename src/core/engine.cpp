@@ -76,10 +76,14 @@ template <int D>
 void Engine<D>::refresh_fluid() {
   if (!p_.fluid.enabled || p_.fluid.still) return;  // still fluid: u_i, l_i stay 0
   const bool lift = p_.fluid.lambda != 0.0;
-  if (p_.fluid.phi_mode == PhiMode::kLayer)
+  if (p_.fluid.phi_mode == PhiMode::kLayer) {
     layer_packing(g_, box_, p_.fluid.layer_dz, p_.d_large, lift, layer_scratch_);
-  else
+  } else if (phi_per_grain()) {
+    local_packing_moved(g_, lists_, p_.d_large, lift, packing_scratch_, nullptr, p_.threads, p_.fluid.phi_mode);
+    phi_terms_valid_ = true;
+  } else {
     local_packing(g_, lists_, p_.d_large, lift, packing_scratch_, p_.threads, p_.fluid.phi_mode, p_.fluid.phi_kernel);
+  }
   parallel_for(team_, g_.size(),
                [&](std::size_t i) { g_.u_fluid[i] = p_.fluid.v0 * p_.fluid.profile.template f<D>(g_.phi[i]); });
   if (p_.fluid.phi_skip > 0.0) {
@@ -91,6 +95,7 @@ void Engine<D>::refresh_fluid() {
 template <int D>
 void Engine<D>::refresh_fluid_on_schedule() {
   if (!p_.fluid.enabled || p_.fluid.still) return;
+  if (phi_per_grain()) return refresh_moved_grains();
   const double skip = p_.fluid.phi_skip;
   if (skip > 0.0 && carried_.x_phi.size() == g_.size()) {
     // Positions are continuous (x + image L), so a wrap at a list rebuild is no motion.
@@ -102,7 +107,48 @@ void Engine<D>::refresh_fluid_on_schedule() {
     }
   }
   ++phi_refreshes_;
+  phi_grains_refreshed_ += static_cast<long>(g_.size());
   refresh_fluid();
+}
+
+template <int D>
+void Engine<D>::refresh_moved_grains() {
+  // A grain is flagged when it has moved δ/2 since its own last refresh; a pair is
+  // recomputed when either grain is flagged, with both at their present positions. So
+  // each grain of a kept pair is within δ/2 of its reference and its reference within
+  // δ/2 of where the pair was computed: every pair distance is off by < 2δ, the bound of
+  // the whole-bed skip (MODEL.md §4).
+  const std::size_t n = g_.size();
+  if (carried_.x_phi.size() != n) {  // a state loaded from a run without the skip
+    ++phi_refreshes_;
+    phi_grains_refreshed_ += static_cast<long>(n);
+    return refresh_fluid();
+  }
+  const double half = 0.5 * p_.fluid.phi_skip;
+  phi_moved_.resize(n);
+  const double any = parallel_max(team_, n, [&](std::size_t i) {
+    const Vec<D> x = continuous_position(i);
+    const bool moved = norm2(x - carried_.x_phi[i]) >= half * half;
+    phi_moved_[i] = moved;
+    if (moved) carried_.x_phi[i] = x;
+    return moved ? 1.0 : 0.0;
+  });
+  if (any == 0.0) {
+    ++phi_skips_;
+    return;
+  }
+  ++phi_refreshes_;
+  if (!phi_terms_valid_) {  // new lists: every pair, every reference
+    phi_grains_refreshed_ += static_cast<long>(n);
+    return refresh_fluid();
+  }
+  const bool lift = p_.fluid.lambda != 0.0;
+  local_packing_moved(g_, lists_, p_.d_large, lift, packing_scratch_, phi_moved_.data(), p_.threads, p_.fluid.phi_mode);
+  const unsigned char* fresh = packing_scratch_.refreshed.data();
+  parallel_for(team_, n, [&](std::size_t i) {
+    if (fresh[i]) g_.u_fluid[i] = p_.fluid.v0 * p_.fluid.profile.template f<D>(g_.phi[i]);
+  });
+  for (std::size_t i = 0; i < n; ++i) phi_grains_refreshed_ += fresh[i];
 }
 
 template <int D>
@@ -268,6 +314,7 @@ void Engine<D>::rebuild() {
 template <int D>
 void Engine<D>::rebuild_lists() {
   lists_.build(g_, box_);
+  phi_terms_valid_ = false;  // the kept pair terms are those of the old lists
   set_pair_constants();
 }
 

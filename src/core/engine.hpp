@@ -34,6 +34,10 @@ struct FluidModel {
   /// D: a scheduled refresh of φ is skipped while no grain has moved this far since the
   /// last refresh (a bed at rest keeps its φ); 0: every refresh is made.
   double phi_skip = 0.0;
+  /// fluid.phi_skip_scope = "grain": instead of the whole bed, only the probe pairs with
+  /// a grain moved δ/2 since that grain's last refresh are recomputed (every pair's
+  /// terms are kept), so a few moving grains no longer refresh a bed at rest.
+  bool phi_skip_per_grain = false;
   double layer_dz = 0.25;  ///< bin height of the `layer` φ(z), D
   /// The probe pass's code (core/packing.hpp): vector where it applies, or the scalar
   /// reference; the same bits either way (`sedonset bench --scalar-phi` compares them).
@@ -107,9 +111,12 @@ class Engine {
 
   /// Recomputes φ_i, l_i and u_i now (also done on the φ schedule inside step()).
   void refresh_fluid();
-  /// Scheduled refreshes of φ made and skipped (fluid.phi_skip) since this engine was built.
+  /// Scheduled refreshes of φ made and skipped (fluid.phi_skip) since this engine was built;
+  /// with fluid.phi_skip_scope = "grain" a refresh is one of some grains' pairs.
   long phi_refreshes() const { return phi_refreshes_; }
   long phi_skips() const { return phi_skips_; }
+  /// Grains whose φ the scheduled refreshes recomputed, summed (N per whole-bed refresh).
+  long phi_grains_refreshed() const { return phi_grains_refreshed_; }
 
   /// New fluid coefficients of the mean grain (the onset ramp changes Θ at fixed Re*):
   /// the per-grain drag and lift constants and u_i now. The forces of the last
@@ -186,6 +193,12 @@ class Engine {
   void compute_forces();
   /// The φ schedule's refresh, skipped while no grain has moved fluid.phi_skip since the last.
   void refresh_fluid_on_schedule();
+  /// The same for fluid.phi_skip_scope = "grain": only the pairs of moved grains.
+  void refresh_moved_grains();
+  /// Whether φ is refreshed pair by pair (fluid.phi_skip_scope = "grain" with a probe list).
+  bool phi_per_grain() const {
+    return p_.fluid.phi_skip > 0.0 && p_.fluid.phi_skip_per_grain && p_.fluid.phi_mode != PhiMode::kLayer;
+  }
   void set_grain_fluid_constants();  ///< carried_.b1, b2, lift_force from p_.fluid
   void step_verlet();
   void step_gear6();
@@ -217,12 +230,16 @@ class Engine {
   std::vector<Vec<D>> own_force_;                 // per grain: the sum over its own pairs
   std::vector<double> pair_inv_dij_, pair_mass_;  // one per contact pair: 1/D_ij, m_ij
   std::vector<double> layer_scratch_;
+  // fluid.phi_skip_scope = "grain": grains moved δ/2 since their last refresh (scratch),
+  // and whether packing_scratch_ holds the pair terms of the current lists (state).
+  std::vector<unsigned char> phi_moved_;
+  bool phi_terms_valid_ = false;
   double time_ = 0.0;
   long steps_ = 0;
   long sorts_ = 0;
   int team_ = 1;  // threads for the per-grain loops (team_size of p_.threads and N)
   double max_overlap_ = 0.0;
-  long phi_refreshes_ = 0, phi_skips_ = 0;
+  long phi_refreshes_ = 0, phi_skips_ = 0, phi_grains_refreshed_ = 0;
 };
 
 extern template class Engine<2>;

@@ -56,6 +56,19 @@ void Engine<D>::transfer(A& a) {
   a.field("engine.steps", steps_);
   a.field("engine.sorts", sorts_);
   a.field("engine.max_overlap", max_overlap_);
+  // fluid.phi_skip_scope = "grain": the kept pair terms are state (the next partial
+  // refresh adds to them); empty otherwise, where they are rewritten before each read.
+  PackingScratch& ps = packing_scratch_;
+  const bool terms = phi_per_grain() && phi_terms_valid_;
+  std::vector<double> none;
+  a.field("engine.phi_terms_valid", phi_terms_valid_);
+  for (auto [name, v] : {std::pair{"engine.phi_slots", &ps.phi},
+                         {"engine.phi_slots_below", &ps.below},
+                         {"engine.phi_slots_above", &ps.above},
+                         {"engine.phi_own_pairs", &ps.own_pair},
+                         {"engine.phi_own_pairs_below", &ps.own_pair_below},
+                         {"engine.phi_own_pairs_above", &ps.own_pair_above}})
+    a.field(name, terms || A::kLoading ? *v : none);
   a.field("engine.B1", p_.fluid.B1);
   a.field("engine.B2", p_.fluid.B2);
   a.field("engine.v0", p_.fluid.v0);
@@ -81,6 +94,21 @@ void Engine<D>::transfer(A& a) {
           if (r.size() != n) a.invalid("Gear-6 spin derivatives missing");
     }
     if (p_.friction != Friction::kNone && carried_.wp.size() != n) a.invalid("predicted spins missing");
+    if (phi_terms_valid_ && !phi_per_grain()) {
+      // A state of a grain-scope run read by a run of another φ scope (a prepared bed, a
+      // test's exact twin): the terms are not used here, and are dropped.
+      phi_terms_valid_ = false;
+      for (auto* v : {&ps.phi, &ps.below, &ps.above, &ps.own_pair, &ps.own_pair_below, &ps.own_pair_above}) v->clear();
+    }
+    if (phi_terms_valid_) {
+      const std::size_t pairs = lists_.probe().pairs(), want_lift = p_.fluid.lambda != 0.0 ? pairs : 0;
+      if (ps.phi.size() != pairs || ps.own_pair.size() != pairs || ps.below.size() != want_lift ||
+          ps.above.size() != want_lift || ps.own_pair_below.size() != want_lift ||
+          ps.own_pair_above.size() != want_lift)
+        a.invalid("the kept φ pair terms are not those of the probe list");
+      if (carried_.x_phi.size() != n) a.invalid("φ reference positions missing");
+      ps.own_above.resize(want_lift == 0 ? 0 : n);
+    }
     if (p_.friction == Friction::kAsperity && carried_.floor_touch.size() != n) a.invalid("floor contacts missing");
     set_pair_constants();
   }

@@ -11,83 +11,101 @@ namespace sedonset {
 
 namespace {
 
-/// Pass 1 of the probe pass, scalar: the reference every other kernel must equal.
+/// One probe-list pair q of grain i, scalar: the part of its partner j in i's probe (and,
+/// with lift, in i's two shifted probes) is returned for i; the part of i in j's probes
+/// is written to j's slot. The reference every other kernel must equal.
+struct OwnTerms {
+  double phi = 0.0, below = 0.0, above = 0.0;
+};
+
+template <int D, PhiMode M>
+inline OwnTerms pair_terms(const Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift,
+                           PackingScratch& scratch, std::size_t i, std::uint32_t q) {
+  constexpr int Z = kZ<D>;
+  const PairList& list = nl.probe();
+  OwnTerms t;
+  const double ri = 0.5 * g.diameter[i];
+  const double pi = ri + d_large;
+  const std::uint32_t j = list.j[q];
+  const std::uint32_t sj = list.mirror[q];
+  const double rj = 0.5 * g.diameter[j];
+  const double pj = rj + d_large;
+  const Vec<D> d = g.x[i] - (g.x[j] + nl.shift(list.image[q]));
+  const double d2 = norm2(d);
+  double& cov = scratch.phi[sj];
+  // Probe i ∩ grain j and probe j ∩ grain i; both probes reach the other grain out to
+  // the same distance, pi + rj = pj + ri. Every test is on d², known before the root,
+  // and a neighbour inside the other's probe needs no root at all. (A branch-free form
+  // was measured slower: a third of the listed pairs are out of reach, and skipping
+  // their root and division wins over the mispredictions.)
+  const double in_i = (pi - rj) * (pi - rj), in_j = (pj - ri) * (pj - ri);
+  if constexpr (M == PhiMode::kCentres) {
+    t.phi = d2 < pi * pi ? g.volume[j] : 0.0;
+    cov = d2 < pj * pj ? g.volume[i] : 0.0;
+  } else if (d2 >= (pi + rj) * (pi + rj)) {
+    cov = 0.0;
+  } else if (d2 <= in_i && d2 <= in_j) {
+    t.phi = g.volume[j];
+    cov = g.volume[i];
+  } else {
+    const double dist = std::sqrt(d2);
+    if constexpr (D == 3) {
+      const double inv12d = 1.0 / (12.0 * dist);
+      t.phi = d2 <= in_i ? g.volume[j] : geometry::ball_lens(pi, rj, dist, inv12d);
+      cov = d2 <= in_j ? g.volume[i] : geometry::ball_lens(pj, ri, dist, inv12d);
+    } else {
+      t.phi = d2 <= in_i ? g.volume[j] : geometry::disk_lens(pi, rj, dist);
+      cov = d2 <= in_j ? g.volume[i] : geometry::disk_lens(pj, ri, dist);
+    }
+  }
+  if (!lift) return t;
+  // Lift probes sit R_i below/above their grain: they reach one radius further.
+  const double lift_reach = pi + rj + std::max(ri, rj);
+  if (d2 >= lift_reach * lift_reach) {
+    scratch.below[sj] = scratch.above[sj] = 0.0;
+    return t;
+  }
+  using geometry::overlap;
+  Vec<D> dlo = d, dhi = d;  // probe centre minus the other grain's centre
+  dlo[Z] -= ri;
+  dhi[Z] += ri;
+  t.below = overlap<D>(pi, rj, norm(dlo));
+  t.above = overlap<D>(pi, rj, norm(dhi));
+  Vec<D> elo = d, ehi = d;  // j's probes at x_j ∓ R_j ẑ, seen from x_i: −(d ± R_j ẑ)
+  elo[Z] += rj;
+  ehi[Z] -= rj;
+  scratch.below[sj] = overlap<D>(pj, ri, norm(elo));
+  scratch.above[sj] = overlap<D>(pj, ri, norm(ehi));
+  return t;
+}
+
+/// Pass 1 of the probe pass, scalar, over every pair: each grain's own terms summed in
+/// pair order (adding a 0 for a pair out of reach changes no bit of a sum ≥ +0).
 template <int D, PhiMode M>
 void pass1_scalar(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch, int T) {
-  using geometry::below_plane;
-  constexpr int Z = kZ<D>;
-  const std::size_t n = g.size();
   const PairList& list = nl.probe();
-  std::vector<double>& cov = scratch.phi;
-  std::vector<double>& lo = scratch.below;
-  std::vector<double>& hi = scratch.above;
-  parallel_for(T, n, [&](std::size_t i) {
-    const double ri = 0.5 * g.diameter[i];
-    const double pi = ri + d_large;
-    double own = 0.0, own_lo = 0.0, own_hi = 0.0;
+  parallel_for(T, g.size(), [&](std::size_t i) {
+    OwnTerms own;
     for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
-      const std::uint32_t j = list.j[q];
-      const std::uint32_t sj = list.mirror[q];
-      const double rj = 0.5 * g.diameter[j];
-      const double pj = rj + d_large;
-      const Vec<D> d = g.x[i] - (g.x[j] + nl.shift(list.image[q]));
-      const double d2 = norm2(d);
-      // Probe i ∩ grain j and probe j ∩ grain i; both probes reach the other grain out to
-      // the same distance, pi + rj = pj + ri. Every test is on d², known before the root,
-      // and a neighbour inside the other's probe needs no root at all. (A branch-free form
-      // was measured slower: a third of the listed pairs are out of reach, and skipping
-      // their root and division wins over the mispredictions.)
-      const double in_i = (pi - rj) * (pi - rj), in_j = (pj - ri) * (pj - ri);
-      if constexpr (M == PhiMode::kCentres) {
-        own += d2 < pi * pi ? g.volume[j] : 0.0;
-        cov[sj] = d2 < pj * pj ? g.volume[i] : 0.0;
-      } else if (d2 >= (pi + rj) * (pi + rj)) {
-        cov[sj] = 0.0;
-      } else if (d2 <= in_i && d2 <= in_j) {
-        own += g.volume[j];
-        cov[sj] = g.volume[i];
-      } else {
-        const double dist = std::sqrt(d2);
-        if constexpr (D == 3) {
-          const double inv12d = 1.0 / (12.0 * dist);
-          own += d2 <= in_i ? g.volume[j] : geometry::ball_lens(pi, rj, dist, inv12d);
-          cov[sj] = d2 <= in_j ? g.volume[i] : geometry::ball_lens(pj, ri, dist, inv12d);
-        } else {
-          own += d2 <= in_i ? g.volume[j] : geometry::disk_lens(pi, rj, dist);
-          cov[sj] = d2 <= in_j ? g.volume[i] : geometry::disk_lens(pj, ri, dist);
-        }
-      }
-      // Lift probes sit R_i below/above their grain: they reach one radius further.
-      const double lift_reach = pi + rj + std::max(ri, rj);
-      if (lift && d2 >= lift_reach * lift_reach) {
-        lo[sj] = hi[sj] = 0.0;
-      } else if (lift) {
-        using geometry::overlap;
-        Vec<D> dlo = d, dhi = d;  // probe centre minus the other grain's centre
-        dlo[Z] -= ri;
-        dhi[Z] += ri;
-        own_lo += overlap<D>(pi, rj, norm(dlo));
-        own_hi += overlap<D>(pi, rj, norm(dhi));
-        Vec<D> elo = d, ehi = d;  // j's probes at x_j ∓ R_j ẑ, seen from x_i: −(d ± R_j ẑ)
-        elo[Z] += rj;
-        ehi[Z] -= rj;
-        lo[sj] = overlap<D>(pj, ri, norm(elo));
-        hi[sj] = overlap<D>(pj, ri, norm(ehi));
-      }
+      const OwnTerms t = pair_terms<D, M>(g, nl, d_large, lift, scratch, i, q);
+      own.phi += t.phi;
+      if (lift) own.below += t.below, own.above += t.above;
     }
     // Parked in the outputs until pass 2 adds the slots.
-    g.phi[i] = own;
+    g.phi[i] = own.phi;
     if (lift) {
-      g.lift[i] = own_lo;
-      scratch.own_above[i] = own_hi;
+      g.lift[i] = own.below;
+      scratch.own_above[i] = own.above;
     }
   });
 }
 
 /// Pass 2, over grains: own sum, then the slots in slot order.
+/// `only` (per grain, or null for every grain): the grains to finish; the others keep
+/// their φ and lift.
 template <int D, PhiMode M>
-void finish_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch,
-                    int T) {
+void finish_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch, int T,
+                    const unsigned char* only = nullptr) {
   // The part of the probe below the floor counts as covered; grain i itself lies inside
   // its probe. A self-image pair (j == i) counts once in the own sum and once in a slot:
   // both images ±shift.
@@ -95,6 +113,7 @@ void finish_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bo
   const PairList& list = nl.probe();
   const double *cov = scratch.phi.data(), *lo = scratch.below.data(), *hi = scratch.above.data();
   parallel_for(T, g.size(), [&](std::size_t i) {
+    if (only && !only[i]) return;
     const double r = 0.5 * g.diameter[i];
     const double p = r + d_large;
     const double inv = 1.0 / geometry::measure<D>(p);
@@ -145,7 +164,72 @@ void probe_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, boo
   finish_packing<D, M>(g, nl, d_large, lift, scratch, T);
 }
 
+/// The probe pass over the pairs with a moved end (every pair when `moved` is null),
+/// each pair's own terms kept per pair (scratch.own_pair…) and its partner's in the slots,
+/// then pass 2 for the grains with a recomputed pair. Own sums are the kept terms summed
+/// in pair order from 0, as pass1_scalar sums them: the same bits.
+template <int D, PhiMode M>
+void probe_packing_moved(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& s,
+                         const unsigned char* moved, int threads) {
+  const std::size_t n = g.size();
+  const PairList& list = nl.probe();
+  if (!moved) {
+    s.phi.resize(list.slots());
+    s.own_pair.resize(list.pairs());
+    if (lift) {
+      s.below.resize(list.slots());
+      s.above.resize(list.slots());
+      s.own_pair_below.resize(list.pairs());
+      s.own_pair_above.resize(list.pairs());
+      s.own_above.resize(n);
+    }
+  }
+  s.slot_fresh.resize(list.slots());
+  s.refreshed.resize(n);
+  const int T = team_size(threads, n);
+  parallel_for(T, n, [&](std::size_t i) {
+    const bool mi = !moved || moved[i];
+    unsigned char fresh = mi;
+    for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
+      const bool redo = mi || moved[list.j[q]];
+      s.slot_fresh[list.mirror[q]] = redo;
+      if (!redo) continue;
+      fresh = 1;
+      const OwnTerms t = pair_terms<D, M>(g, nl, d_large, lift, s, i, q);
+      s.own_pair[q] = t.phi;
+      if (lift) s.own_pair_below[q] = t.below, s.own_pair_above[q] = t.above;
+    }
+    s.refreshed[i] = fresh;
+  });
+  parallel_for(T, n, [&](std::size_t i) {
+    const std::uint32_t b = list.start[i], e = list.start[i + 1];
+    if (!s.refreshed[i]) {
+      for (std::uint32_t k = list.row[i]; k < list.row[i + 1] && !s.refreshed[i]; ++k) s.refreshed[i] = s.slot_fresh[k];
+      if (!s.refreshed[i]) return;
+    }
+    g.phi[i] = slot_sum(s.own_pair.data(), b, e);  // parked for pass 2, as in pass1_scalar
+    if (lift) {
+      g.lift[i] = slot_sum(s.own_pair_below.data(), b, e);
+      s.own_above[i] = slot_sum(s.own_pair_above.data(), b, e);
+    }
+  });
+  finish_packing<D, M>(g, nl, d_large, lift, s, T, s.refreshed.data());
+}
+
 }  // namespace
+
+template <int D>
+void local_packing_moved(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch,
+                         const unsigned char* moved, int threads, PhiMode mode) {
+  switch (mode) {
+    case PhiMode::kOthers:
+      return probe_packing_moved<D, PhiMode::kOthers>(g, nl, d_large, lift, scratch, moved, threads);
+    case PhiMode::kCentres:
+      return probe_packing_moved<D, PhiMode::kCentres>(g, nl, d_large, lift, scratch, moved, threads);
+    default:
+      return probe_packing_moved<D, PhiMode::kLocal>(g, nl, d_large, lift, scratch, moved, threads);
+  }
+}
 
 template <int D>
 void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch,
@@ -212,6 +296,10 @@ template void local_packing<2>(Grains<2>&, const NeighborLists<2>&, double, bool
                                PhiKernel);
 template void local_packing<3>(Grains<3>&, const NeighborLists<3>&, double, bool, PackingScratch&, int, PhiMode,
                                PhiKernel);
+template void local_packing_moved<2>(Grains<2>&, const NeighborLists<2>&, double, bool, PackingScratch&,
+                                     const unsigned char*, int, PhiMode);
+template void local_packing_moved<3>(Grains<3>&, const NeighborLists<3>&, double, bool, PackingScratch&,
+                                     const unsigned char*, int, PhiMode);
 template double layer_probe_phi<2>(const std::vector<double>&, double, double, double);
 template double layer_probe_phi<3>(const std::vector<double>&, double, double, double);
 template void layer_profile<2>(const Grains<2>&, const Box<2>&, double, std::vector<double>&);

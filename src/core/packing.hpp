@@ -26,6 +26,11 @@ inline double probe_reach(double d_large, bool lift) { return (lift ? 2.5 : 2.0)
 struct PackingScratch {
   std::vector<double> phi, below, above;
   std::vector<double> own_above;
+  // local_packing_moved (fluid.phi_skip_scope = "grain"): every pair's own terms, kept
+  // with the slots between refreshes; which slots the last pass recomputed; which
+  // grains it refreshed.
+  std::vector<double> own_pair, own_pair_below, own_pair_above;
+  std::vector<unsigned char> slot_fresh, refreshed;
 };
 
 /// Sum of slot values b .. e in slot order (the fixed order every per-grain sum uses).
@@ -49,6 +54,16 @@ enum class PhiKernel { kVector, kScalar };
 template <int D>
 void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch,
                    int threads = 1, PhiMode mode = PhiMode::kLocal, PhiKernel kernel = PhiKernel::kVector);
+
+/// local_packing for the pairs with a moved end only (fluid.phi_skip_scope = "grain"):
+/// `moved` flags grains (null: every grain, the full pass that must come first after each
+/// list build). A pair is recomputed when either of its grains is flagged; every pair's
+/// terms are kept in `scratch`, so a grain whose pairs were all kept keeps its φ and
+/// lift, and scratch.refreshed flags the grains whose φ was refreshed. Sums keep
+/// local_packing's fixed order: with every grain flagged, the same bits as local_packing.
+template <int D>
+void local_packing_moved(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch,
+                         const unsigned char* moved, int threads = 1, PhiMode mode = PhiMode::kLocal);
 
 /// The horizontally averaged profile φ(z) in bins [k dz, (k+1) dz), from exact slab
 /// intersections; `profile` is resized to cover every grain.

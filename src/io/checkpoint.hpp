@@ -20,7 +20,9 @@
 
 namespace sedonset {
 
-inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: hops kept per look, in the window only
+// 2: hops kept per look, in the window only; 3: the kept probe-pair terms of
+// fluid.phi_skip_scope = "grain"
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 
 /// Writes the writer's fields as a checkpoint file, atomically. Throws std::runtime_error
 /// naming the file when it cannot be written.

@@ -144,6 +144,10 @@ const std::vector<KeySpec>& schema() {
       real1("fluid.phi_skip", 0.0, 0.0, 0.5, false, false, "D",
             "a scheduled φ refresh is skipped while no grain has moved this far since the last refresh (a bed at "
             "rest keeps its φ; docs/PERFORMANCE.md \"Skipping φ in a bed at rest\"); 0 = every refresh is made"),
+      choice("fluid.phi_skip_scope", "bed", {"bed", "grain"},
+             "with fluid.phi_skip = δ: skip a refresh of the whole bed while no grain has moved δ (bed), or "
+             "recompute only the probe pairs of the grains moved δ/2 since their own last refresh (grain; the same "
+             "bound on stale φ, for beds where a few grains move)"),
       real1("fluid.layer_dz", 0.25, 0.01, 10.0, false, false, "D",
             "bin height of the slab profile φ(z) that fluid.phi = \"layer\" averages over the probe"),
       choice("fluid.re_star_convention", "study", {"study", "stokes"},

@@ -243,6 +243,11 @@ PlanResult make_plan(Config cfg) {
                                    : PhiMode::kLocal;
   fm.phi_interval = static_cast<int>(cfg.integer("fluid.phi_interval"));
   fm.phi_skip = cfg.real("fluid.phi_skip");
+  fm.phi_skip_per_grain = cfg.text("fluid.phi_skip_scope") == "grain";
+  if (fm.phi_skip_per_grain && fm.phi_mode == PhiMode::kLayer)
+    err.push_back(
+        "fluid.phi_skip_scope = \"grain\": needs a probe φ (fluid.phi = \"local\", \"others\" or "
+        "\"centres\"), not \"layer\", which is one profile of the whole bed (use \"bed\")");
   fm.layer_dz = cfg.real("fluid.layer_dz");
 
   // Explicit drag is accurate only if dt resolves the viscous time of the smallest grain,

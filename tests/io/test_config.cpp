@@ -158,6 +158,11 @@ TEST(Config, CrossFieldRules) {
   EXPECT_TRUE(any_contains(h, "contact.damping = \"relative\": needs contact.friction = \"none\""));
   const auto g = errors_of(kMinimal, {"system.lx=1.0"});
   EXPECT_TRUE(any_contains(g, "system.lx = 1: must be at least the large diameter"));
+  const auto k = errors_of(kMinimal, {"fluid.phi=layer", "fluid.phi_skip=0.01", "fluid.phi_skip_scope=grain"});
+  EXPECT_TRUE(any_contains(k, "fluid.phi_skip_scope = \"grain\": needs a probe φ")) << (k.empty() ? "" : k[0]);
+  EXPECT_TRUE(errors_of(kMinimal, {"fluid.phi_skip=0.01", "fluid.phi_skip_scope=grain"}).empty());
+  const auto s = errors_of(kMinimal, {"fluid.phi_skip_scope=pair"});
+  EXPECT_TRUE(any_contains(s, "fluid.phi_skip_scope")) << (s.empty() ? "" : s[0]);
 }
 
 TEST(Config, AdvectiveFloorRaisesTheRunLengthWhereTheFluidIsSlow) {

@@ -30,6 +30,9 @@ inline const std::vector<Bed>& beds() {
        "mu = 0.5\n[fluid]\ntheta = 0.3\nre_star = 10.0\ndrag = \"linear\"\n[run]\nintegrator = \"gear6\"\n"},
       {"3d-phi-skip",  // the φ-skip reference positions travel in the checkpoint too
        "[system]\nn = 40\nfill_height = 3.0\n[fluid]\ntheta = 0.05\nre_star = 10.0\nphi_skip = 0.01\n"},
+      {"3d-phi-skip-grain-lift",  // and the kept pair terms of the grain scope, lift included
+       "[system]\nn = 40\nfill_height = 3.0\n[fluid]\ntheta = 0.3\nre_star = 10.0\nlift = 0.5\nphi_skip = 0.01\n"
+       "phi_skip_scope = \"grain\"\n"},
       {"3d-gear6-frictionless",
        "[system]\nn = 40\nfill_height = 3.0\n[fluid]\ntheta = 0.5\nre_star = 10.0\n[run]\nintegrator = \"gear6\"\n"},
   };

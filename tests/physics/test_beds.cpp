@@ -184,17 +184,27 @@ TEST(Beds, ThreadCountDoesNotChangeABit) {
   // Every parallel loop writes only its own grain or its own pair slots, and each grain
   // sums its slots in one fixed order: 1 and 2 threads give the same bits, list builds,
   // φ refreshes, re-sorts and all.
-  auto state = [](int threads) {
-    PlanResult p = plan_from_text(kBed3, "bed.toml", {"system.n=2400", "fluid.theta=0.3"});
-    Engine<3> e = build_engine<3>(*p.plan, threads);
-    while (e.time() < 1.5) e.step();
-    return std::make_tuple(e.grains().x, e.grains().v, e.grains().phi, e.threads_in_use(), e.sorts());
-  };
-  const auto one = state(1), two = state(2);
-  EXPECT_EQ(std::get<3>(one), 1);
-  EXPECT_EQ(std::get<3>(two), 2);
-  EXPECT_GT(std::get<4>(one), 0);  // the stretch includes spatial re-sorts
-  EXPECT_TRUE(std::get<0>(one) == std::get<0>(two)) << "positions differ";
-  EXPECT_TRUE(std::get<1>(one) == std::get<1>(two)) << "velocities differ";
-  EXPECT_TRUE(std::get<2>(one) == std::get<2>(two)) << "packing fractions differ";
+  // The same with φ refreshed pair by pair (fluid.phi_skip_scope = "grain").
+  for (const char* scope : {"", "grain"}) {
+    SCOPED_TRACE(*scope ? "phi_skip_scope = grain" : "exact φ");
+    auto state = [&](int threads) {
+      std::vector<std::string> set = {"system.n=2400", "fluid.theta=0.3"};
+      if (*scope) set.insert(set.end(), {"fluid.phi_skip=0.01", std::string("fluid.phi_skip_scope=") + scope});
+      PlanResult p = plan_from_text(kBed3, "bed.toml", set);
+      Engine<3> e = build_engine<3>(*p.plan, threads);
+      while (e.time() < 1.5) e.step();
+      if (*scope) {  // partial refreshes happened: some, not all, grains at a time
+        EXPECT_GT(e.phi_grains_refreshed(), 0);
+        EXPECT_LT(e.phi_grains_refreshed(), e.phi_refreshes() * 2400);
+      }
+      return std::make_tuple(e.grains().x, e.grains().v, e.grains().phi, e.threads_in_use(), e.sorts());
+    };
+    const auto one = state(1), two = state(2);
+    EXPECT_EQ(std::get<3>(one), 1);
+    EXPECT_EQ(std::get<3>(two), 2);
+    EXPECT_GT(std::get<4>(one), 0);  // the stretch includes spatial re-sorts
+    EXPECT_TRUE(std::get<0>(one) == std::get<0>(two)) << "positions differ";
+    EXPECT_TRUE(std::get<1>(one) == std::get<1>(two)) << "velocities differ";
+    EXPECT_TRUE(std::get<2>(one) == std::get<2>(two)) << "packing fractions differ";
+  }
 }

@@ -1,7 +1,9 @@
 // fluid.phi_skip (issue #14): a scheduled φ refresh is skipped while no grain has moved
-// δ since the last one. A bed at rest then keeps its φ and steps ~3× faster; the
-// trajectory stays within a stated tolerance of the exact one, and φ is never staler
-// than the motion δ allows.
+// δ since the last one (scope "bed"), or only the probe pairs of the grains moved δ/2
+// since their own last refresh are recomputed (scope "grain"). A bed at rest then keeps
+// its φ and steps ~3× faster; the trajectory stays within a stated tolerance of the
+// exact one, φ is never staler than the motion δ allows, and with a few grains moving
+// the grain scope refreshes only their neighbourhood.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -20,8 +22,9 @@ namespace {
 const char* kBed =
     "[system]\nn = 100\nfill_height = 3.0\n[fluid]\ntheta = 0.02\nre_star = 190.0\n[run]\nt_max = 200.0\n";
 
-RunPlan plan_with(const std::string& toml, double skip) {
-  PlanResult p = plan_from_text(toml, "bed", {"fluid.phi_skip=" + std::to_string(skip)});
+RunPlan plan_with(const std::string& toml, double skip, const std::string& scope = "bed") {
+  PlanResult p =
+      plan_from_text(toml, "bed", {"fluid.phi_skip=" + std::to_string(skip), "fluid.phi_skip_scope=" + scope});
   if (!p.plan) throw std::runtime_error(p.errors.empty() ? "no plan" : p.errors.front());
   return *p.plan;
 }
@@ -39,12 +42,24 @@ Engine<3> copy_into(const RunPlan& plan, const Engine<3>& from) {
 
 }  // namespace
 
-TEST(PhiSkip, ABedAtRestKeepsItsPhiAndStaysOnTheExactTrajectory) {
-  const RunPlan exact_plan = plan_with(kBed, 0.0), skip_plan = plan_with(kBed, 0.01);
-  Engine<3> settling = build_engine<3>(exact_plan, 1);
-  const CessationResult settled = run_cessation(settling, exact_plan.cessation, {});
-  ASSERT_EQ(settled.status, RunStatus::kStopped) << "the bed must be at rest to start with";
-  Engine<3> exact = copy_into(exact_plan, settling), skipping = copy_into(skip_plan, settling);
+/// kBed settled by the exact model.
+const Engine<3>& settled_bed() {
+  static const RunPlan plan = plan_with(kBed, 0.0);
+  static const Engine<3> bed = [] {
+    Engine<3> e = build_engine<3>(plan, 1);
+    const CessationResult settled = run_cessation(e, plan.cessation, {});
+    if (settled.status != RunStatus::kStopped) throw std::runtime_error("the bed must be at rest to start with");
+    return e;
+  }();
+  return bed;
+}
+
+class PhiSkipScope : public testing::TestWithParam<const char*> {};
+INSTANTIATE_TEST_SUITE_P(Scopes, PhiSkipScope, testing::Values("bed", "grain"));
+
+TEST_P(PhiSkipScope, ABedAtRestKeepsItsPhiAndStaysOnTheExactTrajectory) {
+  const RunPlan exact_plan = plan_with(kBed, 0.0), skip_plan = plan_with(kBed, 0.01, GetParam());
+  Engine<3> exact = copy_into(exact_plan, settled_bed()), skipping = copy_into(skip_plan, settled_bed());
   const long steps = 20000;  // ≈ 28 t0
   for (long k = 0; k < steps; ++k) exact.step(), skipping.step();
   // Nearly every refresh is skipped: nothing moves by 0.01 D in a bed at rest.
@@ -61,12 +76,12 @@ TEST(PhiSkip, ABedAtRestKeepsItsPhiAndStaysOnTheExactTrajectory) {
             << skipping.phi_refreshes() << "\n";
 }
 
-TEST(PhiSkip, PhiIsNeverStalerThanTheMotionAllows) {
-  // A moving bed: refreshes are skipped between motions of δ. At every step the skipped
-  // φ is compared with a fresh one of the same state.
+TEST_P(PhiSkipScope, PhiIsNeverStalerThanTheMotionAllows) {
+  // A moving bed: refreshes are skipped between motions of δ. Every 100 steps the
+  // skipped φ is compared with a fresh one of the same state.
   const char* moving = "[system]\nn = 100\nfill_height = 3.0\n[fluid]\ntheta = 0.3\nre_star = 190.0\n";
   const double skip = 0.02;
-  const RunPlan exact_plan = plan_with(moving, 0.0), skip_plan = plan_with(moving, skip);
+  const RunPlan exact_plan = plan_with(moving, 0.0), skip_plan = plan_with(moving, skip, GetParam());
   Engine<3> e = build_engine<3>(skip_plan, 1);
   double worst = 0.0;
   for (int k = 0; k < 3000; ++k) {
@@ -86,4 +101,39 @@ TEST(PhiSkip, PhiIsNeverStalerThanTheMotionAllows) {
   // cross-section times s (π/4 D² s), i.e. φ by 0.056 s for the 3D probe of radius
   // 1.5 D; each of the ≈ 20 grains a probe reaches moved less than δ: |Δφ| < 1.1 δ.
   EXPECT_LT(worst, 1.1 * skip);
+}
+
+TEST(PhiSkip, WithAFewGrainsMovingTheGrainScopeRefreshesOnlyTheirNeighbourhood) {
+  // The settled bed with its top grain pushed stream-wise (2 m g'): it slides over the
+  // surface and jostles its neighbours, the rest stays at rest. The bed scope refreshes
+  // the whole bed whenever it moves; the grain scope only the grains within probe reach
+  // of a moved grain, far fewer; both keep φ within the bound of the test above.
+  const double skip = 0.01;
+  auto run = [&](const char* scope) {
+    const RunPlan plan = plan_with(kBed, skip, scope), exact_plan = plan_with(kBed, 0.0);
+    Engine<3> e = copy_into(plan, settled_bed());
+    const auto& g = e.grains();
+    std::size_t top = 0;
+    for (std::size_t i = 1; i < g.size(); ++i)
+      if (g.x[i][2] > g.x[top][2]) top = i;
+    std::vector<Vec<3>> push(g.size(), Vec<3>{});
+    push[top] = Vec<3>{2.0 / g.inv_mass[top], 0.0, 0.0};
+    e.set_external_force(push);
+    double worst = 0.0;
+    for (int k = 0; k < 4000; ++k) {
+      e.step();
+      if (k % 200 != 199) continue;
+      Engine<3> fresh = copy_into(exact_plan, e);
+      fresh.refresh_fluid();
+      for (std::size_t i = 0; i < g.size(); ++i) worst = std::max(worst, std::abs(g.phi[i] - fresh.grains().phi[i]));
+    }
+    EXPECT_LT(worst, 1.1 * skip) << scope;
+    EXPECT_GT(e.phi_refreshes(), 100) << scope << ": the pushed grain must keep moving";
+    return static_cast<double>(e.phi_grains_refreshed()) / static_cast<double>(e.phi_refreshes() * g.size());
+  };
+  const double bed = run("bed"), grain = run("grain");
+  RecordProperty("refreshed_fraction_grain_scope", std::to_string(grain));
+  std::cout << "grains refreshed per refresh: bed scope " << bed << " of the bed, grain scope " << grain << "\n";
+  EXPECT_EQ(bed, 1.0);
+  EXPECT_LT(grain, 0.5);
 }

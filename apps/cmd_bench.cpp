@@ -35,6 +35,7 @@ int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
   while (e.time() < a.settle) e.step();
   std::vector<double> rates;
   const long steps0 = e.steps(), builds0 = e.lists().builds();
+  const long scheduled0 = e.phi_refreshes() + e.phi_skips(), refreshed0 = e.phi_grains_refreshed();
   for (int r = 0; r < a.repeats; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
     const long s0 = e.steps();
@@ -50,6 +51,12 @@ int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
   // rebuild costs about as much as tens of steps (docs/PERFORMANCE.md).
   const double steps_per_build =
       static_cast<double>(e.steps() - steps0) / static_cast<double>(std::max(1L, e.lists().builds() - builds0));
+  // The share of the scheduled φ work done: grains refreshed over grains × scheduled
+  // refreshes (1 without fluid.phi_skip; below 1 where refreshes or grains are skipped).
+  const long scheduled = e.phi_refreshes() + e.phi_skips() - scheduled0;
+  const double phi_work = scheduled == 0 ? 0.0
+                                         : static_cast<double>(e.phi_grains_refreshed() - refreshed0) /
+                                               (static_cast<double>(scheduled) * static_cast<double>(plan.n));
   nlohmann::ordered_json j{
       {"n", plan.n},
       {"dim", plan.dim},
@@ -60,7 +67,8 @@ int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
       {"settle", a.settle},
       {"phi_kernel", a.scalar_phi ? std::string("scalar") : fmt::format("vector ({})", probe_simd_target())},
       {"steps_per_list_build", steps_per_build},
-      {"contact_pairs_per_grain", static_cast<double>(e.lists().contact().pairs()) / static_cast<double>(plan.n)}};
+      {"contact_pairs_per_grain", static_cast<double>(e.lists().contact().pairs()) / static_cast<double>(plan.n)},
+      {"phi_work_fraction", phi_work}};
   out << j.dump() << "\n";
   return 0;
 }

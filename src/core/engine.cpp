@@ -79,7 +79,8 @@ void Engine<D>::refresh_fluid() {
   if (p_.fluid.phi_mode == PhiMode::kLayer) {
     layer_packing(g_, box_, p_.fluid.layer_dz, p_.d_large, lift, layer_scratch_);
   } else if (phi_per_grain()) {
-    local_packing_moved(g_, lists_, p_.d_large, lift, packing_scratch_, nullptr, p_.threads, p_.fluid.phi_mode);
+    local_packing_moved(g_, lists_, p_.d_large, lift, packing_scratch_, nullptr, p_.threads, p_.fluid.phi_mode,
+                        p_.fluid.phi_kernel);
     phi_terms_valid_ = true;
   } else {
     local_packing(g_, lists_, p_.d_large, lift, packing_scratch_, p_.threads, p_.fluid.phi_mode, p_.fluid.phi_kernel);
@@ -126,24 +127,29 @@ void Engine<D>::refresh_moved_grains() {
   }
   const double half = 0.5 * p_.fluid.phi_skip;
   phi_moved_.resize(n);
-  const double any = parallel_max(team_, n, [&](std::size_t i) {
+  parallel_for(team_, n, [&](std::size_t i) {
     const Vec<D> x = continuous_position(i);
     const bool moved = norm2(x - carried_.x_phi[i]) >= half * half;
     phi_moved_[i] = moved;
     if (moved) carried_.x_phi[i] = x;
-    return moved ? 1.0 : 0.0;
   });
-  if (any == 0.0) {
+  const auto flagged = static_cast<std::size_t>(std::count(phi_moved_.begin(), phi_moved_.end(), 1));
+  if (flagged == 0) {
     ++phi_skips_;
     return;
   }
   ++phi_refreshes_;
-  if (!phi_terms_valid_) {  // new lists: every pair, every reference
+  // With new lists every pair is recomputed, and so it is when over a third of the grains
+  // moved: more than half the pairs would be, and the full pass saves the marking and the
+  // per-pair sums (docs/PERFORMANCE.md). Every reference is then reset, which keeps the
+  // bound: each pair is computed at the references of both its grains.
+  if (!phi_terms_valid_ || 3 * flagged > n) {
     phi_grains_refreshed_ += static_cast<long>(n);
     return refresh_fluid();
   }
   const bool lift = p_.fluid.lambda != 0.0;
-  local_packing_moved(g_, lists_, p_.d_large, lift, packing_scratch_, phi_moved_.data(), p_.threads, p_.fluid.phi_mode);
+  local_packing_moved(g_, lists_, p_.d_large, lift, packing_scratch_, phi_moved_.data(), p_.threads, p_.fluid.phi_mode,
+                      p_.fluid.phi_kernel);
   const unsigned char* fresh = packing_scratch_.refreshed.data();
   parallel_for(team_, n, [&](std::size_t i) {
     if (fresh[i]) g_.u_fluid[i] = p_.fluid.v0 * p_.fluid.profile.template f<D>(g_.phi[i]);

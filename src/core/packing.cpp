@@ -80,9 +80,11 @@ inline OwnTerms pair_terms(const Grains<D>& g, const NeighborLists<D>& nl, doubl
 }
 
 /// Pass 1 of the probe pass, scalar, over every pair: each grain's own terms summed in
-/// pair order (adding a 0 for a pair out of reach changes no bit of a sum ≥ +0).
+/// pair order (adding a 0 for a pair out of reach changes no bit of a sum ≥ +0), and with
+/// `keep` also kept per pair (local_packing_moved).
 template <int D, PhiMode M>
-void pass1_scalar(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch, int T) {
+void pass1_scalar(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch, int T,
+                  bool keep) {
   const PairList& list = nl.probe();
   parallel_for(T, g.size(), [&](std::size_t i) {
     OwnTerms own;
@@ -90,6 +92,10 @@ void pass1_scalar(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool
       const OwnTerms t = pair_terms<D, M>(g, nl, d_large, lift, scratch, i, q);
       own.phi += t.phi;
       if (lift) own.below += t.below, own.above += t.above;
+      if (keep) {
+        scratch.own_pair[q] = t.phi;
+        if (lift) scratch.own_pair_below[q] = t.below, scratch.own_pair_above[q] = t.above;
+      }
     }
     // Parked in the outputs until pass 2 adds the slots.
     g.phi[i] = own.phi;
@@ -138,7 +144,7 @@ void finish_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bo
 /// its two shifted probes) is summed for i, the part of i in j's probes goes to j's slot.
 template <int D, PhiMode M>
 void probe_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch,
-                   int threads, PhiKernel kernel) {
+                   int threads, PhiKernel kernel, bool keep = false) {
   const std::size_t n = g.size();
   const PairList& list = nl.probe();
   scratch.phi.resize(list.slots());
@@ -147,65 +153,85 @@ void probe_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, boo
     scratch.above.resize(list.slots());
     scratch.own_above.resize(n);
   }
+  if (keep) {  // every pair's own terms too (local_packing_moved)
+    scratch.own_pair.resize(list.pairs());
+    if (lift) {
+      scratch.own_pair_below.resize(list.pairs());
+      scratch.own_pair_above.resize(list.pairs());
+    }
+  }
   const int T = team_size(threads, n);
   bool done = false;
   if constexpr (D == 3 && M != PhiMode::kCentres) {
     if (!lift && kernel == PhiKernel::kVector) {
-      const ProbeRows3 rows{g.x.data()->c, g.diameter.data(),  g.volume.data(),   list.start.data(),
-                            list.j.data(), list.mirror.data(), list.image.data(), nl.shift(0).c,
-                            d_large,       g.phi.data(),       scratch.phi.data()};
+      ProbeRows3 rows{g.x.data()->c, g.diameter.data(),  g.volume.data(),   list.start.data(),
+                      list.j.data(), list.mirror.data(), list.image.data(), nl.shift(0).c,
+                      d_large,       g.phi.data(),       scratch.phi.data()};
+      rows.own_pair = keep ? scratch.own_pair.data() : nullptr;
       parallel_for(T, static_cast<std::size_t>(T), [&](std::size_t t) {
         probe_rows_ball(rows, block_begin(n, static_cast<int>(t), T), block_begin(n, static_cast<int>(t) + 1, T));
       });
       done = true;
     }
   }
-  if (!done) pass1_scalar<D, M>(g, nl, d_large, lift, scratch, T);
+  if (!done) pass1_scalar<D, M>(g, nl, d_large, lift, scratch, T, keep);
   finish_packing<D, M>(g, nl, d_large, lift, scratch, T);
 }
 
-/// The probe pass over the pairs with a moved end (every pair when `moved` is null),
-/// each pair's own terms kept per pair (scratch.own_pair…) and its partner's in the slots,
-/// then pass 2 for the grains with a recomputed pair. Own sums are the kept terms summed
-/// in pair order from 0, as pass1_scalar sums them: the same bits.
+/// The probe pass over the pairs with a moved end (every pair when `moved` is null: the
+/// full pass, keeping the terms), each pair's own terms kept per pair (scratch.own_pair…)
+/// and its partner's in the slots, then pass 2 for the grains with a recomputed pair. Own sums are the kept terms
+/// summed in pair order from 0, as pass1_scalar sums them: the same bits.
 template <int D, PhiMode M>
 void probe_packing_moved(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& s,
-                         const unsigned char* moved, int threads) {
+                         const unsigned char* moved, int threads, PhiKernel kernel) {
   const std::size_t n = g.size();
-  const PairList& list = nl.probe();
-  if (!moved) {
-    s.phi.resize(list.slots());
-    s.own_pair.resize(list.pairs());
-    if (lift) {
-      s.below.resize(list.slots());
-      s.above.resize(list.slots());
-      s.own_pair_below.resize(list.pairs());
-      s.own_pair_above.resize(list.pairs());
-      s.own_above.resize(n);
-    }
+  if (!moved) {  // the full pass, keeping every pair's terms
+    probe_packing<D, M>(g, nl, d_large, lift, s, threads, kernel, true);
+    s.refreshed.assign(n, 1);
+    return;
   }
+  const PairList& list = nl.probe();
   s.slot_fresh.resize(list.slots());
   s.refreshed.resize(n);
   const int T = team_size(threads, n);
+  // The vector kernel where it applies (as in probe_packing): it computes the selected
+  // pairs only, and this pass just marks them.
+  bool vector = false;
+  if constexpr (D == 3 && M != PhiMode::kCentres) vector = !lift && kernel == PhiKernel::kVector;
   parallel_for(T, n, [&](std::size_t i) {
-    const bool mi = !moved || moved[i];
+    const unsigned char mi = moved[i];
     unsigned char fresh = mi;
     for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
-      const bool redo = mi || moved[list.j[q]];
+      const unsigned char redo = mi | moved[list.j[q]];  // no branch: the marking alone
       s.slot_fresh[list.mirror[q]] = redo;
-      if (!redo) continue;
-      fresh = 1;
+      fresh |= redo;
+      if (vector || !redo) continue;
       const OwnTerms t = pair_terms<D, M>(g, nl, d_large, lift, s, i, q);
       s.own_pair[q] = t.phi;
       if (lift) s.own_pair_below[q] = t.below, s.own_pair_above[q] = t.above;
     }
     s.refreshed[i] = fresh;
   });
+  if constexpr (D == 3) {
+    if (vector) {
+      ProbeRows3 rows{g.x.data()->c,      g.diameter.data(), g.volume.data(), list.start.data(), list.j.data(),
+                      list.mirror.data(), list.image.data(), nl.shift(0).c,   d_large,           nullptr,
+                      s.phi.data()};
+      rows.moved = moved;
+      rows.own_pair = s.own_pair.data();
+      parallel_for(T, static_cast<std::size_t>(T), [&](std::size_t t) {
+        probe_rows_ball(rows, block_begin(n, static_cast<int>(t), T), block_begin(n, static_cast<int>(t) + 1, T));
+      });
+    }
+  }
   parallel_for(T, n, [&](std::size_t i) {
     const std::uint32_t b = list.start[i], e = list.start[i + 1];
     if (!s.refreshed[i]) {
-      for (std::uint32_t k = list.row[i]; k < list.row[i + 1] && !s.refreshed[i]; ++k) s.refreshed[i] = s.slot_fresh[k];
-      if (!s.refreshed[i]) return;
+      unsigned char any = 0;
+      for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) any |= s.slot_fresh[k];
+      if (!any) return;
+      s.refreshed[i] = 1;
     }
     g.phi[i] = slot_sum(s.own_pair.data(), b, e);  // parked for pass 2, as in pass1_scalar
     if (lift) {
@@ -220,14 +246,14 @@ void probe_packing_moved(Grains<D>& g, const NeighborLists<D>& nl, double d_larg
 
 template <int D>
 void local_packing_moved(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch,
-                         const unsigned char* moved, int threads, PhiMode mode) {
+                         const unsigned char* moved, int threads, PhiMode mode, PhiKernel kernel) {
   switch (mode) {
     case PhiMode::kOthers:
-      return probe_packing_moved<D, PhiMode::kOthers>(g, nl, d_large, lift, scratch, moved, threads);
+      return probe_packing_moved<D, PhiMode::kOthers>(g, nl, d_large, lift, scratch, moved, threads, kernel);
     case PhiMode::kCentres:
-      return probe_packing_moved<D, PhiMode::kCentres>(g, nl, d_large, lift, scratch, moved, threads);
+      return probe_packing_moved<D, PhiMode::kCentres>(g, nl, d_large, lift, scratch, moved, threads, kernel);
     default:
-      return probe_packing_moved<D, PhiMode::kLocal>(g, nl, d_large, lift, scratch, moved, threads);
+      return probe_packing_moved<D, PhiMode::kLocal>(g, nl, d_large, lift, scratch, moved, threads, kernel);
   }
 }
 
@@ -297,9 +323,9 @@ template void local_packing<2>(Grains<2>&, const NeighborLists<2>&, double, bool
 template void local_packing<3>(Grains<3>&, const NeighborLists<3>&, double, bool, PackingScratch&, int, PhiMode,
                                PhiKernel);
 template void local_packing_moved<2>(Grains<2>&, const NeighborLists<2>&, double, bool, PackingScratch&,
-                                     const unsigned char*, int, PhiMode);
+                                     const unsigned char*, int, PhiMode, PhiKernel);
 template void local_packing_moved<3>(Grains<3>&, const NeighborLists<3>&, double, bool, PackingScratch&,
-                                     const unsigned char*, int, PhiMode);
+                                     const unsigned char*, int, PhiMode, PhiKernel);
 template double layer_probe_phi<2>(const std::vector<double>&, double, double, double);
 template double layer_probe_phi<3>(const std::vector<double>&, double, double, double);
 template void layer_profile<2>(const Grains<2>&, const Box<2>&, double, std::vector<double>&);

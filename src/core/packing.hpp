@@ -63,7 +63,8 @@ void local_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, boo
 /// local_packing's fixed order: with every grain flagged, the same bits as local_packing.
 template <int D>
 void local_packing_moved(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch,
-                         const unsigned char* moved, int threads = 1, PhiMode mode = PhiMode::kLocal);
+                         const unsigned char* moved, int threads = 1, PhiMode mode = PhiMode::kLocal,
+                         PhiKernel kernel = PhiKernel::kVector);
 
 /// The horizontally averaged profile φ(z) in bins [k dz, (k+1) dz), from exact slab
 /// intersections; `profile` is resized to cover every grain.

@@ -38,6 +38,7 @@ void ProbeRowsBall(const ProbeRows3& r, std::size_t b, std::size_t e) {
   // covered measures out. 64 pairs cover most rows in one block (≈ 27 on average).
   constexpr std::size_t kBlock = 64;
   HWY_ALIGN double rj_b[kBlock], vj_b[kBlock], d2_b[kBlock], own_b[kBlock], cov_b[kBlock];
+  std::uint32_t q_b[kBlock];  // the pair of each block entry
   const V dl = hn::Set(df, r.d_large);
   for (std::size_t i = b; i < e; ++i) {
     const double ri = 0.5 * r.diameter[i];
@@ -46,18 +47,32 @@ void ProbeRowsBall(const ProbeRows3& r, std::size_t b, std::size_t e) {
     const V zero = hn::Zero(df), one = hn::Set(df, 1.0), twelve = hn::Set(df, 12.0);
     const double xi = r.x[3 * i], yi = r.x[3 * i + 1], zi = r.x[3 * i + 2];
     double own = 0.0;
-    for (std::uint32_t q0 = r.start[i]; q0 < r.start[i + 1]; q0 += kBlock) {
-      const std::size_t m = std::min<std::size_t>(kBlock, r.start[i + 1] - q0);
-      for (std::size_t k = 0; k < m; ++k) {
-        const std::uint32_t q = q0 + static_cast<std::uint32_t>(k);
-        const std::uint32_t jj = r.j[q];
-        const double* s = r.shift + 3 * r.image[q];
-        const double dx = xi - (r.x[3 * jj] + s[0]);
-        const double dy = yi - (r.x[3 * jj + 1] + s[1]);
-        const double dz = zi - (r.x[3 * jj + 2] + s[2]);
-        d2_b[k] = dx * dx + dy * dy + dz * dz;  // norm2's order
-        rj_b[k] = 0.5 * r.diameter[jj];
-        vj_b[k] = r.volume[jj];
+    const bool every = !r.moved || r.moved[i];  // else only the pairs with a moved partner
+    auto pack = [&](std::size_t k, std::uint32_t q) {
+      const std::uint32_t jj = r.j[q];
+      const double* s = r.shift + 3 * r.image[q];
+      const double dx = xi - (r.x[3 * jj] + s[0]);
+      const double dy = yi - (r.x[3 * jj + 1] + s[1]);
+      const double dz = zi - (r.x[3 * jj + 2] + s[2]);
+      d2_b[k] = dx * dx + dy * dy + dz * dz;  // norm2's order
+      rj_b[k] = 0.5 * r.diameter[jj];
+      vj_b[k] = r.volume[jj];
+    };
+    for (std::uint32_t q = r.start[i], qe = r.start[i + 1]; q < qe;) {
+      const std::uint32_t q0 = q;
+      std::size_t m = 0;
+      if (every) {  // the next kBlock pairs, in order (pair q0 + k at entry k)
+        m = std::min<std::size_t>(kBlock, qe - q0);
+        for (std::size_t k = 0; k < m; ++k) pack(k, q0 + static_cast<std::uint32_t>(k));
+        q += static_cast<std::uint32_t>(m);
+      } else {  // the next kBlock pairs with a moved partner (pair q_b[k] at entry k):
+        // every pair is packed and kept by advancing m, with no branch to mispredict
+        // (the moved partners are a scattered minority)
+        for (; q < qe && m < kBlock; ++q) {
+          q_b[m] = q;
+          pack(m, q);
+          m += r.moved[r.j[q]];
+        }
       }
       const std::size_t padded = (m + lanes - 1) / lanes * lanes;
       for (std::size_t k = m; k < padded; ++k) {  // out of every reach: masked to 0
@@ -84,10 +99,12 @@ void ProbeRowsBall(const ProbeRows3& r, std::size_t b, std::size_t e) {
       // +0, which leaves a sum of non-negative terms unchanged).
       for (std::size_t k = 0; k < m; ++k) {
         own += own_b[k];
-        r.cov[r.mirror[q0 + k]] = cov_b[k];
+        r.cov[r.mirror[every ? q0 + k : q_b[k]]] = cov_b[k];
       }
+      if (r.own_pair)
+        for (std::size_t k = 0; k < m; ++k) r.own_pair[every ? q0 + k : q_b[k]] = own_b[k];
     }
-    r.own[i] = own;
+    if (r.own) r.own[i] = own;
   }
 }
 

@@ -23,14 +23,18 @@ struct ProbeRows3 {
   const std::uint8_t* image;
   const double* shift;  ///< 3 per image code
   double d_large;
-  double* own;  ///< per grain: Σ_j |P_i ∩ grain_j| over i's own pairs
+  double* own;  ///< per grain: Σ_j |P_i ∩ grain_j| over i's own pairs (null: not written)
   double* cov;  ///< per slot: |P_j ∩ grain_i|
+  /// fluid.phi_skip_scope = "grain" (null otherwise): per grain, whether it moved; only
+  /// the pairs with a moved grain are computed (own is then left unwritten, pass null).
+  const unsigned char* moved = nullptr;
+  double* own_pair = nullptr;  ///< per pair: |P_i ∩ grain_j|, kept (null: not written)
 };
 
-/// For grains [b, e): own[i] and the slots of every pair of theirs, exactly as the scalar
-/// pass computes them. Each pair's distance and partner data are packed into a small
-/// block on the stack (no gathers), then the roots, divisions and lens polynomials run
-/// on whole vectors, the cases chosen by masks.
+/// For grains [b, e): own[i] and the slots of every pair of theirs (of every selected
+/// pair, with `moved`), exactly as the scalar pass computes them. Each pair's distance
+/// and partner data are packed into a small block on the stack (no gathers), then the
+/// roots, divisions and lens polynomials run on whole vectors, the cases chosen by masks.
 void probe_rows_ball(const ProbeRows3& r, std::size_t b, std::size_t e);
 
 /// The instruction set the dispatch chose on this CPU (e.g. "AVX3", "AVX2", "SSE4").

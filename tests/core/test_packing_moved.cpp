@@ -1,8 +1,9 @@
 // local_packing_moved (fluid.phi_skip_scope = "grain"): the probe pass over the pairs of
-// moved grains only, every other pair's terms kept. Two exact properties: with every
-// grain flagged it is local_packing bit for bit, and when only the flagged grains have
-// moved (the others exactly still) it again gives the bits of a full pass of the new
-// positions, refreshing exactly the flagged grains and their probe-list partners.
+// moved grains only, every other pair's terms kept, by the scalar and the vector kernel.
+// Two exact properties: with every grain flagged it is local_packing bit for bit, and
+// when only the flagged grains have moved (the others exactly still) it again gives the
+// bits of a full pass of the new positions, refreshing exactly the flagged grains and
+// their probe-list partners.
 #include <gtest/gtest.h>
 
 #include <set>
@@ -42,52 +43,55 @@ std::size_t differing(const Grains<D>& a, const Grains<D>& b) {
 
 template <int D>
 void check_bed() {
-  for (const bool lift : {false, true})
-    for (const PhiMode mode : {PhiMode::kLocal, PhiMode::kOthers, PhiMode::kCentres}) {
-      SCOPED_TRACE(testing::Message() << D << "D, lift " << lift << ", mode " << static_cast<int>(mode));
-      Rng rng(7);
-      const double side = D == 3 ? 3.0 : 12.0;
-      Grains<D> g = bed<D>(rng, D == 3 ? 60 : 45, side);
-      const Box<D> box = testkit::cube<D>(side);
-      NeighborLists<D> nl(kDl, probe_reach(kDl, lift), 0.3);
-      nl.build(g, box);
-      // 1. Every grain flagged: the full pass's bits.
-      Grains<D> full = g, moved = g;
-      PackingScratch sf, sm;
-      local_packing(full, nl, kDl, lift, sf, 1, mode, PhiKernel::kScalar);
-      local_packing_moved(moved, nl, kDl, lift, sm, nullptr, 1, mode);
-      EXPECT_EQ(differing(full, moved), 0u);
-      // Not vacuous: the bed spans loose and dense probes, and lift is not zero.
-      const auto [lo, hi] = std::minmax_element(full.phi.begin(), full.phi.end());
-      EXPECT_LT(*lo, 0.9);
-      EXPECT_GT(*hi, 0.3);
-      // 2. Three grains moved by the same 0.22 D (less than the skin, and not relative to
-      // one another: the lists stay valid), the others exactly still: the kept terms are exact, so a partial pass must
-      // give a full pass's bits of the new positions.
-      std::vector<unsigned char> flag(g.size(), 0);
-      for (const std::size_t i : {std::size_t{3}, std::size_t{11}, g.size() - 2}) {
-        flag[i] = 1;
-        moved.x[i][0] += 0.2;
-        moved.x[i][kZ<D>] -= 0.1;
+  // The vector kernel serves 3D, local and others, without lift; it must give the bits too.
+  for (const PhiKernel kernel : {PhiKernel::kScalar, PhiKernel::kVector})
+    for (const bool lift : {false, true})
+      for (const PhiMode mode : {PhiMode::kLocal, PhiMode::kOthers, PhiMode::kCentres}) {
+        SCOPED_TRACE(testing::Message() << D << "D, lift " << lift << ", mode " << static_cast<int>(mode)
+                                        << (kernel == PhiKernel::kVector ? ", vector" : ", scalar"));
+        Rng rng(7);
+        const double side = D == 3 ? 3.0 : 12.0;
+        Grains<D> g = bed<D>(rng, D == 3 ? 60 : 45, side);
+        const Box<D> box = testkit::cube<D>(side);
+        NeighborLists<D> nl(kDl, probe_reach(kDl, lift), 0.3);
+        nl.build(g, box);
+        // 1. Every grain flagged: the full pass's bits.
+        Grains<D> full = g, moved = g;
+        PackingScratch sf, sm;
+        local_packing(full, nl, kDl, lift, sf, 1, mode, PhiKernel::kScalar);
+        local_packing_moved(moved, nl, kDl, lift, sm, nullptr, 1, mode, kernel);
+        EXPECT_EQ(differing(full, moved), 0u);
+        // Not vacuous: the bed spans loose and dense probes, and lift is not zero.
+        const auto [lo, hi] = std::minmax_element(full.phi.begin(), full.phi.end());
+        EXPECT_LT(*lo, 0.9);
+        EXPECT_GT(*hi, 0.3);
+        // 2. Three grains moved by the same 0.22 D (less than the skin, and not relative to
+        // one another: the lists stay valid), the others exactly still: the kept terms are exact, so a partial pass
+        // must give a full pass's bits of the new positions.
+        std::vector<unsigned char> flag(g.size(), 0);
+        for (const std::size_t i : {std::size_t{3}, std::size_t{11}, g.size() - 2}) {
+          flag[i] = 1;
+          moved.x[i][0] += 0.2;
+          moved.x[i][kZ<D>] -= 0.1;
+        }
+        Grains<D> fresh = moved;
+        PackingScratch sr;
+        local_packing(fresh, nl, kDl, lift, sr, 1, mode, PhiKernel::kScalar);
+        ASSERT_GT(differing(fresh, full), 0u) << "the moves must change some φ";
+        local_packing_moved(moved, nl, kDl, lift, sm, flag.data(), 1, mode, kernel);
+        EXPECT_EQ(differing(moved, fresh), 0u);
+        // Exactly the flagged grains and their probe-list partners were refreshed.
+        std::set<std::size_t> want;
+        const PairList& list = nl.probe();
+        for (std::size_t i = 0; i < g.size(); ++i)
+          for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q)
+            if (flag[i] || flag[list.j[q]]) want.insert(i), want.insert(list.j[q]);
+        std::set<std::size_t> got;
+        for (std::size_t i = 0; i < g.size(); ++i)
+          if (sm.refreshed[i]) got.insert(i);
+        EXPECT_EQ(got, want);
+        EXPECT_LT(got.size(), g.size()) << "the test bed must have grains out of the moved grains' reach";
       }
-      Grains<D> fresh = moved;
-      PackingScratch sr;
-      local_packing(fresh, nl, kDl, lift, sr, 1, mode, PhiKernel::kScalar);
-      ASSERT_GT(differing(fresh, full), 0u) << "the moves must change some φ";
-      local_packing_moved(moved, nl, kDl, lift, sm, flag.data(), 1, mode);
-      EXPECT_EQ(differing(moved, fresh), 0u);
-      // Exactly the flagged grains and their probe-list partners were refreshed.
-      std::set<std::size_t> want;
-      const PairList& list = nl.probe();
-      for (std::size_t i = 0; i < g.size(); ++i)
-        for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q)
-          if (flag[i] || flag[list.j[q]]) want.insert(i), want.insert(list.j[q]);
-      std::set<std::size_t> got;
-      for (std::size_t i = 0; i < g.size(); ++i)
-        if (sm.refreshed[i]) got.insert(i);
-      EXPECT_EQ(got, want);
-      EXPECT_LT(got.size(), g.size()) << "the test bed must have grains out of the moved grains' reach";
-    }
 }
 
 }  // namespace

@@ -29,6 +29,8 @@ maps=(
   # Is the skip's one-step shift a bias? The two shifted rows with ten members per level.
   "skip-bias-S-1-190|S-1-quick --re-star 190 --members 10 --vary fluid.phi_skip=0,0.01"
   "skip-bias-S-3-0.29|S-3-quick --re-star 0.29 --members 10 --vary fluid.phi_skip=0,0.01"
+  # The grain scope of the skip (fluid.phi_skip_scope, issue #14) against the rows above.
+  "scope-grain-S-1-190|S-1-quick --re-star 190 --members 10 --set fluid.phi_skip=0.01 --set fluid.phi_skip_scope=grain"
 )
 if [ "$map" = list ]; then
   for m in "${maps[@]}"; do echo "${m%%|*}: sedonset threshold ${m#*|}"; done

@@ -168,9 +168,9 @@ TEST(Cli, BenchTimesASettledBed) {
   EXPECT_EQ(j.at("phi_work_fraction").get<double>(), 1.0) << r.out;
   // A bed at rest with the skip: hardly any of it (the settled bed of tests/physics
   // test_phi_skip.cpp keeps 9999 refreshes in 10 000).
-  const Result rest = cli({"bench", "S-1-quick", "--set", "system.n=60", "--set", "fluid.theta=0.02", "--set",
-                           "fluid.phi_skip=0.01", "--set", "fluid.phi_skip_scope=grain", "--settle", "100",
-                           "--seconds", "0.05", "--repeats", "1"});
+  const Result rest =
+      cli({"bench", "S-1-quick", "--set", "system.n=60", "--set", "fluid.theta=0.02", "--set", "fluid.phi_skip=0.01",
+           "--set", "fluid.phi_skip_scope=grain", "--settle", "100", "--seconds", "0.05", "--repeats", "1"});
   ASSERT_EQ(rest.code, 0) << rest.err;
   EXPECT_LT(nlohmann::json::parse(rest.out).at("phi_work_fraction").get<double>(), 0.01) << rest.out;
 }

@@ -40,6 +40,21 @@ Engine<3> copy_into(const RunPlan& plan, const Engine<3>& from) {
   return e;
 }
 
+/// Steps `e` `steps` times; every `every` steps compares its φ with a fresh refresh of
+/// the same state under `exact_plan`. Returns the largest |Δφ| seen.
+double worst_phi_error(Engine<3>& e, const RunPlan& exact_plan, int steps, int every) {
+  double worst = 0.0;
+  for (int k = 1; k <= steps; ++k) {
+    e.step();
+    if (k % every != 0) continue;
+    Engine<3> fresh = copy_into(exact_plan, e);
+    fresh.refresh_fluid();
+    for (std::size_t i = 0; i < e.grains().size(); ++i)
+      worst = std::max(worst, std::abs(e.grains().phi[i] - fresh.grains().phi[i]));
+  }
+  return worst;
+}
+
 }  // namespace
 
 /// kBed settled by the exact model.
@@ -83,15 +98,7 @@ TEST_P(PhiSkipScope, PhiIsNeverStalerThanTheMotionAllows) {
   const double skip = 0.02;
   const RunPlan exact_plan = plan_with(moving, 0.0), skip_plan = plan_with(moving, skip, GetParam());
   Engine<3> e = build_engine<3>(skip_plan, 1);
-  double worst = 0.0;
-  for (int k = 0; k < 3000; ++k) {
-    e.step();
-    if (k % 100 != 99) continue;
-    Engine<3> fresh = copy_into(exact_plan, e);
-    fresh.refresh_fluid();
-    for (std::size_t i = 0; i < e.grains().size(); ++i)
-      worst = std::max(worst, std::abs(e.grains().phi[i] - fresh.grains().phi[i]));
-  }
+  const double worst = worst_phi_error(e, exact_plan, 3000, 100);
   EXPECT_GT(e.phi_skips(), 0);
   EXPECT_GT(e.phi_refreshes(), 0);
   RecordProperty("worst_phi_error", std::to_string(worst));
@@ -119,14 +126,7 @@ TEST(PhiSkip, WithAFewGrainsMovingTheGrainScopeRefreshesOnlyTheirNeighbourhood) 
     std::vector<Vec<3>> push(g.size(), Vec<3>{});
     push[top] = Vec<3>{2.0 / g.inv_mass[top], 0.0, 0.0};
     e.set_external_force(push);
-    double worst = 0.0;
-    for (int k = 0; k < 4000; ++k) {
-      e.step();
-      if (k % 200 != 199) continue;
-      Engine<3> fresh = copy_into(exact_plan, e);
-      fresh.refresh_fluid();
-      for (std::size_t i = 0; i < g.size(); ++i) worst = std::max(worst, std::abs(g.phi[i] - fresh.grains().phi[i]));
-    }
+    const double worst = worst_phi_error(e, exact_plan, 4000, 200);
     EXPECT_LT(worst, 1.1 * skip) << scope;
     EXPECT_GT(e.phi_refreshes(), 100) << scope << ": the pushed grain must keep moving";
     return static_cast<double>(e.phi_grains_refreshed()) / static_cast<double>(e.phi_refreshes() * g.size());

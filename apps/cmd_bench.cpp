@@ -23,8 +23,7 @@ struct BenchArgs {
   double seconds = 5.0;  // wall time timed
   int repeats = 3;
   int threads = 1;
-  bool scalar_phi = false;       // the scalar probe pass instead of the vector one (A/B)
-  bool scalar_contacts = false;  // the scalar contact pass instead of the vector one (A/B)
+  bool scalar_phi = false;  // the scalar probe pass instead of the vector one (A/B)
 };
 
 /// Settles the configured bed, then times whole steps: the number users compare.
@@ -32,7 +31,6 @@ template <int D>
 int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
   RunPlan p = plan;
   if (a.scalar_phi) p.engine.fluid.phi_kernel = PhiKernel::kScalar;
-  if (a.scalar_contacts) p.engine.contact_kernel = ContactKernel::kScalar;
   Engine<D> e = build_engine<D>(p, a.threads);
   while (e.time() < a.settle) e.step();
   std::vector<double> rates;
@@ -68,10 +66,6 @@ int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
       {"threads", a.threads},
       {"settle", a.settle},
       {"phi_kernel", a.scalar_phi ? std::string("scalar") : fmt::format("vector ({})", probe_simd_target())},
-      // The vector contact pass serves frictionless round grains only.
-      {"contact_kernel", a.scalar_contacts || p.engine.friction != Friction::kNone
-                             ? std::string("scalar")
-                             : fmt::format("vector ({})", probe_simd_target())},
       {"steps_per_list_build", steps_per_build},
       {"contact_pairs_per_grain", static_cast<double>(e.lists().contact().pairs()) / static_cast<double>(plan.n)},
       {"phi_work_fraction", phi_work}};
@@ -93,8 +87,6 @@ Command bench_command() {
             c.add_option("--threads", ba->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
             c.add_flag("--scalar-phi", ba->scalar_phi,
                        "run the scalar probe pass instead of the vector one (same bits; for A/B timing)");
-            c.add_flag("--scalar-contacts", ba->scalar_contacts,
-                       "run the scalar contact pass instead of the vector one (same bits; for A/B timing)");
           },
           [ba](std::ostream& out, std::ostream& err) {
             const std::optional<RunPlan> plan = load_plan(ba->config, ba->set, err);

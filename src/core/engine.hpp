@@ -12,7 +12,6 @@
 #include "core/box.hpp"
 #include "core/contact_history.hpp"
 #include "core/contact_law.hpp"
-#include "core/contact_simd.hpp"
 #include "core/grains.hpp"
 #include "core/neighbor_list.hpp"
 #include "core/packing.hpp"
@@ -65,9 +64,6 @@ struct EngineParams {
   /// contact.damping = "relative": −γ m_ij (v_i − v_j), the whole relative velocity,
   /// instead of its normal part (frictionless grains only; no torque, as they do not spin).
   bool relative_damping = false;
-  /// Pass 1 of the contact pass for frictionless round grains (core/contact_simd.hpp):
-  /// vector code, or the scalar reference; the same bits either way.
-  ContactKernel contact_kernel = ContactKernel::kVector;
   FluidModel fluid;
 };
 
@@ -208,9 +204,6 @@ class Engine {
   void step_gear6();
   template <bool kFriction, bool kRelativeDamping = false>
   void compute_forces_with();
-  /// Pass 2 of the contact pass (the slots) and the one-grain forces: gravity, fluid, floor.
-  template <bool kFriction>
-  void finish_forces(double max_pair);
   void compute_forces_asperity();
   /// Rebuilds the lists, first re-sorting the grains into the last build's cell order
   /// when it is due.

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/contact_simd.hpp"
 #include "core/engine.hpp"
 #include "core/one_grain_forces.hpp"
 #include "core/parallel.hpp"
@@ -27,6 +26,7 @@ void Engine<D>::compute_forces() {
 template <int D>
 template <bool kFriction, bool kRelativeDamping>
 void Engine<D>::compute_forces_with() {
+  constexpr int Z = kZ<D>;
   const std::size_t n = g_.size();
   const double K = p_.normal.stiffness;
   const double gamma = p_.normal.gamma;
@@ -41,32 +41,6 @@ void Engine<D>::compute_forces_with() {
     own_torque_.resize(n);
   }
   std::vector<Vec<D>>& springs = history_.values();
-  if constexpr (!kFriction) {
-    if (p_.contact_kernel == ContactKernel::kVector) {  // the same bits, in vector code
-      const ContactRows rows{g_.x.data()->c,
-                             g_.vp.data()->c,
-                             g_.diameter.data(),
-                             list.start.data(),
-                             list.j.data(),
-                             list.mirror.data(),
-                             list.image.data(),
-                             lists_.shift(0).c,
-                             pair_inv_dij_.data(),
-                             pair_mass_.data(),
-                             K,
-                             gamma,
-                             kRelativeDamping,
-                             own_force_.data()->c,
-                             pair_force_.data()->c};
-      const int T = team_;
-      const double max_pair = parallel_max(T, static_cast<std::size_t>(T), [&](std::size_t t) {
-        const std::size_t b = block_begin(n, static_cast<int>(t), T), e = block_begin(n, static_cast<int>(t) + 1, T);
-        return D == 2 ? contact_rows_2d(rows, b, e) : contact_rows_3d(rows, b, e);
-      });
-      finish_forces<kFriction>(max_pair);
-      return;
-    }
-  }
   const double max_pair = parallel_max(team_, n, [&](std::size_t i) {
     const Vec<D> xi_pos = g_.x[i];
     const double ri = 0.5 * g_.diameter[i];
@@ -121,17 +95,7 @@ void Engine<D>::compute_forces_with() {
     if constexpr (kFriction) own_torque_[i] = ti;
     return max_xi;
   });
-  finish_forces<kFriction>(max_pair);
-}
 
-template <int D>
-template <bool kFriction>
-void Engine<D>::finish_forces(double max_pair) {
-  constexpr int Z = kZ<D>;
-  const std::size_t n = g_.size();
-  const double K = p_.normal.stiffness;
-  const double gamma = p_.normal.gamma;
-  const PairList& list = lists_.contact();
   // Pass 2 and the one-grain forces: gravity, the fluid (MODEL.md §4),
   // F_f = B1_i w + B2_i |w| w + λ (B1_i v0 + B2_i v0²) l_i ẑ, w = u_i x̂ − v_i, and the
   // floor as a mirror image, F = K (1 − 2z/D_i) − γ m_i v_z with reduced mass m_i

@@ -41,19 +41,27 @@ void Engine<D>::compute_forces_with() {
     own_torque_.resize(n);
   }
   std::vector<Vec<D>>& springs = history_.values();
-  if constexpr (!kFriction)  // every slot starts cleared; touching pairs overwrite theirs
-    parallel_for(team_, n, [&](std::size_t i) {
-      std::fill(pair_force_.begin() + list.row[i], pair_force_.begin() + list.row[i + 1], Vec<D>{});
-    });
   const double max_pair = parallel_max(team_, n, [&](std::size_t i) {
     const Vec<D> xi_pos = g_.x[i];
     const double ri = 0.5 * g_.diameter[i];
     double max_xi = 0.0;
     Vec<D> fi{};
     Spin<D> ti{};
-    // The force of touching pair q (separation d, |d|² = r2) on i; −F goes to j's slot.
-    const auto touching_pair = [&](std::uint32_t q, const Vec<D>& d, double r2) {
+    for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
       const std::uint32_t j = list.j[q];
+      Vec<D>& Fj = pair_force_[list.mirror[q]];
+      const Vec<D> d = xi_pos - (g_.x[j] + lists_.shift(list.image[q]));
+      const double rj = 0.5 * g_.diameter[j];
+      const double dij = ri + rj;
+      const double r2 = norm2(d);
+      if (r2 >= dij * dij) {
+        Fj = Vec<D>{};
+        if constexpr (kFriction) {
+          pair_torque_[list.mirror[q]] = Spin<D>{};
+          springs[q] = Vec<D>{};  // the history lives as long as the contact
+        }
+        continue;
+      }
       const double r = std::sqrt(r2);
       const Vec<D> nrm = d * (1.0 / r);
       const double xi = 1.0 - r * pair_inv_dij_[q];
@@ -69,7 +77,6 @@ void Engine<D>::compute_forces_with() {
         // (the study's R_i to first order in ξ; a_i + a_j = r exactly, so the pair's torques
         // conserve angular momentum to round-off). Its relative velocity is
         // v_c = v_i − v_j − (a_i ω_i + a_j ω_j) × n, and v_t its tangential part.
-        const double rj = 0.5 * g_.diameter[j];
         const double ai = ri * (1.0 - xi), aj = rj * (1.0 - xi);
         const Vec<D> vc = dv - spin_cross(carried_.wp[i] * ai + carried_.wp[j] * aj, nrm);
         const Vec<D> vt = vc - nrm * dot(vc, nrm);
@@ -82,44 +89,7 @@ void Engine<D>::compute_forces_with() {
         pair_torque_[list.mirror[q]] = nxf * (-aj);
       }
       fi += F;
-      pair_force_[list.mirror[q]] = -F;
-    };
-    const auto separation = [&](std::uint32_t q) { return xi_pos - (g_.x[list.j[q]] + lists_.shift(list.image[q])); };
-    if constexpr (kFriction) {
-      for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
-        const Vec<D> d = separation(q);
-        const double dij = ri + 0.5 * g_.diameter[list.j[q]];
-        const double r2 = norm2(d);
-        if (!(r2 >= dij * dij)) {
-          touching_pair(q, d, r2);
-          continue;
-        }
-        pair_force_[list.mirror[q]] = Vec<D>{};
-        pair_torque_[list.mirror[q]] = Spin<D>{};
-        springs[q] = Vec<D>{};  // the history lives as long as the contact
-      }
-    } else {
-      // Without friction a pair that does not touch only leaves its slot cleared (above),
-      // so the touching test need not be a branch: the touching pairs are gathered in list
-      // order (the index advances by the test's outcome) and only they take the root and
-      // the division. In a large bed the outcome has no pattern the branch predictor can
-      // learn. The separation is recomputed the same way, so every bit is that of one loop.
-      constexpr std::uint32_t kChunk = 32;
-      std::uint32_t hit[kChunk];
-      const std::uint32_t end = list.start[i + 1];
-      for (std::uint32_t q0 = list.start[i]; q0 < end; q0 += kChunk) {
-        const std::uint32_t q1 = std::min(end, q0 + kChunk);
-        std::uint32_t m = 0;
-        for (std::uint32_t q = q0; q < q1; ++q) {
-          const double dij = ri + 0.5 * g_.diameter[list.j[q]];
-          hit[m] = q;
-          m += norm2(separation(q)) >= dij * dij ? 0u : 1u;
-        }
-        for (std::uint32_t k = 0; k < m; ++k) {
-          const Vec<D> d = separation(hit[k]);
-          touching_pair(hit[k], d, norm2(d));
-        }
-      }
+      Fj = -F;
     }
     own_force_[i] = fi;
     if constexpr (kFriction) own_torque_[i] = ti;

@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# The onset and hysteresis studies of docs/VALIDATION.md (§d and S-8): each STUDY is one
+# `sedonset onset` or `sedonset hysteresis` run into OUT/STUDY (default runs/validation; a
+# rerun reuses every finished ramp and search, so an interrupted study resumes), its CSV
+# files then kept in docs/data/validation/STUDY-*.csv, the record the tables are made
+# from. Prints the summed wall time of its runs (core-seconds on this machine).
+#
+#   bench/validation_studies.sh STUDY [OUT]    (STUDY = list prints the studies)
+#   SEDONSET_BIN=path runs that binary instead of build/sedonset (a copy, for long
+#   background runs, so that a rebuild does not change the program under them).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+study=${1:?usage: bench/validation_studies.sh STUDY [OUT] (STUDY = list prints the studies)}
+out=${2:-runs/validation}
+bin=${SEDONSET_BIN:-build/sedonset}
+# name|command|arguments
+studies=(
+  # S-8 as the study ran it: W series of 2D frictional beds, one series per fill.
+  "S-8-quick|onset|S-8-quick"
+  "S-8-quick-fill20|onset|S-8-quick --set system.fill_height=20"
+  "S-8a-10|onset|S-8-asperity-quick"
+  "S-8a-10-067|onset|S-8-asperity-quick --set onset.theta_prep=0.067"
+  "S-8a-20|onset|S-8-asperity-quick --set system.fill_height=20"
+  "S-8a-40|onset|S-8-asperity-quick --set system.fill_height=40"
+  # §d: cessation against the large-bed limit of onset at Re* = 3.
+  "d-hysteresis|hysteresis|S-3-quick --re-star 3 --restitution 0.1,0.9 --reference S-1-quick --onset-sizes 5,10,20 --onset-members 12"
+  "d-S-1-quick-50|hysteresis|S-1-quick --re-star 3 --onset-sizes 5,10,20 --onset-members 50"
+)
+if [ "$study" = list ]; then
+  for s in "${studies[@]}"; do
+    rest=${s#*|}
+    echo "${s%%|*}: sedonset ${rest%%|*} ${rest#*|}"
+  done
+  exit 0
+fi
+cmd="" args=""
+for s in "${studies[@]}"; do
+  if [ "${s%%|*}" = "$study" ]; then
+    rest=${s#*|}
+    cmd=${rest%%|*} args=${rest#*|}
+  fi
+done
+if [ -z "$cmd" ]; then
+  echo "bench/validation_studies.sh: unknown study $study (bench/validation_studies.sh list)" >&2
+  exit 2
+fi
+[ -x "$bin" ] || make build >/dev/null
+dir="$out/$study"
+start=$(date +%s)
+# shellcheck disable=SC2086  # args is a list of words
+"$bin" "$cmd" $args --quiet --out "$dir"
+wall=$(($(date +%s) - start))
+record=docs/data/validation
+mkdir -p "$record"
+keep() {  # keep FILE NAME: copy a result into the record, never leaving half a file
+  cp "$1" "$record/$study-$2.part" && mv "$record/$study-$2.part" "$record/$study-$2"
+}
+core_s() {  # summed wall_seconds of a runs.csv
+  awk -F, 'NR == 1 { for (k = 1; k <= NF; ++k) if ($k == "wall_seconds") c = k } NR > 1 { s += $c } END { printf "%.0f", s }' "$1"
+}
+if [ "$cmd" = onset ]; then
+  keep "$dir/onset.csv" onset.csv
+  keep "$dir/weibull.csv" weibull.csv
+  core=$(core_s "$dir/runs.csv")
+else
+  keep "$dir/hysteresis.csv" hysteresis.csv
+  core=0
+  # The main set's searches and ramps, and the --reference set's in reference/.
+  for part in "" reference/; do
+    [ -d "$dir/${part}cessation" ] || continue
+    tag=${part%/}${part:+-}
+    keep "$dir/${part}cessation/threshold.csv" "${tag}threshold.csv"
+    core=$((core + $(core_s "$dir/${part}cessation/runs.csv")))
+    if [ -f "$dir/${part}onset/onset.csv" ]; then
+      keep "$dir/${part}onset/onset.csv" "${tag}onset.csv"
+      if [ -f "$dir/${part}onset/weibull.csv" ]; then keep "$dir/${part}onset/weibull.csv" "${tag}weibull.csv"; fi
+      core=$((core + $(core_s "$dir/${part}onset/runs.csv")))
+    fi
+  done
+fi
+echo "$study: ${wall} s wall this call, ${core} core-s in all; kept in $record/$study-*.csv"

@@ -24,7 +24,7 @@ studies=(
   "S-8a-40|onset|S-8-asperity-quick --set system.fill_height=40"
   # §d: cessation against the large-bed limit of onset at Re* = 3.
   "d-hysteresis|hysteresis|S-3-quick --re-star 3 --restitution 0.1,0.9 --reference S-1-quick --onset-sizes 5,10,20 --onset-members 12"
-  "d-S-1-quick-50|hysteresis|S-1-quick --re-star 3 --onset-sizes 5,10,20 --onset-members 50"
+  "d-S-1-quick-50|hysteresis|S-1-quick --re-star 3 --restitution 0.9 --onset-sizes 5,10,20 --onset-members 50"
 )
 if [ "$study" = list ]; then
   for s in "${studies[@]}"; do

@@ -53,6 +53,9 @@ case "$section" in
       "N = 800, φ skip 0.01|--set system.n=800 --set fluid.phi_skip=0.01"
       "N = 1600, φ skip 0.01|--set system.n=1600 --set fluid.phi_skip=0.01"
       "N = 3200, φ skip 0.01|--set system.n=3200 --set fluid.phi_skip=0.01"
+      # Is the fall with N the fixed cap's? Larger beds take longer to stop (VALIDATION.md
+      # §a, bench/validation_stopping.py): N = 800 with the cap × 4. Run with RUN_RE=0.3.
+      "N = 800, φ skip 0.01, run length ×4|--set system.n=800 --set fluid.phi_skip=0.01 --set run.t_max=600 --set run.t_max_advective=400"
     )
     ;;
   sensitivity)

@@ -1,0 +1,52 @@
+#!/usr/bin/env python3
+"""How the members of threshold studies stopped, level by level (docs/VALIDATION.md §a).
+
+    bench/validation_stopping.py STUDY_DIR [STUDY_DIR ...]
+
+STUDY_DIR is one threshold study (a folder holding runs.csv, e.g.
+runs/validation/convergence/N___800__phi_skip_0_01/re_0.3). For each Θ level it prints a
+Markdown row: the run cap (t_run_max, t0), how many members stopped, their mean and
+largest stopping time, and, for the members still moving at the cap, the mobile
+fraction of the grains and q* at the end (from each run's summary.json). It reads
+records only and runs nothing.
+"""
+import csv
+import json
+import os
+import statistics
+import sys
+from collections import defaultdict
+
+
+def levels(study):
+    by = defaultdict(list)
+    with open(os.path.join(study, "runs.csv"), newline="") as f:
+        for row in csv.DictReader(f):
+            with open(os.path.join(study, row["dir"], "summary.json")) as s:
+                by[float(row["theta"])].append(json.load(s))
+    return by
+
+
+def fmt(x, spec):
+    return format(x, spec) if x == x else "–"  # NaN → dash
+
+
+def main(argv):
+    if len(argv) < 2:
+        sys.exit(__doc__)
+    print("| study | N | Θ | cap (t0) | stopped | mean t_s | max t_s | moving: mobile fraction | moving: q* |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for study in argv[1:]:
+        for theta, runs in sorted(levels(study).items()):
+            stopped = [r["t_end"] for r in runs if r["status"] == "stopped"]
+            moving = [r for r in runs if r["status"] != "stopped"]
+            mean = statistics.mean(stopped) if stopped else float("nan")
+            top = max(stopped) if stopped else float("nan")
+            frac = ", ".join(f"{100 * r['mobile'] / r['n']:.0f} %" for r in moving) or "–"
+            flux = ", ".join(f"{r['q_star']:.1e}" for r in moving) or "–"
+            print(f"| {study} | {runs[0]['n']} | {theta:.4g} | {runs[0]['t_run_max']:.0f} | "
+                  f"{len(stopped)}/{len(runs)} | {fmt(mean, '.0f')} | {fmt(top, '.0f')} | {frac} | {flux} |")
+
+
+if __name__ == "__main__":
+    main(sys.argv)

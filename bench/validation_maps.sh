@@ -48,10 +48,8 @@ start=$(date +%s)
 # shellcheck disable=SC2086  # args is a list of words
 "$bin" threshold $args --out "$dir"
 wall=$(($(date +%s) - start))
-record=docs/data/validation
-mkdir -p "$record"
-for t in threshold levels; do
-  cp "$dir/$t.csv" "$record/$map-$t.csv.part" && mv "$record/$map-$t.csv.part" "$record/$map-$t.csv"
-done
-core=$(awk -F, 'NR == 1 { for (k = 1; k <= NF; ++k) if ($k == "wall_seconds") c = k } NR > 1 { s += $c } END { printf "%.0f", s }' "$dir/runs.csv")
+# shellcheck source=bench/records.sh
+. bench/records.sh
+for t in threshold levels; do keep_record "$dir/$t.csv" "$map-$t.csv"; done
+core=$(core_seconds "$dir/runs.csv")
 echo "$map: $(($(wc -l < "$dir/runs.csv") - 1)) runs, ${wall} s wall this call, ${core} core-s in all; kept in $record/$map-{threshold,levels}.csv"

@@ -50,18 +50,13 @@ start=$(date +%s)
 # shellcheck disable=SC2086  # args is a list of words
 "$bin" "$cmd" $args --quiet --out "$dir"
 wall=$(($(date +%s) - start))
-record=docs/data/validation
-mkdir -p "$record"
-keep() {  # keep FILE NAME: copy a result into the record, never leaving half a file
-  cp "$1" "$record/$study-$2.part" && mv "$record/$study-$2.part" "$record/$study-$2"
-}
-core_s() {  # summed wall_seconds of a runs.csv
-  awk -F, 'NR == 1 { for (k = 1; k <= NF; ++k) if ($k == "wall_seconds") c = k } NR > 1 { s += $c } END { printf "%.0f", s }' "$1"
-}
+# shellcheck source=bench/records.sh
+. bench/records.sh
+keep() { keep_record "$1" "$study-$2"; }
 if [ "$cmd" = onset ]; then
   keep "$dir/onset.csv" onset.csv
   keep "$dir/weibull.csv" weibull.csv
-  core=$(core_s "$dir/runs.csv")
+  core=$(core_seconds "$dir/runs.csv")
 else
   keep "$dir/hysteresis.csv" hysteresis.csv
   core=0
@@ -70,11 +65,11 @@ else
     [ -d "$dir/${part}cessation" ] || continue
     tag=${part%/}${part:+-}
     keep "$dir/${part}cessation/threshold.csv" "${tag}threshold.csv"
-    core=$((core + $(core_s "$dir/${part}cessation/runs.csv")))
+    core=$((core + $(core_seconds "$dir/${part}cessation/runs.csv")))
     if [ -f "$dir/${part}onset/onset.csv" ]; then
       keep "$dir/${part}onset/onset.csv" "${tag}onset.csv"
       if [ -f "$dir/${part}onset/weibull.csv" ]; then keep "$dir/${part}onset/weibull.csv" "${tag}weibull.csv"; fi
-      core=$((core + $(core_s "$dir/${part}onset/runs.csv")))
+      core=$((core + $(core_seconds "$dir/${part}onset/runs.csv")))
     fi
   done
 fi

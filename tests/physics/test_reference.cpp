@@ -36,16 +36,16 @@ struct Case {
 
 // Each bed runs in well under a second in a release build. Together they pass through
 // every force law, both integrators, the fluid with lift and φ, re-sorting, both stencils
-// of the list build and the onset ramp with its preparation.
+// of the list build in 3D and the onset ramp with its preparation.
 const std::vector<Case>& cases() {
   static const std::vector<Case> all = {
       {"3d-fluid-lift",
        "[system]\nn = 40\nfill_height = 3.0\n"
        "[fluid]\ntheta = 0.3\nre_star = 10.0\nlift = 0.5\n[run]\nt_max = 5.0\n"},
-      // Wide enough for the half stencil of the list build (a box of at least five cells
-      // across; the narrow beds above take the full one), and dense enough that grains
-      // have several contacts: a change of the order of the pairs in a row, which
-      // re-associates each grain's sums, changes this case's bits.
+      // Wide enough for the half stencil of the 3D list build (at least five cells across
+      // both periodic axes; the 40-grain 3D beds take the full one, the 2D beds the half
+      // one), and dense enough that grains have several contacts: a change of the order
+      // of the pairs in a row, which re-associates each grain's sums, changes its bits.
       {"3d-half-stencil",
        "[system]\nn = 200\nfill_height = 3.0\n"
        "[fluid]\ntheta = 0.1\nre_star = 10.0\n[run]\nt_max = 3.0\n"},

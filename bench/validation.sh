@@ -56,6 +56,9 @@ case "$section" in
       # Is the fall with N the fixed cap's? Larger beds take longer to stop (VALIDATION.md
       # §a, bench/validation_stopping.py): N = 800 with the cap × 4. Run with RUN_RE=0.3.
       "N = 800, φ skip 0.01, run length ×4|--set system.n=800 --set fluid.phi_skip=0.01 --set run.t_max=600 --set run.t_max_advective=400"
+      # The next length, × 16, to see whether N = 800 converges in run length (two
+      # successive ×4 steps within the bracket, issue #12 §a). Run with RUN_RE=0.3.
+      "N = 800, φ skip 0.01, run length ×16|--set system.n=800 --set fluid.phi_skip=0.01 --set run.t_max=2400 --set run.t_max_advective=1600"
     )
     ;;
   sensitivity)

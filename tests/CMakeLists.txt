@@ -54,6 +54,15 @@ if(TARGET sedonset_python)
                        "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SEDONSET_BINARY=$<TARGET_FILE:sedonset>")
 endif()
 
+# bench/validation_caps.py (VALIDATION.md §a: Θc at shorter caps from a long study's
+# runs) on a synthetic study derived by hand; the standard library only.
+if(SEDONSET_PYTHON)
+  add_test(NAME Bench.ValidationCapsRederivesShorterCaps
+           COMMAND ${SEDONSET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_validation_caps.py
+                   ${PROJECT_SOURCE_DIR}/bench)
+  set_tests_properties(Bench.ValidationCapsRederivesShorterCaps PROPERTIES LABELS unit)
+endif()
+
 # SIGTERM mid-run, then --resume: the files of the run that never stopped.
 add_test(NAME Checkpoint.SigtermThenResumeGivesIdenticalFiles
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/io/sigterm_resume.sh $<TARGET_FILE:sedonset>

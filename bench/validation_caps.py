@@ -1,0 +1,120 @@
+#!/usr/bin/env python3
+"""Θc at shorter run caps, read from the runs of one long-cap threshold study
+(docs/VALIDATION.md §a).
+
+    bench/validation_caps.py STUDY_DIR [--fractions 1,0.5,0.25,0.125,0.0625]
+
+STUDY_DIR is one threshold study (a folder holding runs.csv and threshold.csv, e.g.
+runs/validation/convergence/N___800__phi_skip_0_01__run_length_x4/re_0.3).
+
+The cap only ends a run: a member's steps, and so its stopping time t_s, are the same
+under any cap (same config, same seed). A member that stopped at t_s under the study's
+cap T would therefore have stopped under any cap c >= t_s, and would still move at the
+end of a run capped at c < t_s; a member still moving at T moves at every c <= T. So
+every level's verdict under the cap f T (f <= 1, T being each level's own cap
+t_run_max, from the members' summary.json) is known exactly from the records, and so is
+the bracket that these levels give: the largest static level below the smallest mobile
+one, Θc their geometric mean, as the threshold search reports it. The levels are those
+the long study chose, dense near its own Θc; at small f the bracket is as wide as the
+levels there leave it (state "gap" when a static level lies above a mobile one). At
+f = 1 the script re-derives the study's own result and stops with an error if it
+differs. It reads records only and runs nothing.
+
+The verdict is the study's default (study.mobile_fraction = 0.5, blown-up members not
+voting); a stop is taken as seen when t_s <= f T, which the run would have checked
+within one stop check (far below 1 % of T).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+from collections import defaultdict
+
+
+def read_levels(study):
+    """{Θ: [(status, t_stop or None, t_run_max), ...]} from runs.csv and each summary."""
+    levels = defaultdict(list)
+    with open(os.path.join(study, "runs.csv"), newline="") as f:
+        for row in csv.DictReader(f):
+            with open(os.path.join(study, row["dir"], "summary.json")) as s:
+                cap = json.load(s)["t_run_max"]
+            t_stop = float(row["t_stop"]) if row["status"] == "stopped" else None
+            levels[float(row["theta"])].append((row["status"], t_stop, cap))
+    return levels
+
+
+def mobile_at(members, fraction, mobile_fraction=0.5):
+    """The level's verdict under the cap fraction × its own cap (None: no voter)."""
+    moving = stopped = 0
+    for status, t_stop, cap in members:
+        if status == "failed":
+            continue
+        if status == "stopped" and t_stop <= fraction * cap:
+            stopped += 1
+        else:
+            moving += 1
+    voters = moving + stopped
+    if voters == 0:
+        return None
+    return moving >= mobile_fraction * voters - 1e-9
+
+
+def bracket(verdicts):
+    """(Θc, lo, hi, state) from {Θ: mobile} as the threshold search reports it."""
+    static = [t for t, m in verdicts.items() if m is False]
+    mobile = [t for t, m in verdicts.items() if m is True]
+    if not mobile:
+        return (math.nan, max(static), math.nan, "above_range")
+    if not static:
+        return (math.nan, math.nan, min(mobile), "below_range")
+    hi = min(mobile)
+    below = [t for t in static if t < hi]
+    if not below:
+        return (math.nan, math.nan, hi, "below_range")
+    lo = max(below)
+    state = "gap" if any(t > hi for t in static) else "bracketed"
+    return (math.sqrt(lo * hi), lo, hi, state)
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("study")
+    ap.add_argument("--fractions", default="1,0.5,0.25,0.125,0.0625",
+                    help="caps as fractions of the study's own (each in (0, 1])")
+    args = ap.parse_args(argv[1:])
+    fractions = [float(x) for x in args.fractions.split(",")]
+    bad = [f for f in fractions if not 0.0 < f <= 1.0]
+    if bad:
+        sys.exit(f"--fractions: {bad[0]} is out of range; every fraction must lie in (0, 1]")
+    levels = read_levels(args.study)
+
+    with open(os.path.join(args.study, "threshold.csv"), newline="") as f:
+        recorded = next(csv.DictReader(f))
+    own = bracket({t: mobile_at(m, 1.0) for t, m in levels.items()})
+    if not (math.isclose(own[1], float(recorded["theta_lo"]), rel_tol=1e-6)
+            and math.isclose(own[2], float(recorded["theta_hi"]), rel_tol=1e-6)):
+        sys.exit(f"{args.study}: re-derived bracket [{own[1]}, {own[2]}] differs from threshold.csv's "
+                 f"[{recorded['theta_lo']}, {recorded['theta_hi']}]")
+
+    print(f"Levels of {args.study} (stopping times in t0; cap = each level's own t_run_max):\n")
+    print("| Θ | cap (t0) | stopping times (– = moving at the cap) | "
+          + " | ".join(f"mobile at {f:g}·cap" for f in fractions) + " |")
+    print("|---|---|---|" + "---|" * len(fractions))
+    for theta in sorted(levels):
+        members = levels[theta]
+        times = sorted((t for _, t, _ in members if t is not None))
+        shown = ", ".join(f"{t:.0f}" for t in times) + ", –" * (len(members) - len(times))
+        cells = " | ".join({True: "yes", False: "no", None: "?"}[mobile_at(members, f)] for f in fractions)
+        print(f"| {theta:.4g} | {members[0][2]:.0f} | {shown.lstrip(', ')} | {cells} |")
+    print("\nΘc by cap:\n")
+    print("| cap | Θc | bracket | state |")
+    print("|---|---|---|---|")
+    for f in fractions:
+        tc, lo, hi, state = bracket({t: mobile_at(m, f) for t, m in levels.items()})
+        print(f"| {f:g} × | {tc:.4g} | [{lo:.4g}, {hi:.4g}] | {state} |")
+
+
+if __name__ == "__main__":
+    main(sys.argv)

@@ -1,0 +1,81 @@
+"""bench/validation_caps.py on a synthetic study whose verdicts at shorter caps are known
+by hand: the exact re-derivation that VALIDATION.md §a's cap table rests on.
+
+    python3 tests/bench/test_validation_caps.py BENCH_DIR
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+BENCH = sys.argv.pop(1) if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "..", "bench")
+SCRIPT = os.path.join(BENCH, "validation_caps.py")
+
+# Three levels of five members, each level with its own cap T (t_run_max). Stopping
+# times as fractions of T; None = still moving at T.
+LEVELS = {
+    0.1: (1000.0, [0.05, 0.1, 0.2, 0.3, 0.4]),    # static at every cap down to 1/2
+    0.2: (800.0, [0.3, 0.45, 0.8, None, None]),   # static at T (2 of 5 move), mobile at T/2
+    0.4: (600.0, [None, None, None, None, 0.9]),  # mobile at every cap
+}
+
+
+def make_study(root, lo, hi):
+    rows = ["re_star,theta,member,seed,status,stopped,t_stop,t_end,q_star,wall_seconds,dir"]
+    for theta, (cap, stops) in LEVELS.items():
+        for m, s in enumerate(stops):
+            d = f"runs/theta_{theta}/m{m:02d}"
+            os.makedirs(os.path.join(root, d))
+            with open(os.path.join(root, d, "summary.json"), "w") as f:
+                json.dump({"t_run_max": cap}, f)
+            status, t_stop, t_end = ("moving", "", cap) if s is None else ("stopped", s * cap, s * cap)
+            rows.append(f"0.3,{theta},{m},{m + 1},{status},{str(s is not None).lower()},{t_stop},{t_end},0,1,{d}")
+    with open(os.path.join(root, "runs.csv"), "w") as f:
+        f.write("\n".join(rows) + "\n")
+    with open(os.path.join(root, "threshold.csv"), "w") as f:
+        f.write(f"re_star,theta_c,theta_lo,theta_hi,state\n0.3,{(lo * hi) ** 0.5},{lo},{hi},bracketed\n")
+
+
+def run(root, *args):
+    return subprocess.run([sys.executable, SCRIPT, root, *args], capture_output=True, text=True)
+
+
+class ValidationCaps(unittest.TestCase):
+    def test_brackets_at_shorter_caps_are_the_hand_derived_ones(self):
+        with tempfile.TemporaryDirectory() as root:
+            make_study(root, 0.2, 0.4)
+            r = run(root, "--fractions", "1,0.5,0.25")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            # At T the bracket is the study's; at T/2 level 0.2 has 3 of 5 moving (mobile);
+            # at T/4 level 0.1 still has 1 of 5 moving and stays static.
+            self.assertIn("| 1 × | 0.2828 | [0.2, 0.4] | bracketed |", r.stdout)
+            self.assertIn("| 0.5 × | 0.1414 | [0.1, 0.2] | bracketed |", r.stdout)
+            self.assertIn("| 0.25 × | 0.1414 | [0.1, 0.2] | bracketed |", r.stdout)
+            self.assertIn("| 0.2 | 800 | 240, 360, 640, –, – | no | yes | yes |", r.stdout)
+
+    def test_a_cap_where_the_lowest_level_turns_mobile_is_below_range(self):
+        with tempfile.TemporaryDirectory() as root:
+            make_study(root, 0.2, 0.4)
+            r = run(root, "--fractions", "0.1")  # level 0.1: 4 of 5 still move at T/10
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("| 0.1 × | nan | [nan, 0.1] | below_range |", r.stdout)
+
+    def test_a_study_whose_records_disagree_with_its_result_is_refused(self):
+        with tempfile.TemporaryDirectory() as root:
+            make_study(root, 0.1, 0.2)  # not what its runs give
+            r = run(root)
+            self.assertNotEqual(r.returncode, 0)
+            self.assertIn("differs from threshold.csv", r.stderr)
+
+    def test_a_fraction_outside_0_1_names_the_value_and_the_range(self):
+        with tempfile.TemporaryDirectory() as root:
+            make_study(root, 0.2, 0.4)
+            r = run(root, "--fractions", "1,2")
+            self.assertNotEqual(r.returncode, 0)
+            self.assertIn("--fractions: 2.0 is out of range", r.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()

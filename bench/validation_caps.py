@@ -20,6 +20,16 @@ levels there leave it (state "gap" when a static level lies above a mobile one).
 f = 1 the script re-derives the study's own result and stops with an error if it
 differs. It reads records only and runs nothing.
 
+It also prints each level's arrest rate, read as a constant hazard: a bed near Θc creeps
+as a whole until it stops within a few per cent of its stopping time (VALIDATION.md §a),
+so its stopping time is treated as a waiting time with rate λ, estimated with the
+censored members by maximum likelihood, λ = k / E (k members stopped, E the summed time
+observed: t_s for a stopped member, the cap for one still moving), ± λ/√k (with no
+arrest, the 68 % bound λ < 1.14/E); ln 2 / λ is
+then the median stopping time, and the cap at which the level would turn mobile. The
+rate counts the time from the start, settling transient included: a model to test
+against a longer study, not a result.
+
 The verdict is the study's default (study.mobile_fraction = 0.5, blown-up members not
 voting); a stop is taken as seen when t_s <= f T, which the run would have checked
 within one stop check (far below 1 % of T).
@@ -59,6 +69,20 @@ def mobile_at(members, fraction, mobile_fraction=0.5):
     if voters == 0:
         return None
     return moving >= mobile_fraction * voters - 1e-9
+
+
+def arrest_rate(members):
+    """(k, E): members that stopped, and the summed time observed (t_s or the cap)."""
+    k, exposure = 0, 0.0
+    for status, t_stop, cap in members:
+        if status == "failed":
+            continue
+        if status == "stopped":
+            k += 1
+            exposure += t_stop
+        else:
+            exposure += cap
+    return k, exposure
 
 
 def bracket(verdicts):
@@ -108,6 +132,17 @@ def main(argv):
         shown = ", ".join(f"{t:.0f}" for t in times) + ", –" * (len(members) - len(times))
         cells = " | ".join({True: "yes", False: "no", None: "?"}[mobile_at(members, f)] for f in fractions)
         print(f"| {theta:.4g} | {members[0][2]:.0f} | {shown.lstrip(', ')} | {cells} |")
+    print("\nArrest rates (constant-hazard reading, see above):\n")
+    print("| Θ | stopped k | observed E (t0) | λ = k/E (1/t0) | median ln 2/λ (t0) | cap (t0) |")
+    print("|---|---|---|---|---|---|")
+    for theta in sorted(levels):
+        k, exposure = arrest_rate(levels[theta])
+        rate = k / exposure
+        # No arrest: λ < 1.14/E at 68 % (one-sided: exp(−λE) = 0.32), no median.
+        shown = f"{rate:.2g} ± {rate / math.sqrt(k):.2g}" if k else f"< {1.14 / exposure:.2g}"
+        median = f"{math.log(2) / rate:.0f}" if k else "–"
+        print(f"| {theta:.4g} | {k}/{len(levels[theta])} | {exposure:.0f} | {shown} | {median} | "
+              f"{levels[theta][0][2]:.0f} |")
     print("\nΘc by cap:\n")
     print("| cap | Θc | bracket | state |")
     print("|---|---|---|---|")

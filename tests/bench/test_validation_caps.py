@@ -54,6 +54,11 @@ class ValidationCaps(unittest.TestCase):
             self.assertIn("| 0.5 × | 0.1414 | [0.1, 0.2] | bracketed |", r.stdout)
             self.assertIn("| 0.25 × | 0.1414 | [0.1, 0.2] | bracketed |", r.stdout)
             self.assertIn("| 0.2 | 800 | 240, 360, 640, –, – | no | yes | yes |", r.stdout)
+            # Arrest rate of level 0.2: 3 arrests in 240 + 360 + 640 + 2 × 800 = 2840 t0, median
+            # ln 2 · 2840 / 3 = 656 t0.
+            self.assertIn("| 0.2 | 3/5 | 2840 | 0.0011 ± 0.00061 | 656 | 800 |", r.stdout)
+            # Level 0.4: 1 arrest (at 540) in 4 × 600 + 540 = 2940 t0.
+            self.assertIn("| 0.4 | 1/5 | 2940 | 0.00034 ± 0.00034 | 2038 | 600 |", r.stdout)
 
     def test_a_cap_where_the_lowest_level_turns_mobile_is_below_range(self):
         with tempfile.TemporaryDirectory() as root:

@@ -226,6 +226,11 @@ const std::vector<KeySpec>& schema() {
       real1("study.mobile_fraction", 0.5, 0.0, 1.0, true, false, "",
             "a level is mobile when at least this fraction of its members still move, a blown-up member counting as "
             "moving with study.blowup = \"mobile\" (MODEL.md §8: 0.5)"),
+      flag("study.early_verdict", false,
+           "threshold searches: a level ends once its members 0 … j − 1 decide the verdict whatever the others "
+           "would give, and the others are not run (or, if already running, not counted); the same Θc and "
+           "bracket, fewer runs, and a level's statistics (fraction moving, mean t_s, q*, the fits) from the "
+           "deciding members only"),
       choice("study.blowup", "mobile", {"mobile", "error"},
              "a run that blew up (contacts too soft for its grains' speed) is in motion and votes \"moving\" "
              "(mobile), or does not vote and a level whose every member blew up stops the study (error)"),

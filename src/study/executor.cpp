@@ -43,6 +43,13 @@ std::size_t LocalExecutor::in_flight() const {
   return submitted_ - collected_;
 }
 
+std::vector<std::size_t> LocalExecutor::withdraw(const std::vector<std::size_t>& ids) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::size_t> gone = withdraw_from(queue_, ids);
+  submitted_ -= gone.size();
+  return gone;
+}
+
 std::string LocalExecutor::describe() const {
   return fmt::format("{} worker thread{}", slots(), slots() == 1 ? "" : "s");
 }

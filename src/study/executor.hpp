@@ -1,6 +1,7 @@
 // Where a study's runs execute. A study submits RunSpecs and collects RunRecords in
 // whatever order they finish; it never depends on that order (its decisions wait for
-// whole levels), so results are the same for any number of workers.
+// whole levels, or with study.early_verdict for the members 0 … j − 1 that decide one),
+// so results are the same for any number of workers.
 //   LocalExecutor   J worker threads in this process (--jobs J).
 //   MPI             under `mpirun -np P`: rank 0 runs the study and hands runs out one at
 //                   a time to whichever rank has a free slot (dynamic load balancing: runs
@@ -8,6 +9,7 @@
 //                   runs J of them at once. Other ranks only execute (mpi_worker_main).
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <deque>
@@ -28,6 +30,9 @@ class Executor {
   virtual std::vector<RunRecord> collect(double seconds) = 0;
   /// Runs submitted and not yet collected.
   virtual std::size_t in_flight() const = 0;
+  /// Takes back the runs with these ids that no worker has started (they will never
+  /// be collected); returns their ids. Runs already started are left to finish.
+  virtual std::vector<std::size_t> withdraw(const std::vector<std::size_t>& ids) = 0;
   /// Runs that execute at the same time.
   virtual int slots() const = 0;
   virtual std::string describe() const = 0;
@@ -40,6 +45,7 @@ class LocalExecutor final : public Executor {
   void submit(RunSpec spec) override;
   std::vector<RunRecord> collect(double seconds) override;
   std::size_t in_flight() const override;
+  std::vector<std::size_t> withdraw(const std::vector<std::size_t>& ids) override;
   int slots() const override { return static_cast<int>(threads_.size()); }
   std::string describe() const override;
 
@@ -55,6 +61,16 @@ class LocalExecutor final : public Executor {
   bool stopping_ = false;
   std::vector<std::thread> threads_;
 };
+
+/// Removes from `queue` the specs whose id is in `ids`; returns the removed ids.
+inline std::vector<std::size_t> withdraw_from(std::deque<RunSpec>& queue, const std::vector<std::size_t>& ids) {
+  std::vector<std::size_t> gone;
+  auto named = [&](const RunSpec& s) { return std::find(ids.begin(), ids.end(), s.id) != ids.end(); };
+  for (const RunSpec& s : queue)
+    if (named(s)) gone.push_back(s.id);
+  queue.erase(std::remove_if(queue.begin(), queue.end(), named), queue.end());
+  return gone;
+}
 
 /// True when this process was started by mpirun/srun with more than one rank.
 bool launched_under_mpi();

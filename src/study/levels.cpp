@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace sedonset {
@@ -37,6 +38,34 @@ LevelSummary summarise_level(const std::vector<MemberResult>& members, const Ver
   mean_sem(ts, s.mean_t_stop, s.sem_t_stop);
   mean_sem(q, s.mean_q, s.sem_q);
   return s;
+}
+
+int deciding_prefix(const std::vector<MemberResult>& members, int size, const VerdictRule& rule) {
+  // Outcome by member index: +1 moving (or blown up, counted as moving), 0 stopped, −1 not
+  // voting (blown up, rule "error"), −2 not in yet.
+  std::vector<int> outcome(static_cast<std::size_t>(size), -2);
+  for (const MemberResult& m : members) {
+    if (m.key.member < 0 || m.key.member >= size) continue;
+    const std::string& s = m.record.status;
+    outcome[static_cast<std::size_t>(m.key.member)] = s == "moving" || (s == "failed" && rule.blowup_mobile) ? 1
+                                                      : s == "stopped"                                       ? 0
+                                                                                                             : -1;
+  }
+  const double f = rule.mobile_fraction;
+  int moving = 0, voters = 0;
+  for (int j = 1; j <= size; ++j) {
+    const int o = outcome[static_cast<std::size_t>(j - 1)];
+    if (o == -2) return 0;  // the prefix has a gap: wait for it
+    if (o >= 0) ++voters, moving += o;
+    if (j == size) return size;
+    // The margin of summarise_level's test, moving ≥ f · voters − 1e-9, at its worst and
+    // best over the other size − j members.
+    const double margin = moving - f * voters, rest = size - j;
+    const bool surely_mobile = margin - f * rest >= -1e-9;
+    const bool surely_static = margin + std::max(1.0 - f, 0.0) * rest < -1e-9;
+    if (voters > 0 && (surely_mobile || surely_static)) return j;
+  }
+  return size;
 }
 
 std::string verdict_text(const VerdictRule& rule) {

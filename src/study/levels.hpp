@@ -37,6 +37,15 @@ void mean_sem(const std::vector<double>& v, double& mean, double& sem);
 /// The level's counts and its verdict by `rule`.
 LevelSummary summarise_level(const std::vector<MemberResult>& members, const VerdictRule& rule = {});
 
+/// study.early_verdict: the smallest j such that members 0 … j − 1 of a level of `size`
+/// members decide its verdict by `rule` whatever the other members would give (each of
+/// them adds 1 − f or −f to "moving − f · voters", or 0 when it blew up and does not
+/// vote), with at least one voter among the j; `size` when the whole level is in and
+/// no smaller prefix decides; 0 while undecided. `members` may come in any order and hold
+/// members past the prefix. Which members decide depends on their outcomes only, never
+/// on the order they finished in, so the level is the same for any number of workers.
+int deciding_prefix(const std::vector<MemberResult>& members, int size, const VerdictRule& rule);
+
 /// The rule in words, for study.json and the logs.
 std::string verdict_text(const VerdictRule& rule);
 

@@ -96,6 +96,13 @@ class MpiExecutor final : public Executor {
   }
 
   std::size_t in_flight() const override { return submitted_ - collected_; }
+  /// Only runs still queued on rank 0 can be taken back: a run handed to a rank (rank 0's
+  /// own slots included) has started.
+  std::vector<std::size_t> withdraw(const std::vector<std::size_t>& ids) override {
+    std::vector<std::size_t> gone = withdraw_from(queue_, ids);
+    submitted_ -= gone.size();
+    return gone;
+  }
   int slots() const override { return total_; }
   std::string describe() const override { return fmt::format("{} MPI ranks, {} runs at once", free_.size(), total_); }
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -56,6 +57,19 @@ void StudyRunner::submit(const MemberKey& key) {
     return;
   }
   executor_.submit(std::move(spec));
+}
+
+void StudyRunner::withdraw_level(std::size_t group, std::size_t sequence) {
+  std::vector<std::size_t> ids;
+  for (const auto& [id, k] : keys_)
+    if (k.group == group && k.sequence == sequence) ids.push_back(id);
+  for (std::size_t id : executor_.withdraw(ids)) keys_.erase(id);
+}
+
+void StudyRunner::forget(const MemberKey& key) {
+  const std::tuple<std::size_t, std::size_t, int> k{key.group, key.sequence, key.member};
+  done_.erase(k);
+  unwritten_.erase(std::remove(unwritten_.begin(), unwritten_.end(), k), unwritten_.end());
 }
 
 std::vector<MemberResult> StudyRunner::wait() {

@@ -58,6 +58,13 @@ class StudyRunner {
   /// Waits until at least one run has finished, or the study is interrupted.
   std::vector<MemberResult> wait();
   bool interrupted() const { return interrupt_->load(); }
+  /// study.early_verdict, once a level is decided: takes back its members that no worker
+  /// has started (they never run); those already running still finish and come back
+  /// from wait(), for the caller to forget().
+  void withdraw_level(std::size_t group, std::size_t sequence);
+  /// Leaves a finished member out of runs.csv and results() (a member past the prefix
+  /// that decided its level). Its folder stays, for a later study to reuse.
+  void forget(const MemberKey& key);
   std::size_t in_flight() const { return executor_.in_flight() + ready_.size(); }
   /// Estimated runs still to be submitted, for the ETA.
   void set_remaining_estimate(std::function<std::size_t()> f) { remaining_ = std::move(f); }

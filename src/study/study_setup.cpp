@@ -138,6 +138,7 @@ StudySetup setup_study(StudyKind k, const Config& c, const StudySource& src, std
   ThresholdOptions& o = s.threshold;
   o.members = members;
   o.verdict = verdict_rule(c);
+  o.early_verdict = c.flag("study.early_verdict");
   o.search = search_settings(c);
   o.base_seed = seed;
   for (const std::string& e : validate(o.search)) errors.push_back(e);

@@ -31,21 +31,23 @@ struct Level {
 int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& opt, std::atomic<bool>* interrupt,
                   std::ostream& out, std::ostream& log) {
   const SearchSettings& ss = opt.search;
-  write_study_header(in, {{"study", "threshold"},
-                          {"source", in.source},
-                          {"overrides", in.overrides},
-                          {"re_star", opt.re_stars},
-                          {"members", opt.members},
-                          {"base_seed", opt.base_seed},
-                          {"tol", ss.tol},
-                          {"theta_lo", ss.theta_lo},
-                          {"theta_hi", ss.theta_hi},
-                          {"theta_min", ss.theta_min},
-                          {"theta_max", ss.theta_max},
-                          {"fit_levels", ss.fit_levels},
-                          {"mobile_fraction", opt.verdict.mobile_fraction},
-                          {"blowup", opt.verdict.blowup_mobile ? "mobile" : "error"},
-                          {"rule", verdict_text(opt.verdict)}});
+  nlohmann::ordered_json settings = {{"study", "threshold"},
+                                     {"source", in.source},
+                                     {"overrides", in.overrides},
+                                     {"re_star", opt.re_stars},
+                                     {"members", opt.members},
+                                     {"base_seed", opt.base_seed},
+                                     {"tol", ss.tol},
+                                     {"theta_lo", ss.theta_lo},
+                                     {"theta_hi", ss.theta_hi},
+                                     {"theta_min", ss.theta_min},
+                                     {"theta_max", ss.theta_max},
+                                     {"fit_levels", ss.fit_levels},
+                                     {"mobile_fraction", opt.verdict.mobile_fraction},
+                                     {"blowup", opt.verdict.blowup_mobile ? "mobile" : "error"},
+                                     {"rule", verdict_text(opt.verdict)}};
+  if (opt.early_verdict) settings["early_verdict"] = true;  // absent when off: older study.json files unchanged
+  write_study_header(in, settings);
 
   struct Group {
     double re_star;
@@ -83,13 +85,26 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
     for (const MemberResult& m : got) {
       Group& g = groups[m.key.group];
       Level& l = g.levels[m.key.sequence];
+      if (l.decided) {  // study.early_verdict: a member past the prefix that decided its level
+        runner.forget(m.key);
+        continue;
+      }
       l.members.push_back(m);
-      if (static_cast<int>(l.members.size()) < opt.members) continue;
+      const int deciding = opt.early_verdict ? deciding_prefix(l.members, opt.members, opt.verdict)
+                           : static_cast<int>(l.members.size()) == opt.members ? opt.members
+                                                                               : 0;
+      if (deciding == 0) continue;
       // Members arrive in whatever order the workers finish; the fits' bootstrap draws
       // by position, so put them in member order first (or the error bars would depend
       // on the number of jobs).
       std::sort(l.members.begin(), l.members.end(),
                 [](const MemberResult& a, const MemberResult& b) { return a.key.member < b.key.member; });
+      if (deciding < opt.members) {  // the level is the deciding prefix, whatever else finished
+        runner.withdraw_level(m.key.group, m.key.sequence);
+        for (std::size_t k = static_cast<std::size_t>(deciding); k < l.members.size(); ++k)
+          runner.forget(l.members[k].key);
+        l.members.resize(static_cast<std::size_t>(deciding));
+      }
       l.decided = true;
       l.summary = summarise_level(l.members, opt.verdict);
       if (!l.summary.decided) {

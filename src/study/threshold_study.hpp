@@ -29,6 +29,9 @@ struct ThresholdOptions {
   std::vector<std::vector<std::string>> column_values;
   int members = 10;
   VerdictRule verdict;  ///< study.mobile_fraction, study.blowup
+  /// study.early_verdict: a level ends as soon as its first members decide the verdict
+  /// (levels.hpp, deciding_prefix); its other members are not run, or not counted.
+  bool early_verdict = false;
   SearchSettings search;
   std::uint64_t base_seed = 1;
 };

@@ -40,6 +40,16 @@ for f in threshold.csv levels.csv shields_fits.csv study.json config.toml; do
 done
 diff <(strip "$work/local/runs.csv") <(strip "$work/mpi/runs.csv") >/dev/null || { echo "differs: runs.csv"; status=1; }
 [ -s "$work/mpi/threshold.csv" ] || { echo "no threshold.csv from the MPI run"; status=1; }
+# study.early_verdict under MPI: members still queued on rank 0 are taken back, those
+# already handed to a rank finish and are left out; the study equals the local one.
+eargs=(threshold "$work/tiny.toml" --re-star 10 --members 5 --set study.early_verdict=true --quiet --no-plot)
+"$bin" "${eargs[@]}" --jobs 2 --out "$work/elocal" >/dev/null
+"$mpirun" -np 2 --oversubscribe "$bin" "${eargs[@]}" --jobs 1 --out "$work/empi" >"$work/empi.out"
+for f in threshold.csv levels.csv study.json; do
+  cmp -s "$work/elocal/$f" "$work/empi/$f" || { echo "differs (early verdict): $f"; diff "$work/elocal/$f" "$work/empi/$f" | head; status=1; }
+done
+diff <(strip "$work/elocal/runs.csv") <(strip "$work/empi/runs.csv") >/dev/null ||
+  { echo "differs (early verdict): runs.csv"; status=1; }
 # Two studies in a row on one executor (a threshold search, then onset ramps from beds
 # prepared below its Θc): the hysteresis study.
 hargs=(hysteresis "$work/tiny.toml" --re-star 10 --restitution 0.5 --onset-members 3 --quiet --no-plot)

@@ -219,6 +219,85 @@ TEST(Study, MobileFractionSetsTheVerdict) {
   EXPECT_DOUBLE_EQ(summarise_level(level(1, 3, 1), half).fraction_moving, 0.25);
 }
 
+// Members given by outcome letters in member order: m moving, s stopped, f blew up,
+// . not in yet.
+static std::vector<MemberResult> members_of(const std::string& outcomes) {
+  std::vector<MemberResult> m;
+  for (std::size_t k = 0; k < outcomes.size(); ++k) {
+    if (outcomes[k] == '.') continue;
+    MemberResult r;
+    r.key.member = static_cast<int>(k);
+    r.record.status = outcomes[k] == 'm' ? "moving" : outcomes[k] == 's' ? "stopped" : "failed";
+    m.push_back(r);
+  }
+  return m;
+}
+
+TEST(Study, EarlyVerdictEndsALevelAtTheFirstPrefixThatDecidesIt) {
+  // Derived by hand from "mobile iff moving ≥ f · voters" over every outcome of the rest.
+  const VerdictRule half{0.5, true}, half_error{0.5, false}, four_in_five{0.8, true};
+  EXPECT_EQ(deciding_prefix(members_of("mmm"), 5, half), 3);         // 3 of 5 move whatever follows
+  EXPECT_EQ(deciding_prefix(members_of("mm"), 5, half), 0);          // 2 of 5: the rest may stop
+  EXPECT_EQ(deciding_prefix(members_of("sss"), 5, half), 3);         // at most 2 of 5 can move
+  EXPECT_EQ(deciding_prefix(members_of("mmsm"), 5, half), 4);        // 3 of 5 after four
+  EXPECT_EQ(deciding_prefix(members_of("msmsm"), 5, half), 5);       // only the whole level decides
+  EXPECT_EQ(deciding_prefix(members_of("m.mm"), 5, half), 0);        // member 1 not in: wait
+  EXPECT_EQ(deciding_prefix(members_of("mmm.s"), 5, half), 3);       // members past the prefix do not count
+  EXPECT_EQ(deciding_prefix(members_of("smmms"), 5, half), 4);       // the order finished in is irrelevant
+  EXPECT_EQ(deciding_prefix(members_of("mm"), 4, half), 2);          // a tie is mobile: 2 of 4 suffice
+  EXPECT_EQ(deciding_prefix(members_of("s"), 5, four_in_five), 0);   // 4 of 5 could still move
+  EXPECT_EQ(deciding_prefix(members_of("ss"), 5, four_in_five), 2);  // at most 3 of 5 < 0.8
+  EXPECT_EQ(deciding_prefix(members_of("fff"), 5, half), 3);         // blown up counts as moving
+  // Rule "error": a blown-up member does not vote, and a prefix without a voter decides
+  // nothing (the rest might all blow up too).
+  EXPECT_EQ(deciding_prefix(members_of("fff"), 5, half_error), 0);
+  EXPECT_EQ(deciding_prefix(members_of("fffff"), 5, half_error), 5);  // no verdict: the study stops
+  EXPECT_EQ(deciding_prefix(members_of("fmmm"), 5, half_error), 3);   // 2 of at most 4 voters: a tie at worst
+  // Each verdict is the one the whole level would give: the prefix's own summary agrees.
+  for (const std::string o : {"mmm", "sss", "mmsm", "ss"}) {
+    const VerdictRule rule = o == "ss" ? four_in_five : half;
+    const auto prefix = members_of(o);
+    EXPECT_EQ(summarise_level(prefix, rule).mobile, o == "mmm" || o == "mmsm") << o;
+  }
+}
+
+TEST(Study, EarlyVerdictGivesTheSameBracketWithFewerRunsForAnyJobs) {
+  const auto dir = testkit::temp_dir("study_early");
+  const auto cfg = tiny_config(dir).string();
+  auto study = [&](const std::string& name, const std::string& jobs, bool early) {
+    std::vector<std::string> a{"threshold", cfg,     "--re-star",           "10",      "--members", "5", "--jobs",
+                               jobs,        "--out", (dir / name).string(), "--quiet", "--no-plot"};
+    if (early) a.insert(a.end(), {"--set", "study.early_verdict=true"});
+    const auto r = cli(a);
+    EXPECT_EQ(r.code, 0) << r.err;
+  };
+  study("full", "2", false);
+  study("early1", "1", true);
+  study("early2", "2", true);
+  expect_same_study(dir / "early1", dir / "early2");
+  // threshold.csv's first seven columns (Re*, Θc, bracket, state) agree with the full
+  // study's; the runs column (the tenth) is smaller.
+  auto cells = [&](const std::string& name) {
+    std::istringstream in(read_file(dir / name / "threshold.csv"));
+    std::string line;
+    std::getline(in, line);
+    std::getline(in, line);
+    std::vector<std::string> c;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) c.push_back(x);
+    return c;
+  };
+  const auto full = cells("full"), early = cells("early1");
+  ASSERT_GE(full.size(), 10u);
+  ASSERT_GE(early.size(), 10u);
+  for (std::size_t k = 0; k < 7; ++k) EXPECT_EQ(full[k], early[k]) << "column " << k;
+  EXPECT_EQ(full[6], "bracketed");
+  EXPECT_LT(std::stoi(early[9]), std::stoi(full[9])) << "runs";
+  const std::string runs = read_file(dir / "early1" / "runs.csv");
+  EXPECT_EQ(std::count(runs.begin(), runs.end(), '\n') - 1, std::stoi(early[9])) << runs;
+  EXPECT_NE(read_file(dir / "early1" / "study.json").find("\"early_verdict\": true"), std::string::npos);
+}
+
 TEST(Study, BlownUpMembersVoteMovingByDefault) {
   // study.blowup = "mobile" (the default): a member that blew up is in motion.
   const VerdictRule rule;  // the default
@@ -308,6 +387,7 @@ class InstantExecutor final : public Executor {
   }
   std::vector<RunRecord> collect(double) override { return std::exchange(done_, {}); }
   std::size_t in_flight() const override { return done_.size(); }
+  std::vector<std::size_t> withdraw(const std::vector<std::size_t>&) override { return {}; }  // none waits
   int slots() const override { return 1; }
   std::string describe() const override { return "instant"; }
 

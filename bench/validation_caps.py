@@ -30,9 +30,11 @@ then the median stopping time, and the cap at which the level would turn mobile.
 rate counts the time from the start, settling transient included: a model to test
 against a longer study, not a result.
 
-The verdict is the study's default (study.mobile_fraction = 0.5, blown-up members not
-voting); a stop is taken as seen when t_s <= f T, which the run would have checked
-within one stop check (far below 1 % of T).
+The verdict is the study's own (study.mobile_fraction and study.blowup, from
+study.json); a stop is taken as seen when t_s <= f T, which the run would have checked
+within one stop check (far below 1 % of T). A study run with study.early_verdict holds
+only the members that decided each level: a verdict the missing members could turn is
+shown as "?" and leaves that level out of the bracket.
 """
 import argparse
 import csv
@@ -44,42 +46,55 @@ from collections import defaultdict
 
 
 def read_levels(study):
-    """{Θ: [(status, t_stop or None, t_run_max), ...]} from runs.csv and each summary."""
+    """{Θ: [(status, t_end, t_run_max), ...]} from runs.csv and each summary.json; t_end is
+    the stopping time of a stopped member and the blow-up time of a failed one."""
     levels = defaultdict(list)
     with open(os.path.join(study, "runs.csv"), newline="") as f:
         for row in csv.DictReader(f):
             with open(os.path.join(study, row["dir"], "summary.json")) as s:
                 cap = json.load(s)["t_run_max"]
-            t_stop = float(row["t_stop"]) if row["status"] == "stopped" else None
-            levels[float(row["theta"])].append((row["status"], t_stop, cap))
+            levels[float(row["theta"])].append((row["status"], float(row["t_end"]), cap))
     return levels
 
 
-def mobile_at(members, fraction, mobile_fraction=0.5):
-    """The level's verdict under the cap fraction × its own cap (None: no voter)."""
+def mobile_at(members, fraction, rule):
+    """The level's verdict under the cap fraction × its own cap, by the study's rule
+    {"size", "mobile_fraction", "blowup_mobile"}: None when it has no voter, or when
+    members missing from a level of rule["size"] (a study with study.early_verdict
+    records only the members that decided each level) could still turn it. A member that
+    blew up at t_b still moves under any cap below t_b; past it, it votes moving or not
+    at all, as study.blowup says."""
     moving = stopped = 0
-    for status, t_stop, cap in members:
-        if status == "failed":
-            continue
-        if status == "stopped" and t_stop <= fraction * cap:
+    for status, t_end, cap in members:
+        ends_before = t_end <= fraction * cap
+        if status == "stopped" and ends_before:
             stopped += 1
+        elif status == "failed" and ends_before and not rule["blowup_mobile"]:
+            continue
         else:
             moving += 1
     voters = moving + stopped
     if voters == 0:
         return None
-    return moving >= mobile_fraction * voters - 1e-9
+    f = rule["mobile_fraction"]
+    rest = max(0, rule["size"] - len(members))
+    margin = moving - f * voters  # the study's test: moving ≥ f · voters
+    if margin - f * rest >= -1e-9:
+        return True
+    if margin + (1.0 - f) * rest < -1e-9:
+        return False
+    return None
 
 
 def arrest_rate(members):
     """(k, E): members that stopped, and the summed time observed (t_s or the cap)."""
     k, exposure = 0, 0.0
-    for status, t_stop, cap in members:
+    for status, t_end, cap in members:
         if status == "failed":
             continue
         if status == "stopped":
             k += 1
-            exposure += t_stop
+            exposure += t_end
         else:
             exposure += cap
     return k, exposure
@@ -113,10 +128,17 @@ def main(argv):
     if bad:
         sys.exit(f"--fractions: {bad[0]} is out of range; every fraction must lie in (0, 1]")
     levels = read_levels(args.study)
+    with open(os.path.join(args.study, "study.json")) as f:
+        settings = json.load(f)
+    rule = {"size": settings["members"], "mobile_fraction": settings["mobile_fraction"],
+            "blowup_mobile": settings["blowup"] == "mobile"}
+    if settings.get("early_verdict"):
+        print("This study ended levels early (study.early_verdict): a level's missing members make some verdicts "
+              "at shorter caps undetermined (?), and its arrest rate counts its recorded members only.\n")
 
     with open(os.path.join(args.study, "threshold.csv"), newline="") as f:
         recorded = next(csv.DictReader(f))
-    own = bracket({t: mobile_at(m, 1.0) for t, m in levels.items()})
+    own = bracket({t: mobile_at(m, 1.0, rule) for t, m in levels.items()})
     if not (math.isclose(own[1], float(recorded["theta_lo"]), rel_tol=1e-6)
             and math.isclose(own[2], float(recorded["theta_hi"]), rel_tol=1e-6)):
         sys.exit(f"{args.study}: re-derived bracket [{own[1]}, {own[2]}] differs from threshold.csv's "
@@ -128,9 +150,9 @@ def main(argv):
     print("|---|---|---|" + "---|" * len(fractions))
     for theta in sorted(levels):
         members = levels[theta]
-        times = sorted((t for _, t, _ in members if t is not None))
+        times = sorted(t for status, t, _ in members if status == "stopped")
         shown = ", ".join(f"{t:.0f}" for t in times) + ", –" * (len(members) - len(times))
-        cells = " | ".join({True: "yes", False: "no", None: "?"}[mobile_at(members, f)] for f in fractions)
+        cells = " | ".join({True: "yes", False: "no", None: "?"}[mobile_at(members, f, rule)] for f in fractions)
         print(f"| {theta:.4g} | {members[0][2]:.0f} | {shown.lstrip(', ')} | {cells} |")
     print("\nArrest rates (constant-hazard reading, see above):\n")
     print("| Θ | stopped k | observed E (t0) | λ = k/E (1/t0) | median ln 2/λ (t0) | cap (t0) |")
@@ -147,7 +169,7 @@ def main(argv):
     print("| cap | Θc | bracket | state |")
     print("|---|---|---|---|")
     for f in fractions:
-        tc, lo, hi, state = bracket({t: mobile_at(m, f) for t, m in levels.items()})
+        tc, lo, hi, state = bracket({t: mobile_at(m, f, rule) for t, m in levels.items()})
         print(f"| {f:g} × | {tc:.4g} | [{lo:.4g}, {hi:.4g}] | {state} |")
 
 

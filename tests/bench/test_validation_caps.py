@@ -22,15 +22,25 @@ LEVELS = {
 }
 
 
-def make_study(root, lo, hi):
+def make_study(root, lo, hi, levels=None, settings=None):
+    levels = levels or LEVELS
+    study = {"members": 5, "mobile_fraction": 0.5, "blowup": "mobile"}
+    study.update(settings or {})
+    with open(os.path.join(root, "study.json"), "w") as f:
+        json.dump(study, f)
     rows = ["re_star,theta,member,seed,status,stopped,t_stop,t_end,q_star,wall_seconds,dir"]
-    for theta, (cap, stops) in LEVELS.items():
+    for theta, (cap, stops) in levels.items():
         for m, s in enumerate(stops):
             d = f"runs/theta_{theta}/m{m:02d}"
             os.makedirs(os.path.join(root, d))
             with open(os.path.join(root, d, "summary.json"), "w") as f:
                 json.dump({"t_run_max": cap}, f)
-            status, t_stop, t_end = ("moving", "", cap) if s is None else ("stopped", s * cap, s * cap)
+            if s is None:
+                status, t_stop, t_end = "moving", "", cap
+            elif isinstance(s, str):  # "b0.4": blew up at 0.4 T
+                status, t_stop, t_end = "failed", "", float(s[1:]) * cap
+            else:
+                status, t_stop, t_end = "stopped", s * cap, s * cap
             rows.append(f"0.3,{theta},{m},{m + 1},{status},{str(s is not None).lower()},{t_stop},{t_end},0,1,{d}")
     with open(os.path.join(root, "runs.csv"), "w") as f:
         f.write("\n".join(rows) + "\n")
@@ -66,6 +76,33 @@ class ValidationCaps(unittest.TestCase):
             r = run(root, "--fractions", "0.1")  # level 0.1: 4 of 5 still move at T/10
             self.assertEqual(r.returncode, 0, r.stderr)
             self.assertIn("| 0.1 × | nan | [nan, 0.1] | below_range |", r.stdout)
+
+    def test_an_early_verdict_study_leaves_what_its_missing_members_could_turn_open(self):
+        # Level 0.1 recorded only the three members that decided it (all stopped).
+        levels = {0.1: (1000.0, [0.05, 0.1, 0.2]), 0.4: (600.0, [None, None, None])}
+        with tempfile.TemporaryDirectory() as root:
+            make_study(root, 0.1, 0.4, levels, {"early_verdict": True})
+            r = run(root, "--fractions", "1,0.125")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("ended levels early", r.stdout)
+            # At T/8 two of the three have stopped: 2 stopped, 1 moving, 2 unknown: "?".
+            self.assertIn("| 0.1 | 1000 | 50, 100, 200 | no | ? |", r.stdout)
+            self.assertIn("| 0.125 × | nan | [nan, 0.4] | below_range |", r.stdout)
+
+    def test_a_blown_up_member_votes_as_study_blowup_says(self):
+        # Level 0.2: two stopped, one moving, two blown up at 0.4 T.
+        levels = {0.1: (1000.0, [0.1] * 5), 0.2: (800.0, [0.3, 0.35, None, "b0.4", "b0.4"]),
+                  0.4: (600.0, [None] * 5)}
+        with tempfile.TemporaryDirectory() as root:
+            make_study(root, 0.1, 0.2, levels)  # "mobile": 3 of 5 move
+            r = run(root, "--fractions", "1")
+            self.assertEqual(r.returncode, 0, r.stderr)
+        with tempfile.TemporaryDirectory() as root:
+            make_study(root, 0.2, 0.4, levels, {"blowup": "error"})  # 1 of 3 voters moves
+            r = run(root, "--fractions", "1,0.375")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            # Below the blow-ups' 0.4 T both still move and vote: 4 of 5 at 3/8 T.
+            self.assertIn("| 0.375 × | 0.1414 | [0.1, 0.2] | bracketed |", r.stdout)
 
     def test_a_study_whose_records_disagree_with_its_result_is_refused(self):
         with tempfile.TemporaryDirectory() as root:

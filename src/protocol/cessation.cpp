@@ -126,7 +126,8 @@ CessationResult CessationRun<D>::run() {
         if (!sample_now) take_sample();
         break;
       }
-      const bool interrupted = (hooks_.interrupt && hooks_.interrupt->load()) || e_.time() >= hooks_.stop_at - 0.5 * dt;
+      const bool interrupted = (hooks_.interrupt && hooks_.interrupt->load()) ||
+                               (hooks_.cancel && hooks_.cancel->load()) || e_.time() >= hooks_.stop_at - 0.5 * dt;
       if (interrupted) {
         if (checkpoints) checkpoint();
         r.status = RunStatus::kInterrupted;

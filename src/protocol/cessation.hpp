@@ -56,6 +56,7 @@ struct CessationHooks {
   std::function<void(const Sample&, double wall_seconds)> on_check;  ///< every check (progress)
   std::function<void()> on_frame;                                    ///< every frame_interval, and at t = 0
   const std::atomic<bool>* interrupt = nullptr;                      ///< set by a signal handler
+  const std::atomic<bool>* cancel = nullptr;                         ///< this run alone: stop as interrupted
   /// Checkpoints (run/run.cpp writes them): on_checkpoint is called at a check once
   /// checkpoint_interval t0 of simulated time or checkpoint_wall seconds have passed
   /// since the last one (0: never by that measure), and at an interruption before

@@ -152,6 +152,7 @@ RunOutcome onset_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& l
   std::optional<CessationRun<D>> prep_run;
   CessationHooks prep_hooks;
   prep_hooks.interrupt = opt.interrupt;
+  prep_hooks.cancel = opt.cancel;
   prep_hooks.stop_at = opt.stop_at;
   prep_hooks.checkpoint_interval = plan.checkpoint_interval;
   prep_hooks.checkpoint_wall = plan.checkpoint_wall;

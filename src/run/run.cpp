@@ -32,6 +32,7 @@ RunOutcome run_dim(const RunPlan& plan, const RunOptions& opt, std::ostream& log
   const bool frames = plan.cessation.frame_interval > 0.0;
   CessationHooks hooks;
   hooks.interrupt = opt.interrupt;
+  hooks.cancel = opt.cancel;
   hooks.stop_at = opt.stop_at;
   if (frames) hooks.on_frame = [&] { trajectory->stream() << xyz_frame(*engine); };
   hooks.on_sample = [&](const Sample& s) {

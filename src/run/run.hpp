@@ -29,6 +29,9 @@ struct RunOptions {
   std::filesystem::path out_dir;
   bool progress = false;  ///< progress line on the log stream
   const std::atomic<bool>* interrupt = nullptr;
+  /// This run alone (a study's early verdict, study.early_verdict): set, the cessation run
+  /// stops at its next check as if interrupted, with a checkpoint to resume from.
+  const std::atomic<bool>* cancel = nullptr;
   int threads = 1;  ///< OpenMP threads of the engine (results do not depend on it)
   /// Continue from out_dir/checkpoint.ckpt when there is one (cessation runs, onset ramps): kNever
   /// starts afresh (and removes a stale checkpoint); kIfValid resumes from a checkpoint of

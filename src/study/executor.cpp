@@ -50,6 +50,12 @@ std::vector<std::size_t> LocalExecutor::withdraw(const std::vector<std::size_t>&
   return gone;
 }
 
+void LocalExecutor::cancel(const std::vector<std::size_t>& ids) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (std::size_t id : ids)
+    if (auto it = running_.find(id); it != running_.end()) it->second->store(true);
+}
+
 std::string LocalExecutor::describe() const {
   return fmt::format("{} worker thread{}", slots(), slots() == 1 ? "" : "s");
 }
@@ -57,16 +63,19 @@ std::string LocalExecutor::describe() const {
 void LocalExecutor::work() {
   for (;;) {
     RunSpec spec;
+    std::atomic<bool> cancelled{false};  // cancel(): this run only
     {
       std::unique_lock<std::mutex> lock(mutex_);
       wake_workers_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
       if (queue_.empty()) return;  // stopping, nothing left
       spec = std::move(queue_.front());
       queue_.pop_front();
+      running_[spec.id] = &cancelled;  // in the same lock: a run is always queued or running
     }
-    RunRecord r = perform_run(spec, interrupt_);
+    RunRecord r = perform_run(spec, interrupt_, &cancelled);
     {
       std::lock_guard<std::mutex> lock(mutex_);
+      running_.erase(spec.id);
       done_.push_back(std::move(r));
     }
     wake_collector_.notify_one();

@@ -13,6 +13,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <deque>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -33,6 +34,9 @@ class Executor {
   /// Takes back the runs with these ids that no worker has started (they will never
   /// be collected); returns their ids. Runs already started are left to finish.
   virtual std::vector<std::size_t> withdraw(const std::vector<std::size_t>& ids) = 0;
+  /// Asks the started runs with these ids to stop at their next check: they come back
+  /// from collect() as interrupted (not a result), each with a checkpoint to resume from.
+  virtual void cancel(const std::vector<std::size_t>& ids) = 0;
   /// Runs that execute at the same time.
   virtual int slots() const = 0;
   virtual std::string describe() const = 0;
@@ -46,6 +50,7 @@ class LocalExecutor final : public Executor {
   std::vector<RunRecord> collect(double seconds) override;
   std::size_t in_flight() const override;
   std::vector<std::size_t> withdraw(const std::vector<std::size_t>& ids) override;
+  void cancel(const std::vector<std::size_t>& ids) override;
   int slots() const override { return static_cast<int>(threads_.size()); }
   std::string describe() const override;
 
@@ -57,6 +62,7 @@ class LocalExecutor final : public Executor {
   std::condition_variable wake_workers_, wake_collector_;
   std::deque<RunSpec> queue_;
   std::vector<RunRecord> done_;
+  std::map<std::size_t, std::atomic<bool>*> running_;  ///< id → the cancel flag of a started run
   std::size_t submitted_ = 0, collected_ = 0;
   bool stopping_ = false;
   std::vector<std::thread> threads_;

@@ -7,6 +7,8 @@
 //   kStop    0 → worker   empty: the study is over
 //   kAbort   0 → worker   empty: the study stops (an error, or Ctrl-C on rank 0): interrupt
 //                         the runs in flight now (they report "interrupted"), not hours later
+//   kCancel  0 → worker   a run id as text: stop that run alone (study.early_verdict); it
+//                         reports "interrupted"
 #include <mpi.h>
 
 #include <fmt/format.h>
@@ -21,7 +23,7 @@ namespace sedonset {
 
 namespace {
 
-enum Tag : int { kHello = 1, kTask = 2, kResult = 3, kStop = 4, kAbort = 5 };
+enum Tag : int { kHello = 1, kTask = 2, kResult = 3, kStop = 4, kAbort = 5, kCancel = 6 };
 
 bool g_mpi_initialised = false;
 
@@ -82,8 +84,10 @@ class MpiExecutor final : public Executor {
         int from = 0;
         out.push_back(record_from_json(receive_text(MPI_ANY_SOURCE, kResult, &from)));
         ++free_[static_cast<std::size_t>(from)];
+        rank_of_.erase(out.back().id);
       }
       for (RunRecord& r : local_.collect(0.0)) {
+        rank_of_.erase(r.id);
         out.push_back(std::move(r));
         ++free_[0];
       }
@@ -103,6 +107,16 @@ class MpiExecutor final : public Executor {
     submitted_ -= gone.size();
     return gone;
   }
+  void cancel(const std::vector<std::size_t>& ids) override {
+    for (std::size_t id : ids) {
+      const auto it = rank_of_.find(id);
+      if (it == rank_of_.end()) continue;  // queued (withdraw it) or already back
+      if (it->second == 0)
+        local_.cancel({id});
+      else
+        send_text(std::to_string(id), it->second, kCancel);
+    }
+  }
   int slots() const override { return total_; }
   std::string describe() const override { return fmt::format("{} MPI ranks, {} runs at once", free_.size(), total_); }
 
@@ -117,6 +131,7 @@ class MpiExecutor final : public Executor {
       if (to == free_.size() && free_[0] > 0) to = 0;
       if (to == free_.size()) return;
       --free_[to];
+      rank_of_[queue_.front().id] = static_cast<int>(to);
       if (to == 0) {
         local_.submit(std::move(queue_.front()));
       } else {
@@ -132,6 +147,7 @@ class MpiExecutor final : public Executor {
   std::vector<int> free_;
   int total_ = 0;
   std::deque<RunSpec> queue_;
+  std::map<std::size_t, int> rank_of_;  ///< id → the rank running it, for cancel()
   std::size_t submitted_ = 0, collected_ = 0;
 };
 
@@ -152,6 +168,7 @@ void worker_loop(int jobs, const std::atomic<bool>* interrupt) {
       abort.store(true);  // nothing should be running; if anything is, it stops now
       return;
     }
+    while (message_waiting(0, kCancel)) local.cancel({std::stoul(receive_text(0, kCancel))});
     bool busy = false;
     while (message_waiting(0, kTask)) {
       local.submit(spec_from_json(receive_text(0, kTask)));

@@ -34,7 +34,7 @@ RunRecord record_from_summary(std::size_t id, const nlohmann::json& j) {
 
 }  // namespace
 
-RunRecord perform_run(const RunSpec& spec, const std::atomic<bool>* interrupt) {
+RunRecord perform_run(const RunSpec& spec, const std::atomic<bool>* interrupt, const std::atomic<bool>* cancel) {
   RunRecord r;
   r.id = spec.id;
   try {
@@ -47,6 +47,7 @@ RunRecord perform_run(const RunSpec& spec, const std::atomic<bool>* interrupt) {
     RunOptions opt;
     opt.out_dir = spec.dir;
     opt.interrupt = interrupt;
+    opt.cancel = cancel;
     opt.threads = 1;
     opt.resume = RunOptions::Resume::kIfValid;  // a run interrupted earlier continues from its checkpoint
     std::ostringstream log;

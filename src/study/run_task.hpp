@@ -43,7 +43,8 @@ inline bool finished(const RunRecord& r) {
 }
 
 /// Runs the spec into its folder with one thread; never throws (errors become status "error").
-RunRecord perform_run(const RunSpec& spec, const std::atomic<bool>* interrupt);
+RunRecord perform_run(const RunSpec& spec, const std::atomic<bool>* interrupt,
+                      const std::atomic<bool>* cancel = nullptr);
 
 /// The finished record in spec.dir, if its summary.json is complete and its config.toml is
 /// exactly the one this spec would write (any change of physics or seed means a new run).

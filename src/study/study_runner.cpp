@@ -64,6 +64,12 @@ void StudyRunner::withdraw_level(std::size_t group, std::size_t sequence) {
   for (const auto& [id, k] : keys_)
     if (k.group == group && k.sequence == sequence) ids.push_back(id);
   for (std::size_t id : executor_.withdraw(ids)) keys_.erase(id);
+  // The rest have started: stopped at their next check, they come back interrupted (not
+  // a result, dropped by wait()) with a checkpoint, or finished if they beat the request.
+  ids.clear();
+  for (const auto& [id, k] : keys_)
+    if (k.group == group && k.sequence == sequence) ids.push_back(id);
+  executor_.cancel(ids);
 }
 
 void StudyRunner::forget(const MemberKey& key) {

@@ -59,8 +59,9 @@ class StudyRunner {
   std::vector<MemberResult> wait();
   bool interrupted() const { return interrupt_->load(); }
   /// study.early_verdict, once a level is decided: takes back its members that no worker
-  /// has started (they never run); those already running still finish and come back
-  /// from wait(), for the caller to forget().
+  /// has started (they never run) and stops those running at their next check (they come
+  /// back interrupted, with a checkpoint, and wait() drops them); one that finishes before
+  /// it sees the request comes back from wait() as a result, for the caller to forget().
   void withdraw_level(std::size_t group, std::size_t sequence);
   /// Leaves a finished member out of runs.csv and results() (a member past the prefix
   /// that decided its level). Its folder stays, for a later study to reuse.

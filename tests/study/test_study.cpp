@@ -9,10 +9,12 @@
 #include <algorithm>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "helpers.hpp"
 #include "io/files.hpp"
 #include "run/run.hpp"
+#include "study/executor.hpp"
 #include "study/levels.hpp"
 
 using namespace sedonset;
@@ -298,6 +300,31 @@ TEST(Study, EarlyVerdictGivesTheSameBracketWithFewerRunsForAnyJobs) {
   EXPECT_NE(read_file(dir / "early1" / "study.json").find("\"early_verdict\": true"), std::string::npos);
 }
 
+TEST(Study, ALocalExecutorWithdrawsQueuedRunsAndCancelsARunningOne) {
+  // One worker: run 0 (20 000 t0 of a mobile bed, minutes) starts, run 1 waits behind it.
+  const auto dir = testkit::temp_dir("executor_cancel");
+  std::atomic<bool> stop{false};
+  LocalExecutor ex(1, &stop);
+  for (std::size_t id = 0; id < 2; ++id)
+    ex.submit({id, kTiny, "tiny", {"run.t_max=20000", "fluid.theta=0.5"}, (dir / fmt::format("r{}", id)).string()});
+  EXPECT_EQ(ex.withdraw({1, 7}), std::vector<std::size_t>{1});  // queued: taken back; 7 is no run
+  EXPECT_EQ(ex.in_flight(), 1u);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // run 0 is under way
+  EXPECT_TRUE(ex.withdraw({0}).empty());                        // started: not taken back
+  const auto t0 = std::chrono::steady_clock::now();
+  ex.cancel({0});
+  std::vector<RunRecord> got;
+  while (got.empty() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) got = ex.collect(0.5);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].id, 0u);
+  EXPECT_EQ(got[0].status, "interrupted");  // stopped at its next check, not after 20 000 t0
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 30.0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "r0" / kCheckpointFile));  // resumable
+  EXPECT_FALSE(std::filesystem::exists(dir / "r1"));                   // never ran
+  EXPECT_EQ(ex.in_flight(), 0u);
+  EXPECT_FALSE(stop.load());  // the study itself was not interrupted
+}
+
 TEST(Study, BlownUpMembersVoteMovingByDefault) {
   // study.blowup = "mobile" (the default): a member that blew up is in motion.
   const VerdictRule rule;  // the default
@@ -388,6 +415,7 @@ class InstantExecutor final : public Executor {
   std::vector<RunRecord> collect(double) override { return std::exchange(done_, {}); }
   std::size_t in_flight() const override { return done_.size(); }
   std::vector<std::size_t> withdraw(const std::vector<std::size_t>&) override { return {}; }  // none waits
+  void cancel(const std::vector<std::size_t>&) override {}                                    // none runs
   int slots() const override { return 1; }
   std::string describe() const override { return "instant"; }
 

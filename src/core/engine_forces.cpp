@@ -167,6 +167,16 @@ void Engine<D>::compute_forces_asperity() {
         const double dij = 0.5 * (di + p_.asperity.d * g_.diameter[j]);
         Vec<D> fj{};
         Spin<D> tj{};
+        // No asperity pair can touch when the centres are further apart than both ring
+        // radii plus dij: |r| ≥ |d| − a_i − a_j. The margin (10^-9 relative, far above the
+        // rounding of r) makes every skipped pair one whose n² tests would all have failed,
+        // so the forces are bit for bit those of the full loop (zero slots, nothing added).
+        const double reach = p_.asperity.a * (g_.diameter[i] + g_.diameter[j]) + dij;
+        if (norm2(d) > reach * reach * (1.0 + 1e-9)) {
+          pair_force_[list.mirror[q]] = fj;
+          pair_torque_[list.mirror[q]] = tj;
+          continue;
+        }
         for (int k = 0; k < na; ++k) {
           const Vec<D>& oi = asp_off_[i * na + k];
           const Vec<D> vi = g_.vp[i] + spin_cross(carried_.wp[i], oi);

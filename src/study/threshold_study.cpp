@@ -22,7 +22,8 @@ namespace {
 struct Level {
   double theta = 0.0;
   std::vector<MemberResult> members;
-  bool decided = false;
+  bool reported = false;  ///< its verdict is known and given to the search
+  bool complete = false;  ///< every member it keeps is in, and summary is final
   LevelSummary summary;
 };
 
@@ -68,7 +69,7 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
   auto launch = [&](std::size_t gi) {
     Group& g = groups[gi];
     for (double theta : g.search.next()) {
-      g.levels.push_back({theta, {}, false, {}});
+      g.levels.push_back({theta, {}, false, false, {}});
       for (int m = 0; m < opt.members; ++m)
         runner.submit({gi, g.levels.size() - 1, m, g.re_star, theta, member_seed(opt.base_seed, m), {}});
     }
@@ -76,7 +77,10 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
   for (std::size_t gi = 0; gi < groups.size(); ++gi) launch(gi);
 
   auto all_done = [&] {
-    return std::all_of(groups.begin(), groups.end(), [](const Group& g) { return g.search.done(); });
+    return std::all_of(groups.begin(), groups.end(), [](const Group& g) {
+      return g.search.done() &&
+             std::all_of(g.levels.begin(), g.levels.end(), [](const Level& l) { return l.complete; });
+    });
   };
   while (!all_done()) {
     if (runner.interrupted()) return interrupted_exit(runner, in, log);
@@ -84,30 +88,42 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
     if (const std::string e = error_of(got); !e.empty()) return error_exit(runner, e, log);
     for (const MemberResult& m : got) {
       Group& g = groups[m.key.group];
-      Level& l = g.levels[m.key.sequence];
-      if (l.decided) {  // study.early_verdict: a member past the prefix that decided its level
+      const std::size_t seq = m.key.sequence;
+      if (g.levels[seq].complete) {  // study.early_verdict: a member past the prefix that decided its level
         runner.forget(m.key);
         continue;
       }
-      l.members.push_back(m);
-      const int deciding = opt.early_verdict ? deciding_prefix(l.members, opt.members, opt.verdict)
-                           : static_cast<int>(l.members.size()) == opt.members ? opt.members
-                                                                               : 0;
+      g.levels[seq].members.push_back(m);
+      // The verdict is known once members 0 … j − 1 fix it (levels.hpp): the search goes on
+      // at once, while a full level (study.early_verdict off) still waits for the rest of
+      // its members for its statistics. The verdicts, and so the levels the search
+      // chooses, are the same as if it waited for whole levels.
+      const int deciding = deciding_prefix(g.levels[seq].members, opt.members, opt.verdict);
       if (deciding == 0) continue;
-      // Members arrive in whatever order the workers finish; the fits' bootstrap draws
-      // by position, so put them in member order first (or the error bars would depend
-      // on the number of jobs).
-      std::sort(l.members.begin(), l.members.end(),
-                [](const MemberResult& a, const MemberResult& b) { return a.key.member < b.key.member; });
-      if (deciding < opt.members) {  // the level is the deciding prefix, whatever else finished
-        runner.withdraw_level(m.key.group, m.key.sequence);
-        for (std::size_t k = static_cast<std::size_t>(deciding); k < l.members.size(); ++k)
-          runner.forget(l.members[k].key);
-        l.members.resize(static_cast<std::size_t>(deciding));
+      {
+        Level& l = g.levels[seq];
+        // Members arrive in whatever order the workers finish; the fits' bootstrap draws
+        // by position, so put them in member order first (or the error bars would depend
+        // on the number of jobs).
+        std::sort(l.members.begin(), l.members.end(),
+                  [](const MemberResult& a, const MemberResult& b) { return a.key.member < b.key.member; });
+        if (opt.early_verdict && deciding < opt.members) {  // the level is the deciding prefix
+          runner.withdraw_level(m.key.group, seq);
+          for (std::size_t k = static_cast<std::size_t>(deciding); k < l.members.size(); ++k)
+            runner.forget(l.members[k].key);
+          l.members.resize(static_cast<std::size_t>(deciding));
+        }
+        if (static_cast<int>(l.members.size()) == (opt.early_verdict ? deciding : opt.members)) {
+          l.complete = true;
+          l.summary = summarise_level(l.members, opt.verdict);
+        }
+        if (l.reported) continue;
       }
-      l.decided = true;
-      l.summary = summarise_level(l.members, opt.verdict);
-      if (!l.summary.decided) {
+      const Level& l = g.levels[seq];
+      const std::vector<MemberResult> prefix(l.members.begin(), l.members.begin() + deciding);
+      const LevelSummary s = summarise_level(prefix, opt.verdict);  // launch() may grow g.levels and move l
+      const int members_in = static_cast<int>(l.members.size());
+      if (!s.decided) {
         interrupt->store(true);
         return error_exit(runner,
                           fmt::format("every run at {}Re* = {:g}, Θ = {:g} blew up (status failed) and study.blowup = "
@@ -118,15 +134,18 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
                                       grouped ? opt.labels[m.key.group] + ", " : "", g.re_star, l.theta),
                           log);
       }
-      const LevelSummary s = l.summary;  // launch() may grow g.levels and move l
+      g.levels[seq].reported = true;
       g.search.report(s.theta, s.mobile);
       launch(m.key.group);
       runner.note(fmt::format(
-          "{}Re* = {:<8g} Θ = {:<10.5g} {} ({}/{} moving{})  bracket [{}, {}]{}",
+          "{}Re* = {:<8g} Θ = {:<10.5g} {} ({}/{} moving{}{})  bracket [{}, {}]{}",
           grouped ? opt.labels[m.key.group] + ": " : "", g.re_star, s.theta, s.mobile ? "mobile" : "static", s.moving,
           s.moving + s.stopped,
           s.failed ? fmt::format(", {} blew up{}", s.failed, opt.verdict.blowup_mobile ? ", counted as moving" : "")
                    : "",
+          !opt.early_verdict && deciding < opt.members
+              ? fmt::format("; decided by members 0–{}, {} of {} in", deciding - 1, members_in, opt.members)
+              : "",
           g.search.theta_lo() > 0 ? fmt::format("{:.5g}", g.search.theta_lo()) : "–",
           g.search.theta_hi() > 0 ? fmt::format("{:.5g}", g.search.theta_hi()) : "–",
           g.search.done() ? fmt::format("  → Θc = {:.4g}", g.search.theta_c()) : ""));

@@ -16,6 +16,7 @@
 #include "run/run.hpp"
 #include "study/executor.hpp"
 #include "study/levels.hpp"
+#include "study/threshold_study.hpp"
 
 using namespace sedonset;
 using testkit::cli;
@@ -323,6 +324,87 @@ TEST(Study, ALocalExecutorWithdrawsQueuedRunsAndCancelsARunningOne) {
   EXPECT_FALSE(std::filesystem::exists(dir / "r1"));                   // never ran
   EXPECT_EQ(ex.in_flight(), 0u);
   EXPECT_FALSE(stop.load());  // the study itself was not interrupted
+}
+
+namespace {
+// Returns one run at a time, oldest first, without running it: moving when its Θ is
+// above 0.2, stopped otherwise. Remembers, at each submit, the Θ values still pending.
+class OneAtATimeExecutor final : public Executor {
+ public:
+  void submit(RunSpec spec) override {
+    // A level submitted while one submitted before the last collect still has members
+    // pending: the search went on before that level was whole.
+    for (std::size_t k = 0; k < pending_.size(); ++k)
+      if (stamp_[k] < collects_ && theta_of(pending_[k]) != theta_of(spec)) went_on_early = true;
+    pending_.push_back(spec);
+    stamp_.push_back(collects_);
+  }
+  std::vector<RunRecord> collect(double) override {
+    if (pending_.empty()) return {};
+    const RunSpec spec = pending_.front();
+    pending_.erase(pending_.begin());
+    stamp_.erase(stamp_.begin());
+    ++collects_;
+    RunRecord r;
+    r.id = spec.id;
+    const bool moving = theta_of(spec) > 0.2;
+    r.status = moving ? "moving" : "stopped";
+    r.t_stop = moving ? -1.0 : 1.0;
+    r.t_end = 1.0;
+    return {r};
+  }
+  std::size_t in_flight() const override { return pending_.size(); }
+  std::vector<std::size_t> withdraw(const std::vector<std::size_t>&) override { return {}; }
+  void cancel(const std::vector<std::size_t>&) override {}
+  int slots() const override { return 1; }
+  std::string describe() const override { return "one at a time"; }
+  bool went_on_early = false;
+
+ private:
+  static double theta_of(const RunSpec& s) {
+    for (const std::string& o : s.overrides)
+      if (o.rfind("fluid.theta=", 0) == 0) return std::stod(o.substr(12));
+    return 0.0;
+  }
+  std::vector<RunSpec> pending_;
+  std::vector<int> stamp_;  ///< collects_ when each pending spec was submitted
+  int collects_ = 0;
+};
+}  // namespace
+
+TEST(Study, TheSearchGoesOnOnceALevelsVerdictIsFixedAndStillKeepsWholeLevels) {
+  // Full levels (study.early_verdict off): three of five members decide each level here,
+  // so the next level is submitted while its last two members are still pending, yet
+  // every level keeps all five members and the search ends where the whole levels put it.
+  const auto dir = testkit::temp_dir("study_goes_on");
+  StudyInput in;
+  in.config_text = kTiny;
+  in.source = "tiny";
+  in.out = dir / "s";
+  in.quiet = true;
+  in.plot = false;
+  ThresholdOptions opt;
+  opt.re_stars = {10.0};
+  opt.members = 5;
+  opt.search.theta_lo = 0.05;
+  opt.search.theta_hi = 0.5;
+  opt.search.tol = 0.1;
+  std::atomic<bool> stop{false};
+  std::ostringstream out, log;
+  OneAtATimeExecutor ex;
+  ASSERT_EQ(run_threshold(ex, in, opt, &stop, out, log), 0) << log.str();
+  EXPECT_TRUE(ex.went_on_early);  // a new level while the last one's members were pending
+  // Θ above 0.2 moves: 0.05 and 0.5, then bisection down to [0.196, 0.211], each level
+  // with all five members in its counts.
+  const std::string levels = read_file(in.out / "levels.csv");
+  EXPECT_EQ(levels,
+            "re_star,theta,members,moving,stopped,failed,fraction_moving,mobile,mean_t_stop,sem_t_stop,"
+            "mean_q_moving,sem_q_moving\n"
+            "10,0.05,5,0,5,0,0,false,1,0,,\n10,0.5,5,5,0,0,1,true,,,0,0\n10,0.158113883,5,0,5,0,0,false,1,0,,\n"
+            "10,0.2811706626,5,5,0,0,1,true,,,0,0\n10,0.2108482517,5,5,0,0,1,true,,,0,0\n"
+            "10,0.1825870636,5,0,5,0,0,false,1,0,,\n10,0.1962094879,5,0,5,0,0,false,1,0,,\n");
+  const std::string t = read_file(in.out / "threshold.csv");
+  EXPECT_NE(t.find(",bracketed,5,7,35,"), std::string::npos) << t;  // 7 levels × 5 members
 }
 
 TEST(Study, BlownUpMembersVoteMovingByDefault) {

@@ -228,7 +228,7 @@ const std::vector<KeySpec>& schema() {
             "moving with study.blowup = \"mobile\" (MODEL.md §8: 0.5)"),
       flag("study.early_verdict", false,
            "threshold searches: a level ends once its members 0 … j − 1 decide the verdict whatever the others "
-           "would give, and the others are not run (or, if already running, not counted); the same Θc and "
+           "would give, and the others are not run (or stopped at their next check if running); the same Θc and "
            "bracket, fewer runs, and a level's statistics (fraction moving, mean t_s, q*, the fits) from the "
            "deciding members only"),
       choice("study.blowup", "mobile", {"mobile", "error"},

@@ -5,7 +5,8 @@
     bench/validation_caps.py STUDY_DIR [--fractions 1,0.5,0.25,0.125,0.0625]
 
 STUDY_DIR is one threshold study (a folder holding runs.csv and threshold.csv, e.g.
-runs/validation/convergence/N___800__phi_skip_0_01__run_length_x4/re_0.3).
+runs/validation/convergence/N___800__phi_skip_0_01__run_length_x4/re_0.3), or a sweep
+of fixed levels (`sedonset sweep`, one Re*), whose arrest rates it reads the same way.
 
 The cap only ends a run: a member's steps, and so its stopping time t_s, are the same
 under any cap (same config, same seed). A member that stopped at t_s under the study's
@@ -136,13 +137,17 @@ def main(argv):
         print("This study ended levels early (study.early_verdict): a level's missing members make some verdicts "
               "at shorter caps undetermined (?), and its arrest rate counts its recorded members only.\n")
 
-    with open(os.path.join(args.study, "threshold.csv"), newline="") as f:
-        recorded = next(csv.DictReader(f))
-    own = bracket({t: mobile_at(m, 1.0, rule) for t, m in levels.items()})
-    if not (math.isclose(own[1], float(recorded["theta_lo"]), rel_tol=1e-6)
-            and math.isclose(own[2], float(recorded["theta_hi"]), rel_tol=1e-6)):
-        sys.exit(f"{args.study}: re-derived bracket [{own[1]}, {own[2]}] differs from threshold.csv's "
-                 f"[{recorded['theta_lo']}, {recorded['theta_hi']}]")
+    recorded_path = os.path.join(args.study, "threshold.csv")
+    if os.path.exists(recorded_path):  # a threshold study: check the re-derivation against its result
+        with open(recorded_path, newline="") as f:
+            recorded = next(csv.DictReader(f))
+        own = bracket({t: mobile_at(m, 1.0, rule) for t, m in levels.items()})
+        if not (math.isclose(own[1], float(recorded["theta_lo"]), rel_tol=1e-6)
+                and math.isclose(own[2], float(recorded["theta_hi"]), rel_tol=1e-6)):
+            sys.exit(f"{args.study}: re-derived bracket [{own[1]}, {own[2]}] differs from threshold.csv's "
+                     f"[{recorded['theta_lo']}, {recorded['theta_hi']}]")
+    else:  # a sweep (fixed levels, `sedonset sweep`): nothing to check against
+        print("No threshold.csv: a sweep's fixed levels, read the same way.\n")
 
     print(f"Levels of {args.study} (stopping times in t0; cap = each level's own t_run_max):\n")
     print("| Θ | cap (t0) | stopping times (– = moving at the cap) | "

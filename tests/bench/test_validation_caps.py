@@ -104,6 +104,15 @@ class ValidationCaps(unittest.TestCase):
             # Below the blow-ups' 0.4 T both still move and vote: 4 of 5 at 3/8 T.
             self.assertIn("| 0.375 × | 0.1414 | [0.1, 0.2] | bracketed |", r.stdout)
 
+    def test_a_sweep_without_threshold_csv_is_read_the_same_way(self):
+        with tempfile.TemporaryDirectory() as root:
+            make_study(root, 0.2, 0.4)
+            os.remove(os.path.join(root, "threshold.csv"))
+            r = run(root, "--fractions", "1")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("a sweep's fixed levels", r.stdout)
+            self.assertIn("| 0.2 | 3/5 | 2840 | 0.0011 ± 0.00061 | 656 | 800 |", r.stdout)
+
     def test_a_study_whose_records_disagree_with_its_result_is_refused(self):
         with tempfile.TemporaryDirectory() as root:
             make_study(root, 0.1, 0.2)  # not what its runs give

@@ -158,6 +158,9 @@ void worker_loop(int jobs, const std::atomic<bool>* interrupt) {
   LocalExecutor local(jobs, &abort);
   MPI_Send(&jobs, 1, MPI_INT, 0, kHello, MPI_COMM_WORLD);
   for (;;) {
+    // Cancels first: one sent for a run that finished meanwhile must not be left unread
+    // when kStop follows it.
+    while (message_waiting(0, kCancel)) local.cancel({std::stoul(receive_text(0, kCancel))});
     if (interrupt && interrupt->load()) abort.store(true);
     if (message_waiting(0, kAbort)) {
       receive_text(0, kAbort);
@@ -168,7 +171,6 @@ void worker_loop(int jobs, const std::atomic<bool>* interrupt) {
       abort.store(true);  // nothing should be running; if anything is, it stops now
       return;
     }
-    while (message_waiting(0, kCancel)) local.cancel({std::stoul(receive_text(0, kCancel))});
     bool busy = false;
     while (message_waiting(0, kTask)) {
       local.submit(spec_from_json(receive_text(0, kTask)));

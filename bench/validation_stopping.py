@@ -9,6 +9,12 @@ Markdown row: the run cap (t_run_max, t0), how many members stopped, their mean 
 largest stopping time, and, for the members still moving at the cap, the mobile
 fraction of the grains and q* at the end (from each run's summary.json). It reads
 records only and runs nothing.
+
+    bench/validation_stopping.py --arrests STUDY_DIR [STUDY_DIR ...]
+
+prints instead, for every member that stopped after 400 t0, how it stopped (from its
+timeseries.csv): the last time more than half its grains were mobile, as a fraction of
+its stopping time t_s, and its mean q* over 0.25–0.5 t_s and 0.75–0.95 t_s.
 """
 import csv
 import json
@@ -31,9 +37,31 @@ def fmt(x, spec):
     return format(x, spec) if x == x else "–"  # NaN → dash
 
 
+def arrests(studies):
+    print("| study | Θ | member | t_s (t0) | over half mobile until (· t_s) | q* over 0.25–0.5 t_s | q* over 0.75–0.95 t_s |")
+    print("|---|---|---|---|---|---|---|")
+    for study in studies:
+        with open(os.path.join(study, "runs.csv"), newline="") as f:
+            rows = [r for r in csv.DictReader(f) if r["status"] == "stopped" and float(r["t_stop"]) > 400]
+        for r in rows:
+            t_s = float(r["t_stop"])
+            with open(os.path.join(study, r["dir"], "timeseries.csv"), newline="") as f:
+                series = [(float(x["t"]), float(x["q_star"]), float(x["mobile"])) for x in csv.DictReader(f)]
+            n = max(m for _, _, m in series)
+            last = max((t for t, _, m in series if m > 0.5 * n), default=float("nan"))
+
+            def mean_q(a, b):
+                q = [v for t, v, _ in series if a * t_s <= t <= b * t_s]
+                return statistics.mean(q) if q else float("nan")
+            print(f"| {study} | {float(r['theta']):.4g} | {r['member']} | {t_s:.0f} | {last / t_s:.3f} | "
+                  f"{mean_q(0.25, 0.5):.1e} | {mean_q(0.75, 0.95):.1e} |")
+
+
 def main(argv):
     if len(argv) < 2:
         sys.exit(__doc__)
+    if argv[1] == "--arrests":
+        return arrests(argv[2:])
     print("| study | N | Θ | cap (t0) | stopped | mean t_s | max t_s | moving: mobile fraction | moving: q* |")
     print("|---|---|---|---|---|---|---|---|---|")
     for study in argv[1:]:

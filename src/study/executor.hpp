@@ -1,7 +1,7 @@
 // Where a study's runs execute. A study submits RunSpecs and collects RunRecords in
 // whatever order they finish; it never depends on that order (its decisions wait for
-// whole levels, or with study.early_verdict for the members 0 … j − 1 that decide one),
-// so results are the same for any number of workers.
+// the members 0 … j − 1 that fix a level's verdict, levels.hpp), so results are the same
+// for any number of workers.
 //   LocalExecutor   J worker threads in this process (--jobs J).
 //   MPI             under `mpirun -np P`: rank 0 runs the study and hands runs out one at
 //                   a time to whichever rank has a free slot (dynamic load balancing: runs
@@ -32,7 +32,7 @@ class Executor {
   /// Runs submitted and not yet collected.
   virtual std::size_t in_flight() const = 0;
   /// Takes back the runs with these ids that no worker has started (they will never
-  /// be collected); returns their ids. Runs already started are left to finish.
+  /// be collected); returns their ids. Runs already started are left alone (cancel()).
   virtual std::vector<std::size_t> withdraw(const std::vector<std::size_t>& ids) = 0;
   /// Asks the started runs with these ids to stop at their next check: they come back
   /// from collect() as interrupted (not a result), each with a checkpoint to resume from.

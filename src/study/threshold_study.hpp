@@ -30,7 +30,8 @@ struct ThresholdOptions {
   int members = 10;
   VerdictRule verdict;  ///< study.mobile_fraction, study.blowup
   /// study.early_verdict: a level ends as soon as its first members decide the verdict
-  /// (levels.hpp, deciding_prefix); its other members are not run, or not counted.
+  /// (levels.hpp, deciding_prefix); its other members are not run, or stopped and not
+  /// counted. (Off, the search still goes on from that moment; the level waits for all.)
   bool early_verdict = false;
   SearchSettings search;
   std::uint64_t base_seed = 1;

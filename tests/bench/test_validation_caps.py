@@ -1,5 +1,6 @@
-"""bench/validation_caps.py on a synthetic study whose verdicts at shorter caps are known
-by hand: the exact re-derivation that VALIDATION.md §a's cap table rests on.
+"""bench/validation_caps.py (and bench/early_verdict_savings.py) on a synthetic study
+whose verdicts at shorter caps are known by hand: the exact re-derivation that
+VALIDATION.md §a's cap table rests on.
 
     python3 tests/bench/test_validation_caps.py BENCH_DIR
 """
@@ -112,6 +113,17 @@ class ValidationCaps(unittest.TestCase):
             self.assertEqual(r.returncode, 0, r.stderr)
             self.assertIn("a sweep's fixed levels", r.stdout)
             self.assertIn("| 0.2 | 3/5 | 2840 | 0.0011 ± 0.00061 | 656 | 800 |", r.stdout)
+
+    def test_early_verdict_savings_sums_the_members_past_each_deciding_prefix(self):
+        # Every run costs 1 s (make_study). At its own cap each level is decided by its
+        # first three members: 0.1 and 0.2 by three stopped, 0.4 by three moving, so two
+        # members of each (6 of 15 s) ran past the decision.
+        with tempfile.TemporaryDirectory() as root:
+            make_study(root, 0.2, 0.4)
+            r = subprocess.run([sys.executable, os.path.join(BENCH, "early_verdict_savings.py"), root],
+                               capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn(f"| {root} | 15 | 6 (40 %) |", r.stdout)
 
     def test_a_study_whose_records_disagree_with_its_result_is_refused(self):
         with tempfile.TemporaryDirectory() as root:

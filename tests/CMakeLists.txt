@@ -8,6 +8,10 @@ function(sedonset_test name label)
   target_link_libraries(${name} PRIVATE sedonset_cli GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/apps ${PROJECT_SOURCE_DIR}/tests)
   target_compile_options(${name} PRIVATE ${SEDONSET_WARNINGS})
+  # Four test files per compiled unit: gtest, nlohmann-json and the helpers are parsed
+  # once per unit, not once per file (the ASan build is CI's longest step). Names at file
+  # scope must therefore differ between test files, anonymous namespaces included.
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
   # testkit::temp_dir: per build, so that two builds' tests can run at once.
   target_compile_definitions(${name} PRIVATE SEDONSET_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}

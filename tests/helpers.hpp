@@ -17,6 +17,9 @@
 
 namespace sedonset::testkit {
 
+/// D_l of the probe tests: the probe adds D_l to the grain radius.
+inline constexpr double kDl = 1.2;
+
 /// Contacts only: no gravity, no floor, no fluid.
 inline EngineParams bare_params(double e_n, double stiffness = 5000.0, int steps_per_collision = 30) {
   EngineParams p;

@@ -18,7 +18,7 @@ using geometry::measure;
 
 namespace {
 
-constexpr double kDl = 1.2;  // the probe adds D_l to the grain radius
+using testkit::kDl;
 
 template <int D>
 void compute(Grains<D>& g, const Box<D>& box, bool lift = false, PhiMode mode = PhiMode::kLocal) {

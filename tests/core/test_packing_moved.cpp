@@ -17,7 +17,7 @@ using namespace sedonset;
 
 namespace {
 
-constexpr double kDl = 1.2;
+using testkit::kDl;
 
 /// A dense polydisperse bed in a small periodic box (grains meet their own images), some
 /// grains within a probe radius of the floor.

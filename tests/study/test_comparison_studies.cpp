@@ -17,7 +17,7 @@ using testkit::cli;
 
 namespace {
 
-const std::string kTiny = testkit::tiny_bed(
+const std::string kTinyComparison = testkit::tiny_bed(
     "theta = 0.1\n",
     "[run]\nt_max = 40.0\n"
     "[onset]\ndwell = 2.0\nhold_max = 15.0\ntheta_max = 0.8\n"
@@ -35,7 +35,7 @@ double num(const std::map<std::string, std::string>& r, const char* k) { return 
 
 TEST(LiftStudy, LiftLowersTheThresholdAndGivesAPositiveConstant) {
   const auto dir = testkit::temp_dir("lift_study");
-  const auto cfg = write_config(dir, "tiny.toml", kTiny).string();
+  const auto cfg = write_config(dir, "tiny.toml", kTinyComparison).string();
   const auto r = cli({"lift", cfg, "--re-star", "1,10", "--lambda", "0,2", "--out", (dir / "l").string(), "--quiet",
                       "--no-plot", "--jobs", "2"});
   ASSERT_EQ(r.code, 0) << r.err;
@@ -92,8 +92,8 @@ TEST(LiftStudy, LiftLowersTheThresholdAndGivesAPositiveConstant) {
 
 TEST(HysteresisStudy, OnsetAboveCessationForBothConfigs) {
   const auto dir = testkit::temp_dir("hysteresis_study");
-  const auto cfg = write_config(dir, "tiny.toml", kTiny).string();
-  std::string quad = kTiny;
+  const auto cfg = write_config(dir, "tiny.toml", kTinyComparison).string();
+  std::string quad = kTinyComparison;
   quad.replace(quad.find("\"linear\""), 8, "\"quadratic\"");
   quad.replace(quad.find("restitution = 0.5"), 17, "restitution = 0.9");
   const auto ref = write_config(dir, "quad.toml", quad).string();
@@ -132,7 +132,7 @@ TEST(HysteresisStudy, SeveralOnsetSizesGiveTheJointWeibullThreshold) {
   // carries the joint Weibull fit's Θc over them (the large-bed limit of onset, MODEL.md §8),
   // the same number as the onset step's own weibull.csv; with one size it stays empty.
   const auto dir = testkit::temp_dir("hysteresis_sizes");
-  const auto cfg = write_config(dir, "tiny.toml", kTiny).string();
+  const auto cfg = write_config(dir, "tiny.toml", kTinyComparison).string();
   const auto r = cli({"hysteresis", cfg, "--re-star", "10", "--restitution", "0.5", "--onset-members", "4",
                       "--onset-sizes", "6,12", "--out", (dir / "h").string(), "--quiet", "--no-plot", "--jobs", "2"});
   ASSERT_EQ(r.code, 0) << r.err;
@@ -153,7 +153,7 @@ TEST(StudyPlots, TheNewStudiesDrawTheirFigures) {
   // files its study wrote (the study tests above run with --no-plot).
   if (std::string(SEDONSET_PYTHON).empty()) GTEST_SKIP() << "no python3 with matplotlib";
   const auto dir = testkit::temp_dir("study_plots_new");
-  const auto cfg = write_config(dir, "tiny.toml", kTiny).string();
+  const auto cfg = write_config(dir, "tiny.toml", kTinyComparison).string();
   ASSERT_EQ(
       cli({"lift", cfg, "--re-star", "10", "--lambda", "0,2", "--tol", "0.6", "--out", (dir / "l").string(), "--quiet"})
           .code,
@@ -177,7 +177,7 @@ TEST(VaryStudy, EachGroupIsTheStudyWithThatSetting) {
   // with the same keys --set gives (same seeds, same verdicts), and every CSV must carry
   // a column per varied key.
   const auto dir = testkit::temp_dir("vary_study");
-  const auto cfg = write_config(dir, "tiny.toml", kTiny).string();
+  const auto cfg = write_config(dir, "tiny.toml", kTinyComparison).string();
   const auto r = cli({"threshold", cfg, "--re-star", "10", "--vary", "contact.restitution=0.2,0.8", "--vary",
                       "fluid.phi=local,layer", "--out", (dir / "v").string(), "--quiet", "--no-plot", "--jobs", "2"});
   ASSERT_EQ(r.code, 0) << r.err;
@@ -226,7 +226,7 @@ TEST(VaryStudy, EachGroupIsTheStudyWithThatSetting) {
 
 TEST(VaryStudy, BadVaryArgumentsReadLikeConfigErrors) {
   const auto dir = testkit::temp_dir("vary_bad");
-  const auto cfg = write_config(dir, "tiny.toml", kTiny).string();
+  const auto cfg = write_config(dir, "tiny.toml", kTinyComparison).string();
   auto err_of = [&](std::vector<std::string> extra) {
     std::vector<std::string> a = {"threshold", cfg, "--out", (dir / "x").string(), "--quiet", "--no-plot"};
     a.insert(a.end(), extra.begin(), extra.end());

@@ -22,14 +22,14 @@ namespace {
 
 // 2D frictionless disks, linear drag at Re* = 10, beds of 3 D fill; the ramp climbs from
 // Θ = 0.06 in 5 % steps with 2 t0 dwells and fails in the range 0.1–0.4 (measured).
-const std::string kTiny =
+const std::string kTinyOnset =
     testkit::tiny_bed("",
                       "[run]\nprotocol = \"onset\"\nt_max = 60.0\n"
                       "[onset]\ntheta_prep = 0.06\ntheta_max = 0.6\ndwell = 2.0\nhold_max = 15.0\n"
                       "[study]\nmembers = 4\nsize_min = 6.0\nsize_max = 12.0\nsize_points = 2\nbootstrap = 50\n");
 
-std::filesystem::path tiny_config(const std::filesystem::path& dir, bool sizes = true) {
-  std::string text = kTiny;
+std::filesystem::path tiny_onset_config(const std::filesystem::path& dir, bool sizes = true) {
+  std::string text = kTinyOnset;
   if (!sizes) text = text.substr(0, text.find("size_min"));  // the config's own box only
   std::ofstream(dir / "tiny.toml") << text;
   return dir / "tiny.toml";
@@ -46,7 +46,7 @@ std::string no_wall(const std::filesystem::path& file) {
 
 TEST(OnsetStudy, SameForOneAndTwoJobsAndAnalysed) {
   const auto dir = testkit::temp_dir("onset_jobs");
-  const auto cfg = tiny_config(dir).string();
+  const auto cfg = tiny_onset_config(dir).string();
   const auto r1 = cli({"onset", cfg, "--jobs", "1", "--out", (dir / "j1").string(), "--quiet", "--no-plot"});
   ASSERT_EQ(r1.code, 0) << r1.err;
   const auto r2 = cli({"onset", cfg, "--jobs", "2", "--out", (dir / "j2").string(), "--quiet", "--no-plot"});
@@ -89,7 +89,7 @@ TEST(OnsetStudy, SameForOneAndTwoJobsAndAnalysed) {
 
 TEST(OnsetStudy, ResumesAfterAnInterruption) {
   const auto dir = testkit::temp_dir("onset_resume");
-  const auto cfg = tiny_config(dir).string();
+  const auto cfg = tiny_onset_config(dir).string();
   const std::vector<std::string> base{"onset", cfg,       "--sizes",   "6",      "--members",
                                       "3",     "--quiet", "--no-plot", "--jobs", "2"};
   auto with = [&](std::vector<std::string> extra) {
@@ -111,7 +111,7 @@ TEST(OnsetStudy, ResumesAfterAnInterruption) {
 
 TEST(OnsetStudy, PreparedBedsAreReused) {
   const auto dir = testkit::temp_dir("onset_bed");
-  const auto cfg = tiny_config(dir, false).string();
+  const auto cfg = tiny_onset_config(dir, false).string();
   // One onset run prepares a bed; two members then start from it (no preparation), and
   // being the same bed with the same physics they fail at the same level.
   const auto one = cli({"run", cfg, "--out", (dir / "one").string(), "--quiet"});
@@ -138,7 +138,7 @@ TEST(OnsetStudy, PreparedBedsAreReused) {
 
 TEST(OnsetStudy, BadInputIsAClearError) {
   const auto dir = testkit::temp_dir("onset_bad");
-  const auto cfg = tiny_config(dir).string();
+  const auto cfg = tiny_onset_config(dir).string();
   const auto small = cli({"onset", cfg, "--sizes", "0.5", "--out", (dir / "a").string(), "--quiet"});
   EXPECT_EQ(small.code, 2);
   EXPECT_NE(small.err.find("study.sizes = [0.5]: must be a non-empty list of numbers, each in [1, "), std::string::npos)

@@ -65,6 +65,11 @@ if(SEDONSET_PYTHON)
            COMMAND ${SEDONSET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_validation_caps.py
                    ${PROJECT_SOURCE_DIR}/bench)
   set_tests_properties(Bench.ValidationCapsRederivesShorterCaps PROPERTIES LABELS unit)
+  # bench/arrest_rates.py (VALIDATION.md §a: λ(Θ) fitted across studies of one bed).
+  add_test(NAME Bench.ArrestRatesFitAndMergeStudies
+           COMMAND ${SEDONSET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_arrest_rates.py
+                   ${PROJECT_SOURCE_DIR}/bench)
+  set_tests_properties(Bench.ArrestRatesFitAndMergeStudies PROPERTIES LABELS unit)
 endif()
 
 # SIGTERM mid-run, then --resume: the files of the run that never stopped.

@@ -1,0 +1,238 @@
+#!/usr/bin/env python3
+"""The arrest rate λ(Θ) of one bed, fitted across studies, and the Θc it predicts for
+each run cap (docs/VALIDATION.md §a).
+
+    bench/arrest_rates.py --theta-range LO,HI STUDY_DIR [STUDY_DIR ...]
+
+Each STUDY_DIR is a threshold study or a sweep (runs.csv, study.json, each run's
+summary.json) of the same bed and Re*, differing in their run caps only, e.g. the N = 800
+rows at 100, 400 and 1600 D/v0. A member's steps do not depend on its cap, so the same
+(Θ, seed) in two studies is one trajectory seen for two lengths of time: the members are
+merged, each kept for the longest time it was observed (its stopping time if it stopped
+under any cap, else the longest cap). Records that contradict one another (a member
+stopped at t_s in one study and still moving at a cap above t_s in another, or two
+stopping times more than 1 % apart) stop the script with an error.
+
+The levels with LO <= Θ <= HI are fitted by a log-linear hazard, λ(Θ) = exp(a + b Θ),
+read as a constant hazard in time as in bench/validation_caps.py: each level's k arrests
+in its summed observed time E are Poisson with mean λ(Θ) E, and (a, b) maximise that
+likelihood (Newton's method; standard errors from the observed information). The
+deviance against the saturated model, with its degrees of freedom, says whether one
+exponential in Θ describes the levels. Choose the range from the stopping records, not
+from the fit: the levels where members stop by arrest out of a creep of the whole bed
+(bench/validation_stopping.py --arrests), not those far below Θc where every member stops
+in the settling transient.
+
+A cap T(Θ) turns a level mobile when at least half of its members still move, i.e. when
+exp(−λ T) ≥ 1/2 under a constant hazard: the predicted Θc of a study is the root of
+λ(Θ) T(Θ) = ln 2, with T(Θ) the study's own caps (t_run_max) interpolated as a power of
+Θ between its levels, and its ± from the fit's covariance (delta method). Beside it, the
+bracket the study itself found (its threshold.csv; a sweep has none). The script reads
+records only and runs nothing; the standard library only.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+
+def read_members(study):
+    """{(Θ, seed): (status, t_end, cap)} and the study's Re* values."""
+    out, re_stars = {}, set()
+    with open(os.path.join(study, "runs.csv"), newline="") as f:
+        for row in csv.DictReader(f):
+            with open(os.path.join(study, row["dir"], "summary.json")) as s:
+                cap = json.load(s)["t_run_max"]
+            re_stars.add(row["re_star"])
+            out[(float(row["theta"]), int(row["seed"]))] = (row["status"], float(row["t_end"]), cap)
+    return out, re_stars
+
+
+def same_level(a, b):
+    return math.isclose(a, b, rel_tol=1e-9)
+
+
+def merge(studies):
+    """One record per (Θ, seed): the longest observation; an error on contradictions."""
+    merged = {}
+    for study, members in studies:
+        for (theta, seed), rec in members.items():
+            key = next((k for k in merged if k[1] == seed and same_level(k[0], theta)), (theta, seed))
+            if key not in merged:
+                merged[key] = (rec, study)
+                continue
+            old, where = merged[key]
+            kept = combine(old, rec, theta, seed, where, study)
+            merged[key] = (kept, study if kept is rec else where)
+    return {k: v[0] for k, v in merged.items()}
+
+
+def combine(a, b, theta, seed, where_a, where_b):
+    """The longer of two observations of one trajectory, (status, t_end, cap) each; a run
+    ends where it stopped or blew up, so such an end must agree between studies and lie
+    beyond every cap under which the member was still moving."""
+    def where(rec):
+        return where_a if rec is a else where_b
+
+    ends = [r for r in (a, b) if r[0] != "moving"]
+    if len(ends) == 2:
+        if ends[0][0] != ends[1][0] or not math.isclose(ends[0][1], ends[1][1], rel_tol=0.01):
+            sys.exit(f"Θ = {theta:g}, seed {seed}: {ends[0][0]} at {ends[0][1]:g} t0 in {where(ends[0])} but "
+                     f"{ends[1][0]} at {ends[1][1]:g} t0 in {where(ends[1])}; one trajectory ends once")
+        return ends[0]
+    if len(ends) == 1:
+        end, moving = ends[0], (b if ends[0] is a else a)
+        if moving[1] > end[1] * 1.01:
+            sys.exit(f"Θ = {theta:g}, seed {seed}: {end[0]} at {end[1]:g} t0 in {where(end)} but still moving "
+                     f"at {moving[1]:g} t0 in {where(moving)}")
+        return end
+    return a if a[1] >= b[1] else b
+
+
+def levels_of(merged):
+    """{Θ: (k, E, n)}: arrests, summed observed time, members (blown-up ones left out)."""
+    out = {}
+    for (theta, _), (status, t_end, cap) in merged.items():
+        if status == "failed":
+            continue
+        k, e, n = out.get(theta, (0, 0.0, 0))
+        out[theta] = (k + (status == "stopped"), e + (t_end if status == "stopped" else cap), n + 1)
+    return out
+
+
+def fit(points):
+    """MLE of λ = exp(a + b Θ) from [(Θ, k, E)]: (a, b, cov, deviance); Θ centred inside."""
+    xs = [p[0] for p in points]
+    x0 = sum(xs) / len(xs)
+    k_total, e_total = sum(p[1] for p in points), sum(p[2] for p in points)
+    if k_total == 0:
+        sys.exit("no arrest in the fitted range: the rate cannot be fitted")
+    a, b = math.log(k_total / e_total), 0.0  # centred parameters
+    for _ in range(100):
+        mu = [e * math.exp(a + b * (x - x0)) for x, _, e in points]
+        ga = sum(k - m for (_, k, _), m in zip(points, mu))
+        gb = sum((x - x0) * (k - m) for (x, k, _), m in zip(points, mu))
+        haa = sum(mu)
+        hab = sum((x - x0) * m for (x, _, _), m in zip(points, mu))
+        hbb = sum((x - x0) ** 2 * m for (x, _, _), m in zip(points, mu))
+        det = haa * hbb - hab * hab
+        da, db = (hbb * ga - hab * gb) / det, (haa * gb - hab * ga) / det
+        a, b = a + da, b + db
+        if abs(da) < 1e-12 and abs(db) < 1e-12 * max(1.0, abs(b)):
+            break
+    else:
+        sys.exit("the fit did not converge (all arrests at one end of the range?)")
+    mu = [e * math.exp(a + b * (x - x0)) for x, _, e in points]
+    haa, hab = sum(mu), sum((x - x0) * m for (x, _, _), m in zip(points, mu))
+    hbb = sum((x - x0) ** 2 * m for (x, _, _), m in zip(points, mu))
+    det = haa * hbb - hab * hab
+    # Back to λ = exp(A + b Θ): A = a − b x0; cov of (A, b) from that of (a, b).
+    vaa, vab, vbb = hbb / det, -hab / det, haa / det
+    cov = [[vaa - 2 * x0 * vab + x0 * x0 * vbb, vab - x0 * vbb], [vab - x0 * vbb, vbb]]
+    deviance = 2.0 * sum((k * math.log(k / m) if k else 0.0) - (k - m) for (_, k, _), m in zip(points, mu))
+    return a - b * x0, b, cov, max(deviance, 0.0)  # ≥ 0; round-off when the fit is exact
+
+
+def cap_law(members):
+    """T(Θ) = exp(c + p ln Θ), least squares through each level's own cap."""
+    caps = {}
+    for (theta, _), (_, _, cap) in members.items():
+        caps[theta] = cap
+    pts = sorted((math.log(t), math.log(c)) for t, c in caps.items())
+    if len(pts) == 1:
+        return lambda theta: caps[next(iter(caps))], 0.0
+    mx = sum(p[0] for p in pts) / len(pts)
+    my = sum(p[1] for p in pts) / len(pts)
+    p = sum((x - mx) * (y - my) for x, y in pts) / sum((x - mx) ** 2 for x, _ in pts)
+    c = my - p * mx
+    return (lambda theta: math.exp(c + p * math.log(theta))), p
+
+
+def predicted_theta_c(A, b, cov, law, p, lo, hi):
+    """Root of A + b Θ + ln T(Θ) − ln ln 2 in [lo, hi] (None if not bracketed), and its σ."""
+    g = lambda t: A + b * t + math.log(law(t)) - math.log(math.log(2.0))  # noqa: E731
+    if g(lo) * g(hi) > 0:
+        return None, None
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if g(lo) * g(mid) <= 0:
+            hi = mid
+        else:
+            lo = mid
+    t = 0.5 * (lo + hi)
+    slope = b + p / t  # d g / d Θ
+    j = [-1.0 / slope, -t / slope]
+    var = sum(j[r] * cov[r][c] * j[c] for r in range(2) for c in range(2))
+    return t, math.sqrt(max(var, 0.0))
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("studies", nargs="+")
+    ap.add_argument("--theta-range", required=True, help="LO,HI: the levels to fit")
+    args = ap.parse_args(argv[1:])
+    try:
+        lo, hi = (float(x) for x in args.theta_range.split(","))
+    except ValueError:
+        sys.exit(f"--theta-range: '{args.theta_range}' is not LO,HI (two numbers, LO < HI)")
+    if not 0.0 < lo < hi:
+        sys.exit(f"--theta-range: '{args.theta_range}' must satisfy 0 < LO < HI")
+
+    studies, re_all = [], set()
+    for s in args.studies:
+        members, re_stars = read_members(s)
+        studies.append((s, members))
+        re_all |= re_stars
+    if len(re_all) != 1:
+        sys.exit(f"the studies hold more than one Re* ({', '.join(sorted(re_all))}): give studies of one Re*")
+    merged = merge(studies)
+    levels = levels_of(merged)
+
+    print(f"Members merged over {len(studies)} stud{'y' if len(studies) == 1 else 'ies'} (Re* = {next(iter(re_all))}), each kept for its longest "
+          "observation:\n")
+    print("| Θ | members | stopped k | observed E (t0) | λ = k/E (1/t0) | in fit |")
+    print("|---|---|---|---|---|---|")
+    points = []
+    for theta in sorted(levels):
+        k, e, n = levels[theta]
+        inside = lo <= theta <= hi
+        if inside:
+            points.append((theta, k, e))
+        shown = f"{k / e:.3g}" if k else f"< {1.14 / e:.2g}"
+        print(f"| {theta:.4g} | {n} | {k} | {e:.0f} | {shown} | {'yes' if inside else 'no'} |")
+    if len(points) < 2:
+        sys.exit(f"--theta-range {lo:g},{hi:g} holds {len(points)} level(s); the fit needs two or more")
+
+    A, b, cov, deviance = fit(points)
+    sb = math.sqrt(cov[1][1])
+    dof = len(points) - 2
+    print(f"\nFit over {len(points)} levels, Θ in [{lo:g}, {hi:g}]: λ(Θ) = exp({A:.3f} {b:+.2f} Θ) per t0")
+    print(f"- slope b = {b:.1f} ± {sb:.1f}: λ falls e-fold per {-1.0 / b:.4f} in Θ "
+          f"(1σ range {-1.0 / (b - sb):.4f}–{-1.0 / (b + sb):.4f})" if b + sb < 0 else
+          f"- slope b = {b:.1f} ± {sb:.1f}: no fall of λ with Θ resolved")
+    print(f"- deviance {deviance:.2f} on {dof} degrees of freedom"
+          + (" (one exponential in Θ describes the levels if it is of order the degrees of freedom)" if dof else
+             " (two levels: the fit passes through both)"))
+
+    print("\nΘc each study's caps give under the fitted rate, against the study's own bracket:\n")
+    print("| study | cap at Θc (t0) | predicted Θc | study's Θc [bracket] |")
+    print("|---|---|---|---|")
+    for study, members in studies:
+        law, p = cap_law(members)
+        thetas = sorted({t for t, _ in members})
+        tc, sigma = predicted_theta_c(A, b, cov, law, p, min(thetas), max(thetas))
+        own = "– (no threshold.csv: a sweep, or a study still running)"
+        path = os.path.join(study, "threshold.csv")
+        if os.path.exists(path):
+            with open(path, newline="") as f:
+                r = next(csv.DictReader(f))
+            own = f"{float(r['theta_c']):.4g} [{float(r['theta_lo']):.4g}, {float(r['theta_hi']):.4g}]"
+        shown = f"{tc:.4g} ± {sigma:.2g}" if tc is not None else "outside the study's levels"
+        cap = f"{law(tc):.0f}" if tc is not None else "–"
+        print(f"| {study} | {cap} | {shown} | {own} |")
+
+
+if __name__ == "__main__":
+    main(sys.argv)

@@ -58,10 +58,17 @@ def arrests(studies):
 
 
 def main(argv):
+    if len(argv) > 1 and argv[1] in ("-h", "--help"):
+        print(__doc__)
+        return None
     if len(argv) < 2:
         sys.exit(__doc__)
+    studies = argv[2:] if argv[1] == "--arrests" else argv[1:]
+    for study in studies:
+        if not os.path.isfile(os.path.join(study, "runs.csv")):
+            sys.exit(f"{study}: not a study folder (no runs.csv); see --help")
     if argv[1] == "--arrests":
-        return arrests(argv[2:])
+        return arrests(studies)
     print("| study | N | Θ | cap (t0) | stopped | mean t_s | max t_s | moving: mobile fraction | moving: q* |")
     print("|---|---|---|---|---|---|---|---|---|")
     for study in argv[1:]:

@@ -72,20 +72,6 @@ void StudyRunner::withdraw_level(std::size_t group, std::size_t sequence) {
   executor_.cancel(ids);
 }
 
-std::vector<MemberKey> StudyRunner::withdraw_queued(const std::function<bool(const MemberKey&)>& pick) {
-  std::vector<std::size_t> ids;
-  for (const auto& [id, k] : keys_)
-    if (pick(k)) ids.push_back(id);
-  std::vector<std::size_t> gone = executor_.withdraw(ids);
-  std::sort(gone.begin(), gone.end());  // ids grow with each submit
-  std::vector<MemberKey> out;
-  for (std::size_t id : gone) {
-    out.push_back(keys_.at(id));
-    keys_.erase(id);
-  }
-  return out;
-}
-
 void StudyRunner::forget(const MemberKey& key) {
   const std::tuple<std::size_t, std::size_t, int> k{key.group, key.sequence, key.member};
   done_.erase(k);

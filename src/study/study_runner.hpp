@@ -63,9 +63,6 @@ class StudyRunner {
   /// back interrupted, with a checkpoint, and wait() drops them); one that finishes before
   /// it sees the request comes back from wait() as a result, for the caller to forget().
   void withdraw_level(std::size_t group, std::size_t sequence);
-  /// Takes back the submitted members for which `pick` holds and that no worker has
-  /// started, in the order they were submitted, for the caller to submit again later.
-  std::vector<MemberKey> withdraw_queued(const std::function<bool(const MemberKey&)>& pick);
   /// Leaves a finished member out of runs.csv and results() (a member past the prefix
   /// that decided its level). Its folder stays, for a later study to reuse.
   void forget(const MemberKey& key);

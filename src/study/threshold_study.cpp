@@ -68,22 +68,11 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
   });
   auto launch = [&](std::size_t gi) {
     Group& g = groups[gi];
-    const std::vector<double> next = g.search.next();
-    if (next.empty()) return;
-    // With full levels, the members that only add to the statistics of a level whose
-    // verdict is already given to the search yield their place in the queue to the new
-    // level: they still all run, after it, so no core waits on the search while they take
-    // the slots. Which run goes when changes no run, so no output changes either.
-    std::vector<MemberKey> deferred;
-    if (!opt.early_verdict)
-      deferred =
-          runner.withdraw_queued([&](const MemberKey& k) { return groups[k.group].levels[k.sequence].reported; });
-    for (double theta : next) {
+    for (double theta : g.search.next()) {
       g.levels.push_back({theta, {}, false, false, {}});
       for (int m = 0; m < opt.members; ++m)
         runner.submit({gi, g.levels.size() - 1, m, g.re_star, theta, member_seed(opt.base_seed, m), {}});
     }
-    for (const MemberKey& k : deferred) runner.submit(k);
   };
   for (std::size_t gi = 0; gi < groups.size(); ++gi) launch(gi);
 

@@ -328,16 +328,23 @@ TEST(Study, ALocalExecutorWithdrawsQueuedRunsAndCancelsARunningOne) {
 
 namespace {
 // Returns one run at a time, oldest first, without running it: moving when its Θ is
-// above 0.2, stopped otherwise. Queued runs can be withdrawn; `order` lists the runs in
-// the order they were returned, as "Θ:member".
+// above 0.2, stopped otherwise. Remembers, at each submit, the Θ values still pending.
 class OneAtATimeExecutor final : public Executor {
  public:
-  void submit(RunSpec spec) override { pending_.push_back(spec); }
+  void submit(RunSpec spec) override {
+    // A level submitted while one submitted before the last collect still has members
+    // pending: the search went on before that level was whole.
+    for (std::size_t k = 0; k < pending_.size(); ++k)
+      if (stamp_[k] < collects_ && theta_of(pending_[k]) != theta_of(spec)) went_on_early = true;
+    pending_.push_back(spec);
+    stamp_.push_back(collects_);
+  }
   std::vector<RunRecord> collect(double) override {
     if (pending_.empty()) return {};
     const RunSpec spec = pending_.front();
     pending_.erase(pending_.begin());
-    order.push_back(fmt::format("{:.3g}:{}", theta_of(spec), spec.dir.back()));
+    stamp_.erase(stamp_.begin());
+    ++collects_;
     RunRecord r;
     r.id = spec.id;
     const bool moving = theta_of(spec) > 0.2;
@@ -347,23 +354,11 @@ class OneAtATimeExecutor final : public Executor {
     return {r};
   }
   std::size_t in_flight() const override { return pending_.size(); }
-  std::vector<std::size_t> withdraw(const std::vector<std::size_t>& ids) override {
-    std::vector<std::size_t> gone;
-    if (!can_withdraw) return gone;  // as if every run had started
-    for (auto it = pending_.begin(); it != pending_.end();)
-      if (std::find(ids.begin(), ids.end(), it->id) != ids.end()) {
-        gone.push_back(it->id);
-        it = pending_.erase(it);
-      } else {
-        ++it;
-      }
-    return gone;
-  }
+  std::vector<std::size_t> withdraw(const std::vector<std::size_t>&) override { return {}; }
   void cancel(const std::vector<std::size_t>&) override {}
   int slots() const override { return 1; }
   std::string describe() const override { return "one at a time"; }
-  std::vector<std::string> order;
-  bool can_withdraw = true;
+  bool went_on_early = false;
 
  private:
   static double theta_of(const RunSpec& s) {
@@ -372,27 +367,9 @@ class OneAtATimeExecutor final : public Executor {
     return 0.0;
   }
   std::vector<RunSpec> pending_;
+  std::vector<int> stamp_;  ///< collects_ when each pending spec was submitted
+  int collects_ = 0;
 };
-
-ThresholdOptions goes_on_options() {
-  ThresholdOptions opt;
-  opt.re_stars = {10.0};
-  opt.members = 5;
-  opt.search.theta_lo = 0.05;
-  opt.search.theta_hi = 0.5;
-  opt.search.tol = 0.1;
-  return opt;
-}
-
-StudyInput goes_on_input(const std::filesystem::path& out) {
-  StudyInput in;
-  in.config_text = kTiny;
-  in.source = "tiny";
-  in.out = out;
-  in.quiet = true;
-  in.plot = false;
-  return in;
-}
 }  // namespace
 
 TEST(Study, TheSearchGoesOnOnceALevelsVerdictIsFixedAndStillKeepsWholeLevels) {
@@ -400,11 +377,23 @@ TEST(Study, TheSearchGoesOnOnceALevelsVerdictIsFixedAndStillKeepsWholeLevels) {
   // so the next level is submitted while its last two members are still pending, yet
   // every level keeps all five members and the search ends where the whole levels put it.
   const auto dir = testkit::temp_dir("study_goes_on");
-  const StudyInput in = goes_on_input(dir / "s");
+  StudyInput in;
+  in.config_text = kTiny;
+  in.source = "tiny";
+  in.out = dir / "s";
+  in.quiet = true;
+  in.plot = false;
+  ThresholdOptions opt;
+  opt.re_stars = {10.0};
+  opt.members = 5;
+  opt.search.theta_lo = 0.05;
+  opt.search.theta_hi = 0.5;
+  opt.search.tol = 0.1;
   std::atomic<bool> stop{false};
   std::ostringstream out, log;
   OneAtATimeExecutor ex;
-  ASSERT_EQ(run_threshold(ex, in, goes_on_options(), &stop, out, log), 0) << log.str();
+  ASSERT_EQ(run_threshold(ex, in, opt, &stop, out, log), 0) << log.str();
+  EXPECT_TRUE(ex.went_on_early);  // a new level while the last one's members were pending
   // Θ above 0.2 moves: 0.05 and 0.5, then bisection down to [0.196, 0.211], each level
   // with all five members in its counts.
   const std::string levels = read_file(in.out / "levels.csv");
@@ -416,34 +405,6 @@ TEST(Study, TheSearchGoesOnOnceALevelsVerdictIsFixedAndStillKeepsWholeLevels) {
             "10,0.1825870636,5,0,5,0,0,false,1,0,,\n10,0.1962094879,5,0,5,0,0,false,1,0,,\n");
   const std::string t = read_file(in.out / "threshold.csv");
   EXPECT_NE(t.find(",bracketed,5,7,35,"), std::string::npos) << t;  // 7 levels × 5 members
-}
-
-TEST(Study, MembersThatOnlyAddStatisticsRunAfterTheSearchsNextLevel) {
-  // One slot, full levels: once members 0–2 fix a level's verdict, its members 3 and 4
-  // wait behind the level the search chose next, so the single worker never runs a run
-  // the search does not need while one it needs is queued. The first pair of levels is
-  // submitted together, so 0.05 runs whole before 0.5 decides; after the last level the
-  // deferred members run, the latest deferred first.
-  const auto dir = testkit::temp_dir("study_defer");
-  const StudyInput in = goes_on_input(dir / "s");
-  std::atomic<bool> stop{false};
-  std::ostringstream out, log;
-  OneAtATimeExecutor ex;
-  ASSERT_EQ(run_threshold(ex, in, goes_on_options(), &stop, out, log), 0) << log.str();
-  std::string order;
-  for (const std::string& r : ex.order) order += r + " ";
-  EXPECT_EQ(order,
-            "0.05:0 0.05:1 0.05:2 0.05:3 0.05:4 0.5:0 0.5:1 0.5:2 0.158:0 0.158:1 0.158:2 0.281:0 0.281:1 0.281:2 "
-            "0.211:0 0.211:1 0.211:2 0.183:0 0.183:1 0.183:2 0.196:0 0.196:1 0.196:2 0.196:3 0.196:4 "
-            "0.183:3 0.183:4 0.211:3 0.211:4 0.281:3 0.281:4 0.158:3 0.158:4 0.5:3 0.5:4 ");
-  // The same study with the members run in submission order (nothing can be withdrawn)
-  // gives the same files.
-  const auto ref = dir / "ref";
-  OneAtATimeExecutor plain;
-  plain.can_withdraw = false;
-  ASSERT_EQ(run_threshold(plain, goes_on_input(ref), goes_on_options(), &stop, out, log), 0) << log.str();
-  EXPECT_EQ(plain.order[8], "0.5:3");  // the old order: whole levels, one after the other
-  for (const char* f : {"levels.csv", "threshold.csv"}) EXPECT_EQ(read_file(in.out / f), read_file(ref / f)) << f;
 }
 
 TEST(Study, BlownUpMembersVoteMovingByDefault) {

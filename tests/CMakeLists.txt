@@ -70,6 +70,11 @@ if(SEDONSET_PYTHON)
            COMMAND ${SEDONSET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_arrest_rates.py
                    ${PROJECT_SOURCE_DIR}/bench)
   set_tests_properties(Bench.ArrestRatesFitAndMergeStudies PROPERTIES LABELS unit)
+  # bench/schedule_replay.py (PERFORMANCE.md: how many cores one threshold search keeps busy).
+  add_test(NAME Bench.ScheduleReplayOfASearch
+           COMMAND ${SEDONSET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_schedule_replay.py
+                   ${PROJECT_SOURCE_DIR}/bench)
+  set_tests_properties(Bench.ScheduleReplayOfASearch PROPERTIES LABELS unit)
 endif()
 
 # SIGTERM mid-run, then --resume: the files of the run that never stopped.

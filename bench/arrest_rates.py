@@ -27,7 +27,14 @@ A cap T(Θ) turns a level mobile when at least half of its members still move, i
 exp(−λ T) ≥ 1/2 under a constant hazard: the predicted Θc of a study is the root of
 λ(Θ) T(Θ) = ln 2, with T(Θ) the study's own caps (t_run_max) interpolated as a power of
 Θ between its levels, and its ± from the fit's covariance (delta method). Beside it, the
-bracket the study itself found (its threshold.csv; a sweep has none). The script reads
+bracket the study itself found (its threshold.csv; a sweep has none).
+
+The same arrests are then fitted by a Weibull hazard λ_i k t^(k−1), one scale per
+level and one shape k for all: k = 1 is the constant hazard, k > 1 a bed that grows
+likelier to stop as it creeps on. Since no bed arrests while it settles, times measured
+from t = 0 give k > 1 by that dead time alone: --delay D counts the time at risk from D
+on (every observed time less D, in both fits and in the predicted Θc), so a constant
+hazard after a settling time can be told from one that rises. The script reads
 records only and runs nothing; the standard library only.
 """
 import argparse
@@ -135,6 +142,61 @@ def fit(points):
     return a - b * x0, b, cov, max(deviance, 0.0)  # ≥ 0; round-off when the fit is exact
 
 
+def times_by_level(merged, lo, hi):
+    """{Θ: ([arrest times], [censoring times])} of the levels in [lo, hi]."""
+    out = {}
+    for (theta, _), (status, t_end, cap) in merged.items():
+        if status == "failed" or not lo <= theta <= hi:
+            continue
+        arrests, censored = out.setdefault(theta, ([], []))
+        (arrests if status == "stopped" else censored).append(t_end if status == "stopped" else cap)
+    return out
+
+
+def weibull_profile(levels, k):
+    """Profile log-likelihood in the shape k of a Weibull hazard h(t) = λ_i k t^(k−1)
+    with its own scale per level (maximised out: λ_i = d_i / Σ_j T_j^k)."""
+    total = 0.0
+    for arrests, censored in levels.values():
+        d = len(arrests)
+        if d == 0:
+            continue  # λ_i → 0: the level adds nothing
+        s = sum(t ** k for t in arrests + censored)
+        total += d * math.log(k) + d * math.log(d / s) + (k - 1.0) * sum(math.log(t) for t in arrests) - d
+    return total
+
+
+def weibull_shape(levels):
+    """(k̂, 1σ interval from a log-likelihood drop of 1/2, likelihood-ratio statistic for k = 1)."""
+    f = lambda u: -weibull_profile(levels, math.exp(u))  # noqa: E731
+    a, b = math.log(0.05), math.log(20.0)
+    g = (math.sqrt(5.0) - 1.0) / 2.0
+    c, d = b - g * (b - a), a + g * (b - a)
+    for _ in range(200):  # golden section on ln k
+        if f(c) < f(d):
+            b, d = d, c
+            c = b - g * (b - a)
+        else:
+            a, c = c, d
+            d = a + g * (b - a)
+    u = 0.5 * (a + b)
+    best = -f(u)
+
+    def edge(step):
+        lo_u, hi_u = u, u + step
+        while -f(hi_u) > best - 0.5 and abs(hi_u - u) < 5.0:
+            hi_u += step
+        for _ in range(100):
+            mid = 0.5 * (lo_u + hi_u)
+            if -f(mid) > best - 0.5:
+                lo_u = mid
+            else:
+                hi_u = mid
+        return math.exp(0.5 * (lo_u + hi_u))
+
+    return math.exp(u), (edge(-0.1), edge(0.1)), 2.0 * (best - weibull_profile(levels, 1.0))
+
+
 def cap_law(members):
     """T(Θ) = exp(c + p ln Θ), least squares through each level's own cap."""
     caps = {}
@@ -150,9 +212,10 @@ def cap_law(members):
     return (lambda theta: math.exp(c + p * math.log(theta))), p
 
 
-def predicted_theta_c(A, b, cov, law, p, lo, hi):
-    """Root of A + b Θ + ln T(Θ) − ln ln 2 in [lo, hi] (None if not bracketed), and its σ."""
-    g = lambda t: A + b * t + math.log(law(t)) - math.log(math.log(2.0))  # noqa: E731
+def predicted_theta_c(A, b, cov, law, p, lo, hi, delay=0.0):
+    """Root of A + b Θ + ln(T(Θ) − delay) − ln ln 2 in [lo, hi] (None if not bracketed),
+    and its σ."""
+    g = lambda t: A + b * t + math.log(law(t) - delay) - math.log(math.log(2.0))  # noqa: E731
     if g(lo) * g(hi) > 0:
         return None, None
     for _ in range(200):
@@ -162,7 +225,7 @@ def predicted_theta_c(A, b, cov, law, p, lo, hi):
         else:
             lo = mid
     t = 0.5 * (lo + hi)
-    slope = b + p / t  # d g / d Θ
+    slope = b + p * law(t) / ((law(t) - delay) * t)  # d g / d Θ
     j = [-1.0 / slope, -t / slope]
     var = sum(j[r] * cov[r][c] * j[c] for r in range(2) for c in range(2))
     return t, math.sqrt(max(var, 0.0))
@@ -172,6 +235,8 @@ def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("studies", nargs="+")
     ap.add_argument("--theta-range", required=True, help="LO,HI: the levels to fit")
+    ap.add_argument("--delay", type=float, default=0.0,
+                    help="t0 before which no arrest is at risk (the settling transient); default 0")
     args = ap.parse_args(argv[1:])
     try:
         lo, hi = (float(x) for x in args.theta_range.split(","))
@@ -188,6 +253,16 @@ def main(argv):
     if len(re_all) != 1:
         sys.exit(f"the studies hold more than one Re* ({', '.join(sorted(re_all))}): give studies of one Re*")
     merged = merge(studies)
+    if args.delay < 0.0:
+        sys.exit(f"--delay: {args.delay:g} is negative; it must be ≥ 0 (t0)")
+    if args.delay > 0.0:  # time at risk from the delay on: every observed time less the delay
+        merged = {key: rec for key, rec in merged.items() if lo <= key[0] <= hi}
+        for (theta, seed), (status, t_end, cap) in list(merged.items()):
+            if status == "stopped" and t_end <= args.delay:
+                sys.exit(f"--delay: {args.delay:g} t0 is past the arrest of Θ = {theta:g}, seed {seed} "
+                         f"(at {t_end:g} t0); it must lie below every stopping time in the fitted range")
+            merged[(theta, seed)] = (status, t_end - args.delay, cap - args.delay)
+        print(f"Times at risk counted from {args.delay:g} t0 on (--delay); the levels of the fitted range only.\n")
     levels = levels_of(merged)
 
     print(f"Members merged over {len(studies)} stud{'y' if len(studies) == 1 else 'ies'} (Re* = {next(iter(re_all))}), each kept for its longest "
@@ -216,13 +291,25 @@ def main(argv):
           + (" (one exponential in Θ describes the levels if it is of order the degrees of freedom)" if dof else
              " (two levels: the fit passes through both)"))
 
+    levels_t = times_by_level(merged, lo, hi)
+    arrests = sum(len(a) for a, _ in levels_t.values())
+    if arrests >= 3:
+        k, (k_lo, k_hi), lr = weibull_shape(levels_t)
+        # χ² with one degree of freedom: P(X > lr) = erfc(sqrt(lr / 2)).
+        p = math.erfc(math.sqrt(max(lr, 0.0) / 2.0))
+        print(f"\nIs the hazard constant in time? A Weibull hazard λ_i k t^(k−1), one scale per level and one shape "
+              f"k for all, fitted to the {arrests} arrests and the censored members: k = {k:.2f} "
+              f"(1σ {k_lo:.2f}–{k_hi:.2f}); k = 1, the constant hazard, "
+              f"{'not rejected' if p > 0.05 else 'rejected'} (likelihood ratio {lr:.2f}, p = {p:.2g}). "
+              "k > 1: a creeping bed grows likelier to stop with time; k < 1: less likely.")
+
     print("\nΘc each study's caps give under the fitted rate, against the study's own bracket:\n")
     print("| study | cap at Θc (t0) | predicted Θc | study's Θc [bracket] |")
     print("|---|---|---|---|")
     for study, members in studies:
         law, p = cap_law(members)
         thetas = sorted({t for t, _ in members})
-        tc, sigma = predicted_theta_c(A, b, cov, law, p, min(thetas), max(thetas))
+        tc, sigma = predicted_theta_c(A, b, cov, law, p, min(thetas), max(thetas), args.delay)
         own = "– (no threshold.csv: a sweep, or a study still running)"
         path = os.path.join(study, "threshold.csv")
         if os.path.exists(path):

@@ -7,6 +7,7 @@ records (or be refused when they contradict them).
 """
 import math
 import os
+import random
 import subprocess
 import sys
 import tempfile
@@ -72,6 +73,36 @@ class ArrestRates(unittest.TestCase):
             self.assertNotEqual(r.returncode, 0)
             self.assertIn("Θ = 0.1, seed 3: stopped at 300 t0", r.stderr)
             self.assertIn("still moving at 400 t0", r.stderr)
+
+    def test_a_delay_takes_the_settling_time_off_every_member(self):
+        # --delay 50: level 0.1 observes 1000 − 4 × 50 = 800 t0 (λ = 0.005), 0.3 900 t0.
+        with tempfile.TemporaryDirectory() as root:
+            long = study(root, "long", LONG)
+            r = run("--theta-range", "0.05,0.35", "--delay", "50", long)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("| 0.1 | 4 | 4 | 800 | 0.005 | yes |", r.stdout)
+            self.assertIn("| 0.3 | 2 | 1 | 900 | 0.00111 | yes |", r.stdout)
+            r = run("--theta-range", "0.05,0.35", "--delay", "150", long)  # past 0.1's first arrest
+            self.assertNotEqual(r.returncode, 0)
+            self.assertIn("--delay: 150 t0 is past the arrest of Θ = 0.1, seed 1 (at 100 t0)", r.stderr)
+
+    def test_the_weibull_shape_of_drawn_arrest_times_is_recovered(self):
+        # 300 members per level, arrest times drawn from Weibull laws of shape 2 (scales 100
+        # and 300 t0), none censored: k̂ must lie within 0.15 of 2 (its standard error is
+        # ≈ 0.06 here), and the constant hazard must be rejected.
+        rng = random.Random(7)
+        levels = {}
+        for theta, scale in ((0.1, 100.0), (0.2, 300.0)):
+            times = [scale * (-math.log(1.0 - rng.random())) ** 0.5 for _ in range(300)]
+            cap = 1.01 * max(times)
+            levels[theta] = (cap, [t / cap for t in times])
+        with tempfile.TemporaryDirectory() as root:
+            r = run("--theta-range", "0.05,0.35", study(root, "drawn", levels))
+            self.assertEqual(r.returncode, 0, r.stderr)
+            line = next(x for x in r.stdout.splitlines() if x.startswith("Is the hazard constant"))
+            k = float(line.split("k = ")[1].split(" ")[0])
+            self.assertLess(abs(k - 2.0), 0.15, line)
+            self.assertIn("constant hazard, rejected", line)
 
     def test_a_range_that_is_not_two_levels_names_the_value(self):
         with tempfile.TemporaryDirectory() as root:

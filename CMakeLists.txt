@@ -146,7 +146,7 @@ sedonset_library(sedonset_cli apps/cli.cpp apps/command.cpp apps/study_args.cpp 
                  apps/cmd_phi_layers.cpp apps/cmd_mu_eff.cpp apps/cmd_profiles.cpp apps/cmd_weibull.cpp apps/cmd_plot.cpp)
 target_link_libraries(sedonset_cli PUBLIC sedonset_study CLI11::CLI11)
 # CLI11 2.1 (Debian 12) is header-only and every file that includes it compiles its
-# global validators again (≈ 10 s per file under ASan): the commands are built as two
+# global validators again (18 s per file under ASan here): the commands are built as two
 # unity files, so that happens twice instead of fifteen times.
 set_target_properties(sedonset_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 add_executable(sedonset apps/main.cpp)

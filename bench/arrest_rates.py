@@ -39,22 +39,19 @@ records only and runs nothing; the standard library only.
 """
 import argparse
 import csv
-import json
 import math
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from validation_caps import arrest_rate, read_members as read_runs  # noqa: E402  (one reader, one count)
+
 
 def read_members(study):
     """{(Θ, seed): (status, t_end, cap)} and the study's Re* values."""
-    out, re_stars = {}, set()
-    with open(os.path.join(study, "runs.csv"), newline="") as f:
-        for row in csv.DictReader(f):
-            with open(os.path.join(study, row["dir"], "summary.json")) as s:
-                cap = json.load(s)["t_run_max"]
-            re_stars.add(row["re_star"])
-            out[(float(row["theta"]), int(row["seed"]))] = (row["status"], float(row["t_end"]), cap)
-    return out, re_stars
+    runs = read_runs(study)
+    return ({(float(row["theta"]), int(row["seed"])): member for row, member in runs},
+            {row["re_star"] for row, _ in runs})
 
 
 def same_level(a, b):
@@ -100,12 +97,13 @@ def combine(a, b, theta, seed, where_a, where_b):
 
 def levels_of(merged):
     """{Θ: (k, E, n)}: arrests, summed observed time, members (blown-up ones left out)."""
+    by_level = {}
+    for (theta, _), member in merged.items():
+        by_level.setdefault(theta, []).append(member)
     out = {}
-    for (theta, _), (status, t_end, cap) in merged.items():
-        if status == "failed":
-            continue
-        k, e, n = out.get(theta, (0, 0.0, 0))
-        out[theta] = (k + (status == "stopped"), e + (t_end if status == "stopped" else cap), n + 1)
+    for theta, members in by_level.items():
+        k, exposure = arrest_rate(members)
+        out[theta] = (k, exposure, sum(status != "failed" for status, _, _ in members))
     return out
 
 
@@ -261,6 +259,8 @@ def main(argv):
             if status == "stopped" and t_end <= args.delay:
                 sys.exit(f"--delay: {args.delay:g} t0 is past the arrest of Θ = {theta:g}, seed {seed} "
                          f"(at {t_end:g} t0); it must lie below every stopping time in the fitted range")
+            if cap <= args.delay:
+                sys.exit(f"--delay: {args.delay:g} t0 is not below the cap of Θ = {theta:g} ({cap:g} t0)")
             merged[(theta, seed)] = (status, t_end - args.delay, cap - args.delay)
         print(f"Times at risk counted from {args.delay:g} t0 on (--delay); the levels of the fitted range only.\n")
     levels = levels_of(merged)

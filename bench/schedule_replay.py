@@ -8,9 +8,9 @@ STUDY_DIR is a threshold study of one Re* and one group (runs.csv, study.json), 
 full levels. Its levels are replayed in the order its search chose them, each member
 taking the wall_seconds it took, on J slots fed from one queue in submission order, as
 the study runner does: the first two levels are submitted together, and each later level
-as soon as the previous ones' verdicts are fixed by their members 0 … j − 1 (the same
-rule as the runner, study.mobile_fraction, blown-up members moving when study.blowup is
-"mobile"). For each J it prints the work over J (the wall time if no slot ever waited),
+as soon as the previous ones' verdicts are fixed by their members 0 … j − 1 (the
+runner's rule, study.mobile_fraction and study.blowup, through bench/validation_caps.py's
+mobile_at). For each J it prints the work over J (the wall time if no slot ever waited),
 the replayed wall time, and the share of slot time spent waiting on the search.
 
 --defer replays instead the policy measured and not kept on 2026-12-18: when a new level
@@ -24,9 +24,13 @@ import json
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from validation_caps import mobile_at  # noqa: E402  (the study's verdict rule, missing members included)
+
 
 def load(study):
-    """(levels in search order, each a list of (moving, seconds) by member; the rule)."""
+    """(levels in search order, each a list of ((status, t_end, cap), seconds) by member;
+    the verdict rule of validation_caps.mobile_at)."""
     with open(os.path.join(study, "runs.csv"), newline="") as f:
         rows = list(csv.DictReader(f))
     if len({(r["re_star"], r.get("group", "")) for r in rows}) != 1:
@@ -35,34 +39,35 @@ def load(study):
         settings = json.load(f)
     if settings.get("early_verdict"):
         sys.exit(f"{study}: run with study.early_verdict; the replay assumes full levels")
-    blowup_mobile = settings["blowup"] == "mobile"
     order, levels = [], {}
     for r in rows:  # runs.csv is sorted by key: levels in the order the search chose them
         theta = float(r["theta"])
         if theta not in levels:
             levels[theta] = {}
             order.append(theta)
-        moving = r["status"] == "moving" or (r["status"] == "failed" and blowup_mobile)
-        levels[theta][int(r["member"])] = (moving, float(r["wall_seconds"]))
+        # Each member at its own cap: its outcome as the study saw it (the cap is its t_end).
+        levels[theta][int(r["member"])] = ((r["status"], float(r["t_end"]), float(r["t_end"])),
+                                           float(r["wall_seconds"]))
     members = settings["members"]
     out = []
     for theta in order:
         if sorted(levels[theta]) != list(range(members)):
             sys.exit(f"{study}: level Θ = {theta:g} does not hold members 0 … {members - 1}")
         out.append([levels[theta][m] for m in range(members)])
-    return out, settings["mobile_fraction"]
+    rule = {"size": members, "mobile_fraction": settings["mobile_fraction"],
+            "blowup_mobile": settings["blowup"] == "mobile"}
+    return out, rule
 
 
-def fixed(outcomes, size, fraction):
-    """Whether members 0 … j − 1 ({member: moving}) fix the level's verdict."""
-    moving = j = 0
+def fixed(outcomes, rule):
+    """Whether members 0 … j − 1 ({member: outcome}) fix the level's verdict."""
+    j = 0
     while j in outcomes:
-        moving += outcomes[j]
         j += 1
-    return j > 0 and (moving >= fraction * size - 1e-9 or moving + (size - j) < fraction * size - 1e-9)
+    return j > 0 and mobile_at([outcomes[m] for m in range(j)], 1.0, rule) is not None
 
 
-def replay(levels, fraction, slots, defer=False):
+def replay(levels, rule, slots, defer=False):
     """Wall time of the search on `slots` slots."""
     size = len(levels[0])
     queue, running, t = [], [], 0.0
@@ -88,7 +93,7 @@ def replay(levels, fraction, slots, defer=False):
             heapq.heappush(running, (t + levels[k][m][1], k, m))
         t, k, m = heapq.heappop(running)
         done[k][m] = levels[k][m][0]
-        if k not in reported and fixed(done[k], size, fraction):
+        if k not in reported and fixed(done[k], rule):
             reported.add(k)
             if submitted < len(levels) and all(i in reported for i in range(submitted)):
                 submit()
@@ -113,13 +118,13 @@ def main(argv):
     print(head)
     print("|---|---|---|---|---|" + ("---|---|" if args.defer else ""))
     for study in args.studies:
-        levels, fraction = load(study)
+        levels, rule = load(study)
         work = sum(s for level in levels for _, s in level)
         for j in slots:
-            wall = replay(levels, fraction, j)
+            wall = replay(levels, rule, j)
             row = f"| {study} | {j} | {work / j:.0f} | {wall:.0f} | {100 * (1 - work / (j * wall)):.0f} % |"
             if args.defer:
-                later = replay(levels, fraction, j, defer=True)
+                later = replay(levels, rule, j, defer=True)
                 row += f" {later:.0f} | {100 * (later - wall) / wall:+.1f} % |"
             print(row)
 

@@ -46,15 +46,24 @@ import sys
 from collections import defaultdict
 
 
-def read_levels(study):
-    """{Θ: [(status, t_end, t_run_max), ...]} from runs.csv and each summary.json; t_end is
-    the stopping time of a stopped member and the blow-up time of a failed one."""
-    levels = defaultdict(list)
+def read_members(study):
+    """[(runs.csv row, (status, t_end, t_run_max))] from runs.csv and each run's
+    summary.json; t_end is the stopping time of a stopped member and the blow-up time of a
+    failed one."""
+    out = []
     with open(os.path.join(study, "runs.csv"), newline="") as f:
         for row in csv.DictReader(f):
             with open(os.path.join(study, row["dir"], "summary.json")) as s:
                 cap = json.load(s)["t_run_max"]
-            levels[float(row["theta"])].append((row["status"], float(row["t_end"]), cap))
+            out.append((row, (row["status"], float(row["t_end"]), cap)))
+    return out
+
+
+def read_levels(study):
+    """{Θ: [(status, t_end, t_run_max), ...]} (read_members by level)."""
+    levels = defaultdict(list)
+    for row, member in read_members(study):
+        levels[float(row["theta"])].append(member)
     return levels
 
 

@@ -34,7 +34,14 @@ level and one shape k for all: k = 1 is the constant hazard, k > 1 a bed that gr
 likelier to stop as it creeps on. Since no bed arrests while it settles, times measured
 from t = 0 give k > 1 by that dead time alone: --delay D counts the time at risk from D
 on (every observed time less D, in both fits and in the predicted Θc), so a constant
-hazard after a settling time can be told from one that rises. The script reads
+hazard after a settling time can be told from one that rises.
+
+Last, the Weibull law with its rate log-linear in Θ, S(t) = exp(−(λ(Θ) t)^k) with
+λ(Θ) = exp(A + b Θ) and one shape k, is fitted to the same times (at fixed k it is the
+Poisson fit above with exposures Σ t^k; k is profiled out), with its deviance against one
+scale per level. It predicts each study's Θc where (λ T)^k = ln 2, a column beside the
+constant hazard's. Under it Θc(T) rises by ln 2 / |b| per doubling of T whatever k: the
+shape shifts every Θc(T) alike and cannot make a cap-based Θc converge. The script reads
 records only and runs nothing; the standard library only.
 """
 import argparse
@@ -195,6 +202,46 @@ def weibull_shape(levels):
     return math.exp(u), (edge(-0.1), edge(0.1)), 2.0 * (best - weibull_profile(levels, 1.0))
 
 
+def weibull_rate_fit(levels):
+    """The Weibull hazard with its rate log-linear in Θ: S(t) = exp(−(λ(Θ) t)^k),
+    λ(Θ) = exp(A + b Θ), one shape k for all levels. At fixed k the likelihood in (A, b)
+    is that of the Poisson fit above, with each level's exposure Σ (t/t_ref)^k over its
+    members (arrested and censored) and k (A + b Θ + ln t_ref) as the linear predictor;
+    k is profiled out by golden section on ln k. Returns (A, b, cov of (A, b) at k̂, k̂,
+    log-likelihood at the maximum)."""
+    times = [t for arr, cen in levels.values() for t in arr + cen]
+    t_ref = math.exp(sum(math.log(t) for t in times) / len(times))  # conditions the exposures
+
+    def at(k):
+        points = [(theta, len(arr), sum((t / t_ref) ** k for t in arr + cen))
+                  for theta, (arr, cen) in sorted(levels.items())]
+        a2, b2, cov2, _ = fit(points)
+        ll = 0.0  # in t, not t / t_ref: comparable with weibull_profile's
+        for theta, d, e in points:
+            eta = a2 + b2 * theta
+            ll += (d * (math.log(k) + eta - math.log(t_ref)) - e * math.exp(eta)
+                   + (k - 1.0) * sum(math.log(t / t_ref) for t in levels[theta][0]))
+        return a2, b2, cov2, ll
+
+    f = lambda u: -at(math.exp(u))[3]  # noqa: E731
+    lo, hi = math.log(0.2), math.log(10.0)
+    g = (math.sqrt(5.0) - 1.0) / 2.0
+    c, d = hi - g * (hi - lo), lo + g * (hi - lo)
+    for _ in range(120):
+        if f(c) < f(d):
+            hi, d = d, c
+            c = hi - g * (hi - lo)
+        else:
+            lo, c = c, d
+            d = lo + g * (hi - lo)
+    k = math.exp(0.5 * (lo + hi))
+    a2, b2, cov2, ll = at(k)
+    # Back to λ = exp(A + b Θ): A = a2 / k − ln t_ref, b = b2 / k (covariance at k̂, i.e.
+    # conditional on the shape).
+    cov = [[cov2[r][c] / (k * k) for c in range(2)] for r in range(2)]
+    return a2 / k - math.log(t_ref), b2 / k, cov, k, ll
+
+
 def cap_law(members):
     """T(Θ) = exp(c + p ln Θ), least squares through each level's own cap."""
     caps = {}
@@ -210,10 +257,11 @@ def cap_law(members):
     return (lambda theta: math.exp(c + p * math.log(theta))), p
 
 
-def predicted_theta_c(A, b, cov, law, p, lo, hi, delay=0.0):
-    """Root of A + b Θ + ln(T(Θ) − delay) − ln ln 2 in [lo, hi] (None if not bracketed),
-    and its σ."""
-    g = lambda t: A + b * t + math.log(law(t) - delay) - math.log(math.log(2.0))  # noqa: E731
+def predicted_theta_c(A, b, cov, law, p, lo, hi, delay=0.0, shape=1.0):
+    """Root of A + b Θ + ln(T(Θ) − delay) − ln(ln 2) / k in [lo, hi] (None if not
+    bracketed), and its σ: where (λ T)^k = ln 2, i.e. half the members still move at T
+    under a Weibull hazard of shape k (k = 1: the constant hazard)."""
+    g = lambda t: A + b * t + math.log(law(t) - delay) - math.log(math.log(2.0)) / shape  # noqa: E731
     if g(lo) * g(hi) > 0:
         return None, None
     for _ in range(200):
@@ -302,10 +350,23 @@ def main(argv):
               f"(1σ {k_lo:.2f}–{k_hi:.2f}); k = 1, the constant hazard, "
               f"{'not rejected' if p > 0.05 else 'rejected'} (likelihood ratio {lr:.2f}, p = {p:.2g}). "
               "k > 1: a creeping bed grows likelier to stop with time; k < 1: less likely.")
+        wA, wb, wcov, wk, wll = weibull_rate_fit(levels_t)
+        wsb = math.sqrt(wcov[1][1])
+        wdev = 2.0 * (weibull_profile(levels_t, k) - wll)
+        print(f"\nThe same Weibull hazard with its rate log-linear in Θ, S(t) = exp(−(λ(Θ) t)^k), "
+              f"λ(Θ) = exp({wA:.3f} {wb:+.2f} Θ) per t0, k = {wk:.2f}:")
+        print(f"- slope b = {wb:.1f} ± {wsb:.1f} (at k̂)"
+              + (f": λ falls e-fold per {-1.0 / wb:.4f} in Θ" if wb + wsb < 0 else ": no fall of λ with Θ resolved"))
+        print(f"- deviance against one scale per level {max(wdev, 0.0):.2f} on {len(levels_t) - 2} degrees of freedom")
+        print(f"- under it, Θc(T) rises by ln 2 / |b| = {math.log(2.0) / abs(wb):.4f} per doubling of the cap, "
+              "whatever k: the shape moves every Θc(T) by the same amount, ln(ln 2) (1 − 1/k) / |b|")
+    else:
+        wk = None
 
     print("\nΘc each study's caps give under the fitted rate, against the study's own bracket:\n")
-    print("| study | cap at Θc (t0) | predicted Θc | study's Θc [bracket] |")
-    print("|---|---|---|---|")
+    weib = " predicted Θc, Weibull (k̂, σ at k̂) |" if wk is not None else ""
+    print(f"| study | cap at Θc (t0) | predicted Θc |{weib} study's Θc [bracket] |")
+    print("|---|---|---|" + ("---|" if weib else "") + "---|")
     for study, members in studies:
         law, p = cap_law(members)
         thetas = sorted({t for t, _ in members})
@@ -318,6 +379,9 @@ def main(argv):
             own = f"{float(r['theta_c']):.4g} [{float(r['theta_lo']):.4g}, {float(r['theta_hi']):.4g}]"
         shown = f"{tc:.4g} ± {sigma:.2g}" if tc is not None else "outside the study's levels"
         cap = f"{law(tc):.0f}" if tc is not None else "–"
+        if wk is not None:
+            wtc, wsigma = predicted_theta_c(wA, wb, wcov, law, p, min(thetas), max(thetas), args.delay, wk)
+            shown += " | " + (f"{wtc:.4g} ± {wsigma:.2g}" if wtc is not None else "outside the study's levels")
         print(f"| {study} | {cap} | {shown} | {own} |")
 
 

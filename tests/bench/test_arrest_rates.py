@@ -104,6 +104,31 @@ class ArrestRates(unittest.TestCase):
             self.assertLess(abs(k - 2.0), 0.15, line)
             self.assertIn("constant hazard, rejected", line)
 
+    def test_a_weibull_law_with_its_rate_log_linear_in_theta_is_recovered(self):
+        # 400 members per level, times drawn from S(t) = exp(−(λ t)^2) with λ = 0.01,
+        # 0.005, 0.0025 per t0 at Θ = 0.1, 0.2, 0.3 (A = ln 0.01 + 0.1 ln 2 = −3.912,
+        # b = −ln 2 / 0.1 = −6.931), censored at a cap of 300 t0. Half the members move at
+        # 300 t0 where λ · 300 = (ln 2)^(1/2): Θc = 0.3 − 0.1 log2(λ / 0.0025) = 0.2849.
+        # Over eight seeds k̂ spread 1.86–2.05, b̂ ± 0.2 and the predicted Θc ± 0.004
+        # (its printed σ); the bounds are three of those.
+        rng = random.Random(7)
+        levels = {}
+        for theta, scale in ((0.1, 100.0), (0.2, 200.0), (0.3, 400.0)):
+            times = [scale * (-math.log(1.0 - rng.random())) ** 0.5 for _ in range(400)]
+            levels[theta] = (300.0, [t / 300.0 if t < 300.0 else None for t in times])
+        with tempfile.TemporaryDirectory() as root:
+            r = run("--theta-range", "0.05,0.35", study(root, "drawn", levels))
+            self.assertEqual(r.returncode, 0, r.stderr)
+            head = next(x for x in r.stdout.splitlines() if "rate log-linear in Θ" in x)
+            k = float(head.split("k = ")[1].rstrip(":"))
+            self.assertLess(abs(k - 2.0), 0.2, head)
+            b = float(head.split("λ(Θ) = exp(")[1].split(" ")[1])
+            self.assertLess(abs(b + 6.931), 0.6, head)
+            self.assertIn("rises by ln 2 / |b|", r.stdout)
+            row = next(x for x in r.stdout.splitlines() if x.startswith("| " + root))
+            weibull = float(row.split(" | ")[3].split(" ± ")[0])
+            self.assertLess(abs(weibull - 0.2849), 0.013, row)
+
     def test_a_range_that_is_not_two_levels_names_the_value(self):
         with tempfile.TemporaryDirectory() as root:
             long = study(root, "long", LONG)

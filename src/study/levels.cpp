@@ -25,8 +25,8 @@ LevelSummary summarise_level(const std::vector<MemberResult>& members, const Ver
     s.re_star = m.key.re_star;
     s.theta = m.key.theta;
     ++s.members;
-    if (m.record.status == "moving") ++s.moving, q.push_back(m.record.q_star);
-    if (m.record.status == "stopped") ++s.stopped, ts.push_back(m.record.t_stop);
+    if (m.record.status == "moving") ++s.moving, q.push_back(m.record.q_star), s.time_observed += m.record.t_end;
+    if (m.record.status == "stopped") ++s.stopped, ts.push_back(m.record.t_stop), s.time_observed += m.record.t_stop;
     if (m.record.status == "failed") ++s.failed;
   }
   const int in_motion = s.moving + (rule.blowup_mobile ? s.failed : 0);
@@ -37,6 +37,11 @@ LevelSummary summarise_level(const std::vector<MemberResult>& members, const Ver
   s.mobile = s.decided && static_cast<double>(in_motion) >= rule.mobile_fraction * voters - 1e-9;
   mean_sem(ts, s.mean_t_stop, s.sem_t_stop);
   mean_sem(q, s.mean_q, s.sem_q);
+  if (s.time_observed > 0.0) {
+    s.arrest_rate = s.stopped / s.time_observed;
+    // −ln(0.32) = 1.14: no arrest in E is 32 % likely at λ = 1.14/E.
+    s.arrest_rate_err = s.stopped > 0 ? s.arrest_rate / std::sqrt(s.stopped) : 1.14 / s.time_observed;
+  }
   return s;
 }
 
@@ -76,13 +81,14 @@ std::string verdict_text(const VerdictRule& rule) {
 
 std::string level_csv_header() {
   return "re_star,theta,members,moving,stopped,failed,fraction_moving,mobile,mean_t_stop,sem_t_stop,mean_q_moving,"
-         "sem_q_moving\n";
+         "sem_q_moving,time_observed,arrest_rate,arrest_rate_err\n";
 }
 
 std::string level_csv_row(const LevelSummary& s) {
-  return fmt::format("{:.10g},{:.10g},{},{},{},{},{},{},{},{},{},{}\n", s.re_star, s.theta, s.members, s.moving,
-                     s.stopped, s.failed, csv_number(s.fraction_moving), s.mobile ? "true" : "false",
-                     csv_number(s.mean_t_stop), csv_number(s.sem_t_stop), csv_number(s.mean_q), csv_number(s.sem_q));
+  return fmt::format("{:.10g},{:.10g},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", s.re_star, s.theta, s.members,
+                     s.moving, s.stopped, s.failed, csv_number(s.fraction_moving), s.mobile ? "true" : "false",
+                     csv_number(s.mean_t_stop), csv_number(s.sem_t_stop), csv_number(s.mean_q), csv_number(s.sem_q),
+                     csv_number(s.time_observed), csv_number(s.arrest_rate), csv_number(s.arrest_rate_err));
 }
 
 }  // namespace sedonset

@@ -28,6 +28,11 @@ struct LevelSummary {
   bool mobile = false;                         ///< at least mobile_fraction of the voters count as moving
   double mean_t_stop = NAN, sem_t_stop = NAN;  ///< stopped members
   double mean_q = NAN, sem_q = NAN;            ///< q* of the moving members
+  /// The arrest rate read as a constant hazard (docs/VALIDATION.md §a): the time the
+  /// members that did not blow up were observed (t_stop if stopped, else the run's end),
+  /// its arrests (the stopped members) over it, and its ± (rate/√stopped; with no arrest,
+  /// 1.14/time_observed, the 68 % upper bound). NaN without time observed.
+  double time_observed = 0.0, arrest_rate = NAN, arrest_rate_err = NAN;
 };
 
 /// Mean and standard error of the mean of v; left untouched when v is empty (mean) or

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -222,6 +223,27 @@ TEST(Study, MobileFractionSetsTheVerdict) {
   EXPECT_DOUBLE_EQ(summarise_level(level(1, 3, 1), half).fraction_moving, 0.25);
 }
 
+TEST(Study, ArrestRateIsArrestsOverTheTimeObserved) {
+  // Two members stop at 100 and 300 t0, two still move at their run's end, 500 t0, and
+  // one blows up at 50 t0 (not observed: its end is no arrest and no time at risk):
+  // E = 100 + 300 + 500 + 500 = 1400 t0, λ = 2/1400, ± λ/√2.
+  std::vector<MemberResult> m = level(2, 2, 1);
+  for (MemberResult& r : m) r.record.t_end = r.record.status == "failed" ? 50.0 : 500.0;
+  m[2].record.t_stop = m[2].record.t_end = 100.0;
+  m[3].record.t_stop = m[3].record.t_end = 300.0;
+  const LevelSummary s = summarise_level(m);
+  EXPECT_DOUBLE_EQ(s.time_observed, 1400.0);
+  EXPECT_DOUBLE_EQ(s.arrest_rate, 2.0 / 1400.0);
+  EXPECT_DOUBLE_EQ(s.arrest_rate_err, 2.0 / 1400.0 / std::sqrt(2.0));
+  // No arrest in 3 × 500 t0: rate 0, and the 68 % upper bound −ln 0.32 / E = 1.14/1500.
+  std::vector<MemberResult> none = level(3, 0, 0);
+  for (MemberResult& r : none) r.record.t_end = 500.0;
+  EXPECT_DOUBLE_EQ(summarise_level(none).arrest_rate, 0.0);
+  EXPECT_DOUBLE_EQ(summarise_level(none).arrest_rate_err, 1.14 / 1500.0);
+  // Every member blew up: no time observed, no rate.
+  EXPECT_TRUE(std::isnan(summarise_level(level(0, 0, 3)).arrest_rate));
+}
+
 // Members given by outcome letters in member order: m moving, s stopped, f blew up,
 // . not in yet.
 static std::vector<MemberResult> members_of(const std::string& outcomes) {
@@ -399,10 +421,12 @@ TEST(Study, TheSearchGoesOnOnceALevelsVerdictIsFixedAndStillKeepsWholeLevels) {
   const std::string levels = read_file(in.out / "levels.csv");
   EXPECT_EQ(levels,
             "re_star,theta,members,moving,stopped,failed,fraction_moving,mobile,mean_t_stop,sem_t_stop,"
-            "mean_q_moving,sem_q_moving\n"
-            "10,0.05,5,0,5,0,0,false,1,0,,\n10,0.5,5,5,0,0,1,true,,,0,0\n10,0.158113883,5,0,5,0,0,false,1,0,,\n"
-            "10,0.2811706626,5,5,0,0,1,true,,,0,0\n10,0.2108482517,5,5,0,0,1,true,,,0,0\n"
-            "10,0.1825870636,5,0,5,0,0,false,1,0,,\n10,0.1962094879,5,0,5,0,0,false,1,0,,\n");
+            "mean_q_moving,sem_q_moving,time_observed,arrest_rate,arrest_rate_err\n"
+            "10,0.05,5,0,5,0,0,false,1,0,,,5,1,0.4472135955\n10,0.5,5,5,0,0,1,true,,,0,0,5,0,0.228\n"
+            "10,0.158113883,5,0,5,0,0,false,1,0,,,5,1,0.4472135955\n"
+            "10,0.2811706626,5,5,0,0,1,true,,,0,0,5,0,0.228\n10,0.2108482517,5,5,0,0,1,true,,,0,0,5,0,0.228\n"
+            "10,0.1825870636,5,0,5,0,0,false,1,0,,,5,1,0.4472135955\n"
+            "10,0.1962094879,5,0,5,0,0,false,1,0,,,5,1,0.4472135955\n");
   const std::string t = read_file(in.out / "threshold.csv");
   EXPECT_NE(t.find(",bracketed,5,7,35,"), std::string::npos) << t;  // 7 levels × 5 members
 }

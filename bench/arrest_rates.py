@@ -171,20 +171,24 @@ def weibull_profile(levels, k):
     return total
 
 
-def weibull_shape(levels):
-    """(k̂, 1σ interval from a log-likelihood drop of 1/2, likelihood-ratio statistic for k = 1)."""
-    f = lambda u: -weibull_profile(levels, math.exp(u))  # noqa: E731
-    a, b = math.log(0.05), math.log(20.0)
+def golden_min(f, a, b, steps=120):
+    """The minimum of a unimodal f on [a, b] by golden section."""
     g = (math.sqrt(5.0) - 1.0) / 2.0
     c, d = b - g * (b - a), a + g * (b - a)
-    for _ in range(200):  # golden section on ln k
+    for _ in range(steps):
         if f(c) < f(d):
             b, d = d, c
             c = b - g * (b - a)
         else:
             a, c = c, d
             d = a + g * (b - a)
-    u = 0.5 * (a + b)
+    return 0.5 * (a + b)
+
+
+def weibull_shape(levels):
+    """(k̂, 1σ interval from a log-likelihood drop of 1/2, likelihood-ratio statistic for k = 1)."""
+    f = lambda u: -weibull_profile(levels, math.exp(u))  # noqa: E731
+    u = golden_min(f, math.log(0.05), math.log(20.0))  # on ln k
     best = -f(u)
 
     def edge(step):
@@ -223,18 +227,7 @@ def weibull_rate_fit(levels):
                    + (k - 1.0) * sum(math.log(t / t_ref) for t in levels[theta][0]))
         return a2, b2, cov2, ll
 
-    f = lambda u: -at(math.exp(u))[3]  # noqa: E731
-    lo, hi = math.log(0.2), math.log(10.0)
-    g = (math.sqrt(5.0) - 1.0) / 2.0
-    c, d = hi - g * (hi - lo), lo + g * (hi - lo)
-    for _ in range(120):
-        if f(c) < f(d):
-            hi, d = d, c
-            c = hi - g * (hi - lo)
-        else:
-            lo, c = c, d
-            d = lo + g * (hi - lo)
-    k = math.exp(0.5 * (lo + hi))
+    k = math.exp(golden_min(lambda u: -at(math.exp(u))[3], math.log(0.2), math.log(10.0)))
     a2, b2, cov2, ll = at(k)
     # Back to λ = exp(A + b Θ): A = a2 / k − ln t_ref, b = b2 / k (covariance at k̂, i.e.
     # conditional on the shape).

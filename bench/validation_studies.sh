@@ -25,6 +25,9 @@ studies=(
   # §d: cessation against the large-bed limit of onset at Re* = 3.
   "d-hysteresis|hysteresis|S-3-quick --re-star 3 --restitution 0.1,0.9 --reference S-1-quick --onset-sizes 5,10,20 --onset-members 12"
   "d-S-1-quick-50|hysteresis|S-1-quick --re-star 3 --restitution 0.9 --onset-sizes 5,10,20 --onset-members 50"
+  # The same with W = 40 D added (its 150 shorter ramps are those of d-S-1-quick-50: a copy
+  # of that folder makes this one run only the 50 ramps at W = 40 D).
+  "d-S-1-quick-50-W40|hysteresis|S-1-quick --re-star 3 --restitution 0.9 --onset-sizes 5,10,20,40 --onset-members 50"
 )
 if [ "$study" = list ]; then
   for s in "${studies[@]}"; do

@@ -97,7 +97,10 @@ def plot_shields(out_dir, convention, compare=()):
 
 def plot_sweep(out_dir):
     rows = read_csv(os.path.join(out_dir, "sweep.csv"))
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    # The arrest-rate panel needs the columns of 2026-12-18 on; older sweep.csv files get two panels.
+    rates = bool(rows) and "arrest_rate" in rows[0]
+    fig, axes = plt.subplots(1, 3 if rates else 2, figsize=(15 if rates else 10, 4))
+    a1, a2 = axes[0], axes[1]
     res = sorted({float(r["re_star"]) for r in rows})
     for k, re in enumerate(res):
         sel = sorted((r for r in rows if float(r["re_star"]) == re), key=lambda r: float(r["theta"]))
@@ -106,13 +109,24 @@ def plot_sweep(out_dir):
         ts, dts = np.array([num(r, "mean_t_stop") for r in sel]), np.array([num(r, "sem_t_stop") for r in sel])
         a1.errorbar(th, q, yerr=np.nan_to_num(dq), fmt="o-", color=f"C{k}", ms=4, capsize=2, label=f"Re* = {re:g}")
         a2.errorbar(th, ts, yerr=np.nan_to_num(dts), fmt="o-", color=f"C{k}", ms=4, capsize=2, label=f"Re* = {re:g}")
+        if rates:
+            lam, dlam = np.array([num(r, "arrest_rate") for r in sel]), np.array([num(r, "arrest_rate_err") for r in sel])
+            seen = lam > 0  # levels with arrests: λ ± λ/√k; without: the 68 % upper bound, ▽
+            axes[2].errorbar(th[seen], lam[seen], yerr=np.minimum(dlam[seen], 0.999 * lam[seen]), fmt="o-",
+                             color=f"C{k}", ms=4, capsize=2, label=f"Re* = {re:g}")
+            none = np.isfinite(dlam) & (lam == 0)
+            axes[2].plot(th[none], dlam[none], "v", color=f"C{k}", ms=6, label=f"Re* = {re:g}, no arrest (bound)")
+    if rates:
+        axes[2].set_xlabel("Θ")
+        axes[2].set_ylabel("arrest rate λ = stopped / time observed (1/t0)")
+        axes[2].set_yscale("log")
     a1.set_xlabel("Θ")
     a1.set_ylabel("mean q / sqrt(g'D³) of moving runs")
     a1.set_yscale("log")
     a2.set_xlabel("Θ")
     a2.set_ylabel("mean stopping time t_s of stopped runs (t0)")
     a2.set_yscale("log")
-    for a in (a1, a2):
+    for a in axes:
         a.grid(True, which="both", alpha=0.25)
         a.legend(fontsize=7)
     fig.tight_layout()

@@ -28,6 +28,8 @@ studies=(
   # The same with W = 40 D added (its 150 shorter ramps are those of d-S-1-quick-50: a copy
   # of that folder makes this one run only the 50 ramps at W = 40 D).
   "d-S-1-quick-50-W40|hysteresis|S-1-quick --re-star 3 --restitution 0.9 --onset-sizes 5,10,20,40 --onset-members 50"
+  # And W = 80 D (2676 grains), seeded the same way from a copy of d-S-1-quick-50-W40.
+  "d-S-1-quick-50-W80|hysteresis|S-1-quick --re-star 3 --restitution 0.9 --onset-sizes 5,10,20,40,80 --onset-members 50"
 )
 if [ "$study" = list ]; then
   for s in "${studies[@]}"; do

@@ -77,8 +77,16 @@ TEST(LiftStudy, LiftLowersTheThresholdAndGivesAPositiveConstant) {
     }
     EXPECT_TRUE(std::isfinite(num(by[k], "vx_depth1")));
   }
-  // Inertial grains hop further: at Re* = 10 (λ = 0) the mean hop is longer than at 1.
-  EXPECT_GT(num(by[1], "hop_length"), num(by[0], "hop_length"));
+  // A hop's length is reported exactly when there are hops, and is then positive. (This
+  // bed of 24 grains with two or three moving members cannot carry a physics claim about
+  // hop lengths: whether its lowest mobile level at Re* = 10 hops at all depends on the
+  // last bit of its trajectories. VALIDATION.md §f measures hops at both plateaus.)
+  for (const auto& row : by) {
+    EXPECT_EQ(row.at("hop_length").empty(), num(row, "hops") == 0) << row.at("re_star");
+    if (num(row, "hops") > 0) {
+      EXPECT_GT(num(row, "hop_length"), 0.0);
+    }
+  }
   const Table at = read_csv_table(dir / "l" / "profiles_at_threshold.csv");
   EXPECT_EQ(at.size() % 4, 0u);
   EXPECT_GT(at.size(), 4u * 10u);

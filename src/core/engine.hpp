@@ -226,6 +226,7 @@ class Engine {
   // Scratch, rewritten at every force evaluation before it is read, so re-sorts need
   // not carry it: asperity offsets (n per grain), per-grain sums over own pairs.
   std::vector<Vec<D>> asp_off_;                   // asperity offsets, n per grain (Friction::kAsperity)
+  std::vector<Vec<D>> asp_unit_;                  // the ring at orientation 0: (cos 2πk/n, sin 2πk/n)
   std::vector<Vec<D>> pair_force_;                // one per contact-list slot
   std::vector<Vec<D>> own_force_;                 // per grain: the sum over its own pairs
   std::vector<double> pair_inv_dij_, pair_mass_;  // one per contact pair: 1/D_ij, m_ij

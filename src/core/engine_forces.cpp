@@ -149,11 +149,22 @@ void Engine<D>::compute_forces_asperity() {
     own_force_.resize(n);
     own_torque_.resize(n);
     asp_off_.resize(n * static_cast<std::size_t>(na));
+    if (asp_unit_.size() != static_cast<std::size_t>(na)) {
+      asp_unit_.resize(static_cast<std::size_t>(na));
+      for (int k = 0; k < na; ++k) {
+        const double t = 2.0 * kPi * k / na;
+        asp_unit_[k] = Vec<D>{{std::cos(t), std::sin(t)}};
+      }
+    }
+    // The ring turned by the grain's orientation θ, by angle addition: one cos and one
+    // sin per grain instead of one pair per asperity (within a few ulp of cos(θ + 2πk/n),
+    // tested in AsperityDynamics.OffsetsAreTheRingTurnedByTheOrientation).
     parallel_for(team_, n, [&](std::size_t i) {
       const double a = p_.asperity.a * g_.diameter[i];
+      const double c = a * std::cos(g_.orientation[i]), s = a * std::sin(g_.orientation[i]);
       for (int k = 0; k < na; ++k) {
-        const double t = g_.orientation[i] + 2.0 * kPi * k / na;
-        asp_off_[i * na + k] = Vec<D>{{a * std::cos(t), a * std::sin(t)}};
+        const Vec<D>& u = asp_unit_[k];
+        asp_off_[i * na + k] = Vec<D>{{c * u[0] - s * u[1], s * u[0] + c * u[1]}};
       }
     });
     const double max_pair = parallel_max(team_, n, [&](std::size_t i) {

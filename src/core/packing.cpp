@@ -137,6 +137,15 @@ void finish_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bo
   });
 }
 
+/// The vector pass 1 (core/probe_simd) over grains [b, e), for D's lens.
+template <int D>
+void probe_rows(const ProbeRows& rows, std::size_t b, std::size_t e) {
+  if constexpr (D == 3)
+    probe_rows_ball(rows, b, e);
+  else
+    probe_rows_disk(rows, b, e);
+}
+
 /// The probe pass, for one way of counting a neighbour: kLocal (the exact lens),
 /// kOthers (the same, without the grain itself) or kCentres (a whole grain when its
 /// centre lies in the probe). The mode is a template argument: no branch on it per pair.
@@ -162,14 +171,14 @@ void probe_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, boo
   }
   const int T = team_size(threads, n);
   bool done = false;
-  if constexpr (D == 3 && M != PhiMode::kCentres) {
+  if constexpr (M != PhiMode::kCentres) {
     if (!lift && kernel == PhiKernel::kVector) {
-      ProbeRows3 rows{g.x.data()->c, g.diameter.data(),  g.volume.data(),   list.start.data(),
-                      list.j.data(), list.mirror.data(), list.image.data(), nl.shift(0).c,
-                      d_large,       g.phi.data(),       scratch.phi.data()};
+      ProbeRows rows{g.x.data()->c, g.diameter.data(),  g.volume.data(),   list.start.data(),
+                     list.j.data(), list.mirror.data(), list.image.data(), nl.shift(0).c,
+                     d_large,       g.phi.data(),       scratch.phi.data()};
       rows.own_pair = keep ? scratch.own_pair.data() : nullptr;
       parallel_for(T, static_cast<std::size_t>(T), [&](std::size_t t) {
-        probe_rows_ball(rows, block_begin(n, static_cast<int>(t), T), block_begin(n, static_cast<int>(t) + 1, T));
+        probe_rows<D>(rows, block_begin(n, static_cast<int>(t), T), block_begin(n, static_cast<int>(t) + 1, T));
       });
       done = true;
     }
@@ -198,7 +207,7 @@ void probe_packing_moved(Grains<D>& g, const NeighborLists<D>& nl, double d_larg
   // The vector kernel where it applies (as in probe_packing): it computes the selected
   // pairs only, and this pass just marks them.
   bool vector = false;
-  if constexpr (D == 3 && M != PhiMode::kCentres) vector = !lift && kernel == PhiKernel::kVector;
+  if constexpr (M != PhiMode::kCentres) vector = !lift && kernel == PhiKernel::kVector;
   parallel_for(T, n, [&](std::size_t i) {
     const unsigned char mi = moved[i];
     unsigned char fresh = mi;
@@ -213,17 +222,15 @@ void probe_packing_moved(Grains<D>& g, const NeighborLists<D>& nl, double d_larg
     }
     s.refreshed[i] = fresh;
   });
-  if constexpr (D == 3) {
-    if (vector) {
-      ProbeRows3 rows{g.x.data()->c,      g.diameter.data(), g.volume.data(), list.start.data(), list.j.data(),
-                      list.mirror.data(), list.image.data(), nl.shift(0).c,   d_large,           nullptr,
-                      s.phi.data()};
-      rows.moved = moved;
-      rows.own_pair = s.own_pair.data();
-      parallel_for(T, static_cast<std::size_t>(T), [&](std::size_t t) {
-        probe_rows_ball(rows, block_begin(n, static_cast<int>(t), T), block_begin(n, static_cast<int>(t) + 1, T));
-      });
-    }
+  if (vector) {
+    ProbeRows rows{g.x.data()->c,      g.diameter.data(), g.volume.data(), list.start.data(), list.j.data(),
+                   list.mirror.data(), list.image.data(), nl.shift(0).c,   d_large,           nullptr,
+                   s.phi.data()};
+    rows.moved = moved;
+    rows.own_pair = s.own_pair.data();
+    parallel_for(T, static_cast<std::size_t>(T), [&](std::size_t t) {
+      probe_rows<D>(rows, block_begin(n, static_cast<int>(t), T), block_begin(n, static_cast<int>(t) + 1, T));
+    });
   }
   parallel_for(T, n, [&](std::size_t i) {
     const std::uint32_t b = list.start[i], e = list.start[i + 1];

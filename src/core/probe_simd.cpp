@@ -16,6 +16,51 @@ namespace HWY_NAMESPACE {
 
 namespace hn = hwy::HWY_NAMESPACE;
 
+/// geometry::acos_poly, lane by lane: the same operations in the same order.
+template <class V>
+HWY_INLINE V AcosPoly(V x) {
+  using D = hn::DFromV<V>;
+  const D df;
+  const V half = hn::Set(df, 0.5);
+  const V sign = hn::And(hn::SignBit(df), x);
+  const V a = hn::Xor(x, sign);
+  const auto small = hn::Lt(a, half);
+  const V yy = hn::IfThenElse(small, hn::Mul(a, a), hn::Sub(half, hn::Mul(half, a)));
+  const V y = hn::IfThenElse(small, a, hn::Sqrt(yy));
+  // geometry::asin_poly(yy), Estrin's order
+  const V x2 = hn::Mul(yy, yy), x4 = hn::Mul(x2, x2), x8 = hn::Mul(x4, x4);
+  auto lin = [&](double c1, double c0) { return hn::Add(hn::Mul(hn::Set(df, c1), yy), hn::Set(df, c0)); };
+  const V p8 = hn::Add(hn::Mul(x2, lin(0.03161587650653934628, -0.01581918243329996643)),
+                       lin(0.01929045477267910674, 0.006606077476277170610));
+  const V p4 = hn::Add(hn::Mul(x2, lin(0.01215360525577377331, 0.01388715184501609218)),
+                       lin(0.01735956991223614604, 0.02237176181932048341));
+  const V p0 = hn::Add(hn::Mul(x2, lin(0.03038195928038132237, 0.04464285681377102438)),
+                       lin(0.07500000000378581611, 0.1666666666666497543));
+  const V poly = hn::Add(hn::Mul(x8, p8), hn::Add(hn::Mul(x4, p4), p0));
+  const V t = hn::Mul(poly, hn::Mul(y, yy));
+  const V ty = hn::Add(t, y);
+  const V z =
+      hn::IfThenElse(small, hn::Sub(hn::Set(df, 1.57079632679489661923), hn::Add(hn::Xor(y, sign), hn::Xor(t, sign))),
+                     hn::Add(ty, ty));
+  return hn::IfThenElse(hn::Or(small, hn::Ge(x, hn::Zero(df))), z, hn::Sub(hn::Set(df, kPi), z));
+}
+
+/// geometry::disk_lens(r1, r2, d), the same operations in the same order.
+template <class V>
+HWY_INLINE V DiskLens(V r1, V r2, V d) {
+  using D = hn::DFromV<V>;
+  const D df;
+  const V one = hn::Set(df, 1.0), minus_one = hn::Set(df, -1.0), two = hn::Set(df, 2.0);
+  const V dd = hn::Mul(d, d), r11 = hn::Mul(r1, r1), r22 = hn::Mul(r2, r2);
+  const V c1 = hn::Min(hn::Max(hn::Div(hn::Sub(hn::Add(dd, r11), r22), hn::Mul(hn::Mul(two, d), r1)), minus_one), one);
+  const V c2 = hn::Min(hn::Max(hn::Div(hn::Sub(hn::Add(dd, r22), r11), hn::Mul(hn::Mul(two, d), r2)), minus_one), one);
+  const V k =
+      hn::Mul(hn::Mul(hn::Mul(hn::Add(hn::Sub(r1, d), r2), hn::Sub(hn::Add(d, r1), r2)), hn::Add(hn::Sub(d, r1), r2)),
+              hn::Add(hn::Add(d, r1), r2));
+  return hn::Sub(hn::Add(hn::Mul(r11, AcosPoly(c1)), hn::Mul(r22, AcosPoly(c2))),
+                 hn::Mul(hn::Set(df, 0.5), hn::Sqrt(hn::Max(hn::Zero(df), k))));
+}
+
 /// geometry::ball_lens(r1, r2, d, inv12d), the same operations in the same order.
 template <class V>
 HWY_INLINE V BallLens(V r1, V r2, V d, V inv12d) {
@@ -30,7 +75,10 @@ HWY_INLINE V BallLens(V r1, V r2, V d, V inv12d) {
   return hn::Mul(hn::Mul(t, u), inv12d);
 }
 
-void ProbeRowsBall(const ProbeRows3& r, std::size_t b, std::size_t e) {
+/// Pass 1 over grains [b, e) in Dim dimensions (x and shift with Dim entries per grain
+/// and per image code), with the lens of that dimension.
+template <int Dim>
+HWY_INLINE void ProbeRowsOf(const ProbeRows& r, std::size_t b, std::size_t e) {
   const hn::ScalableTag<double> df;
   using V = hn::Vec<decltype(df)>;
   const std::size_t lanes = hn::Lanes(df);
@@ -44,17 +92,23 @@ void ProbeRowsBall(const ProbeRows3& r, std::size_t b, std::size_t e) {
     const double ri = 0.5 * r.diameter[i];
     const double pi_s = ri + r.d_large;
     const V vri = hn::Set(df, ri), vpi = hn::Set(df, pi_s), vvi = hn::Set(df, r.volume[i]);
-    const V zero = hn::Zero(df), one = hn::Set(df, 1.0), twelve = hn::Set(df, 12.0);
-    const double xi = r.x[3 * i], yi = r.x[3 * i + 1], zi = r.x[3 * i + 2];
+    const V zero = hn::Zero(df);
+    [[maybe_unused]] const V one = hn::Set(df, 1.0), twelve = hn::Set(df, 12.0);  // 3D's 1/(12 d)
+    const double* xi = r.x + Dim * i;
     double own = 0.0;
     const bool every = !r.moved || r.moved[i];  // else only the pairs with a moved partner
     auto pack = [&](std::size_t k, std::uint32_t q) {
       const std::uint32_t jj = r.j[q];
-      const double* s = r.shift + 3 * r.image[q];
-      const double dx = xi - (r.x[3 * jj] + s[0]);
-      const double dy = yi - (r.x[3 * jj + 1] + s[1]);
-      const double dz = zi - (r.x[3 * jj + 2] + s[2]);
-      d2_b[k] = dx * dx + dy * dy + dz * dz;  // norm2's order
+      const double* s = r.shift + Dim * r.image[q];
+      const double* xj = r.x + Dim * jj;
+      const double dx = xi[0] - (xj[0] + s[0]);
+      const double dy = xi[1] - (xj[1] + s[1]);
+      if constexpr (Dim == 3) {
+        const double dz = xi[2] - (xj[2] + s[2]);
+        d2_b[k] = dx * dx + dy * dy + dz * dz;  // norm2's order
+      } else {
+        d2_b[k] = dx * dx + dy * dy;
+      }
       rj_b[k] = 0.5 * r.diameter[jj];
       vj_b[k] = r.volume[jj];
     };
@@ -89,9 +143,15 @@ void ProbeRowsBall(const ProbeRows3& r, std::size_t b, std::size_t e) {
         const auto inside_i = hn::Le(d2, hn::Mul(a, a));  // grain j wholly in probe i
         const auto inside_j = hn::Le(d2, hn::Mul(c, c));  // grain i wholly in probe j
         const V dist = hn::Sqrt(d2);
-        const V inv12d = hn::Div(one, hn::Mul(twelve, dist));
-        const V own_v = hn::IfThenElse(inside_i, vj, BallLens(vpi, rj, dist, inv12d));
-        const V cov_v = hn::IfThenElse(inside_j, vvi, BallLens(pj, vri, dist, inv12d));
+        V own_v, cov_v;
+        if constexpr (Dim == 3) {
+          const V inv12d = hn::Div(one, hn::Mul(twelve, dist));
+          own_v = hn::IfThenElse(inside_i, vj, BallLens(vpi, rj, dist, inv12d));
+          cov_v = hn::IfThenElse(inside_j, vvi, BallLens(pj, vri, dist, inv12d));
+        } else {
+          own_v = hn::IfThenElse(inside_i, vj, DiskLens(vpi, rj, dist));
+          cov_v = hn::IfThenElse(inside_j, vvi, DiskLens(pj, vri, dist));
+        }
         hn::Store(hn::IfThenElse(out, zero, own_v), df, own_b + k);
         hn::Store(hn::IfThenElse(out, zero, cov_v), df, cov_b + k);
       }
@@ -108,6 +168,9 @@ void ProbeRowsBall(const ProbeRows3& r, std::size_t b, std::size_t e) {
   }
 }
 
+void ProbeRowsBall(const ProbeRows& r, std::size_t b, std::size_t e) { ProbeRowsOf<3>(r, b, e); }
+void ProbeRowsDisk(const ProbeRows& r, std::size_t b, std::size_t e) { ProbeRowsOf<2>(r, b, e); }
+
 const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
 
 }  // namespace HWY_NAMESPACE
@@ -118,11 +181,12 @@ HWY_AFTER_NAMESPACE();
 namespace sedonset {
 
 HWY_EXPORT(ProbeRowsBall);
+HWY_EXPORT(ProbeRowsDisk);
 HWY_EXPORT(TargetName);
 
-void probe_rows_ball(const ProbeRows3& r, std::size_t b, std::size_t e) {
-  HWY_DYNAMIC_DISPATCH(ProbeRowsBall)(r, b, e);
-}
+void probe_rows_ball(const ProbeRows& r, std::size_t b, std::size_t e) { HWY_DYNAMIC_DISPATCH(ProbeRowsBall)(r, b, e); }
+
+void probe_rows_disk(const ProbeRows& r, std::size_t b, std::size_t e) { HWY_DYNAMIC_DISPATCH(ProbeRowsDisk)(r, b, e); }
 
 const char* probe_simd_target() { return HWY_DYNAMIC_DISPATCH(TargetName)(); }
 

@@ -1,9 +1,10 @@
 // The probe pass of the local packing fraction (MODEL.md §4) in portable vector code:
 // Highway with runtime dispatch, so one binary runs AVX-512 here, AVX2 or SSE4 on older
-// x86-64 nodes and NEON/SVE on ARM. It covers the common case, 3D balls with exact
-// lenses (fluid.phi = "local" or "others") and no lift; the scalar pass in packing.cpp
-// stays the reference, and both give the same bits (same operations in the same order,
-// no fused multiply-adds; tested in Packing.VectorKernelGivesTheScalarBits).
+// x86-64 nodes and NEON/SVE on ARM. It covers the common case, exact lenses
+// (fluid.phi = "local" or "others") without lift, of 3D balls and of 2D disks; the scalar
+// pass in packing.cpp stays the reference, and both give the same bits (same operations
+// in the same order, no fused multiply-adds, the disks' acos a polynomial of our own,
+// geometry::acos_poly; tested in Packing.VectorKernelGivesTheScalarBits and …In2D).
 #pragma once
 
 #include <cstddef>
@@ -11,17 +12,17 @@
 
 namespace sedonset {
 
-/// Pass 1 of the probe pass over a range of grains, as plain arrays (Grains<3> and the
+/// Pass 1 of the probe pass over a range of grains, as plain arrays (Grains<D> and the
 /// probe PairList, see packing.cpp).
-struct ProbeRows3 {
-  const double* x;         ///< 3 per grain
+struct ProbeRows {
+  const double* x;         ///< D per grain
   const double* diameter;  ///< per grain
   const double* volume;    ///< per grain
   const std::uint32_t* start;
   const std::uint32_t* j;
   const std::uint32_t* mirror;
   const std::uint8_t* image;
-  const double* shift;  ///< 3 per image code
+  const double* shift;  ///< D per image code
   double d_large;
   double* own;  ///< per grain: Σ_j |P_i ∩ grain_j| over i's own pairs (null: not written)
   double* cov;  ///< per slot: |P_j ∩ grain_i|
@@ -35,7 +36,10 @@ struct ProbeRows3 {
 /// pair, with `moved`), exactly as the scalar pass computes them. Each pair's distance
 /// and partner data are packed into a small block on the stack (no gathers), then the
 /// roots, divisions and lens polynomials run on whole vectors, the cases chosen by masks.
-void probe_rows_ball(const ProbeRows3& r, std::size_t b, std::size_t e);
+void probe_rows_ball(const ProbeRows& r, std::size_t b, std::size_t e);
+
+/// The same for 2D disks (x and shift with 2 per entry).
+void probe_rows_disk(const ProbeRows& r, std::size_t b, std::size_t e);
 
 /// The instruction set the dispatch chose on this CPU (e.g. "AVX3", "AVX2", "SSE4").
 const char* probe_simd_target();

@@ -23,14 +23,44 @@ constexpr double measure(double r) {
     return 4.0 / 3.0 * kPi * r * r * r;
 }
 
+/// asin(x)/x − 1 over x², for x² = yy in [0, 1/4]: the minimax polynomial of SLEEF's asin
+/// (as Highway's contrib/math carries it), evaluated in Estrin's order with separate
+/// multiplies and adds. The vector probe pass (core/probe_simd.cpp) repeats these
+/// operations in the same order, so every lane gives these bits on every CPU.
+inline double asin_poly(double x) {
+  const double x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
+  const double p8 = x2 * (0.03161587650653934628 * x + -0.01581918243329996643) +
+                    (0.01929045477267910674 * x + 0.006606077476277170610);
+  const double p4 = x2 * (0.01215360525577377331 * x + 0.01388715184501609218) +
+                    (0.01735956991223614604 * x + 0.02237176181932048341);
+  const double p0 =
+      x2 * (0.03038195928038132237 * x + 0.04464285681377102438) + (0.07500000000378581611 * x + 0.1666666666666497543);
+  return x8 * p8 + (x4 * p4 + p0);
+}
+
+/// acos(x) for x in [−1, 1], within one ulp of glibc's (tested: Geometry.AcosPolyIsWithin
+/// OneUlpOfLibm) but deterministic: no libm, no fused multiply-add, the same operations as
+/// the vector lanes of core/probe_simd.cpp. |x| < 1/2: π/2 − asin(x), asin(y) = y + y³ p(y²);
+/// else acos(|x|) = 2 asin(sqrt((1 − |x|)/2)), and π − that for x < 0.
+inline double acos_poly(double x) {
+  const double a = std::fabs(x);
+  const bool small = a < 0.5;
+  const double yy = small ? a * a : 0.5 - 0.5 * a;  // exact for a ≥ 1/2 (Sterbenz)
+  const double y = small ? a : std::sqrt(yy);
+  const double t = asin_poly(yy) * (y * yy);
+  const double z = small ? 1.57079632679489661923 - (std::copysign(y, x) + std::copysign(t, x)) : (t + y) + (t + y);
+  return small || x >= 0.0 ? z : kPi - z;
+}
+
 /// The lens of two disks of radii r1, r2 whose centres are d apart, |r1 − r2| < d < r1 + r2:
 /// two circular segments, r² acos(c) − c r sqrt(1 − c²) for each circle, with c the
-/// cosine of the half-angle the chord subtends.
+/// cosine of the half-angle the chord subtends. acos_poly, so that the vector probe pass
+/// gives these bits (the order of operations there is this one).
 inline double disk_lens(double r1, double r2, double d) {
   const double c1 = std::clamp((d * d + r1 * r1 - r2 * r2) / (2.0 * d * r1), -1.0, 1.0);
   const double c2 = std::clamp((d * d + r2 * r2 - r1 * r1) / (2.0 * d * r2), -1.0, 1.0);
   const double k = (-d + r1 + r2) * (d + r1 - r2) * (d - r1 + r2) * (d + r1 + r2);
-  return r1 * r1 * std::acos(c1) + r2 * r2 * std::acos(c2) - 0.5 * std::sqrt(std::max(0.0, k));
+  return r1 * r1 * acos_poly(c1) + r2 * r2 * acos_poly(c2) - 0.5 * std::sqrt(std::max(0.0, k));
 }
 
 /// Area of the intersection of two disks of radii r1, r2 whose centres are d apart.

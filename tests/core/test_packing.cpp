@@ -339,33 +339,38 @@ TEST(PhiLayers, EachColumnIsTheMeanOverTheGrainsOfItsLayer) {
   }
 }
 
-TEST(Packing, VectorKernelGivesTheScalarBits) {
-  // The Highway probe pass (core/probe_simd) against the scalar reference, bit for bit:
-  // a dense polydisperse 3D bed in a box so small (3 D) that grains meet their own
-  // images, some grains below a probe radius off the floor, both counting modes, one and
-  // two threads. A probe radius of 2.7 D gives rows of more than 64 pairs, so the
-  // kernel's block loop wraps too.
+namespace {
+
+/// The Highway probe pass (core/probe_simd) against the scalar reference, bit for bit:
+/// a dense polydisperse bed in a box so small (3 D) that grains meet their own images,
+/// some grains below a probe radius off the floor, both counting modes, one and two
+/// threads. A probe radius of 2.7 D gives 3D rows of more than 64 pairs, so the kernel's
+/// block loop wraps too (that loop is the same code in 2D).
+template <int D>
+void expect_vector_kernel_gives_scalar_bits(int grains, double height) {
   for (const double dl : {1.2, 2.2}) {
     Rng rng(11);
-    Grains<3> base;
-    const Box<3> box = testkit::cube<3>(3.0);
-    for (int k = 0; k < 60; ++k) {
+    Grains<D> base;
+    const Box<D> box = testkit::cube<D>(3.0);
+    for (int k = 0; k < grains; ++k) {
       const double d = rng.uniform() < 0.5 ? 1.0 : 1.2;
-      base.add({3.0 * rng.uniform(), 3.0 * rng.uniform(), 0.3 + 8.0 * rng.uniform()}, d,
-               d > 1.1 ? Species::kLarge : Species::kSmall);
+      Vec<D> x{};
+      for (int a = 0; a + 1 < D; ++a) x[a] = 3.0 * rng.uniform();
+      x[kZ<D>] = 0.3 + height * rng.uniform();
+      base.add(x, d, d > 1.1 ? Species::kLarge : Species::kSmall);
     }
-    NeighborLists<3> nl(dl, probe_reach(dl, false), 0.3);
-    Grains<3> g = base;
+    NeighborLists<D> nl(dl, probe_reach(dl, false), 0.3);
+    Grains<D> g = base;
     nl.build(g, box);
     std::size_t longest = 0;
     for (std::size_t i = 0; i < g.size(); ++i)
       longest = std::max<std::size_t>(longest, nl.probe().start[i + 1] - nl.probe().start[i]);
-    if (dl > 2.0) {
+    if (D == 3 && dl > 2.0) {
       EXPECT_GT(longest, 64u);
     }
     for (const PhiMode mode : {PhiMode::kLocal, PhiMode::kOthers})
       for (const int threads : {1, 2}) {
-        Grains<3> scalar = g, vector = g;
+        Grains<D> scalar = g, vector = g;
         PackingScratch ss, sv;
         local_packing(scalar, nl, dl, false, ss, 1, mode, PhiKernel::kScalar);
         local_packing(vector, nl, dl, false, sv, threads, mode, PhiKernel::kVector);
@@ -373,11 +378,22 @@ TEST(Packing, VectorKernelGivesTheScalarBits) {
         std::size_t differ = 0;
         for (std::size_t q = 0; q < ss.phi.size(); ++q) differ += ss.phi[q] != sv.phi[q];
         for (std::size_t i = 0; i < g.size(); ++i) differ += scalar.phi[i] != vector.phi[i];
-        EXPECT_EQ(differ, 0u) << "D_l " << dl << ", " << probe_simd_target() << ", threads " << threads;
+        EXPECT_EQ(differ, 0u) << D << "D, D_l " << dl << ", " << probe_simd_target() << ", threads " << threads;
         // Not a vacuous comparison: the bed is dense and covers the clamp's both sides.
         const auto [lo, hi] = std::minmax_element(vector.phi.begin(), vector.phi.end());
         EXPECT_LT(*lo, 0.9);
         EXPECT_GT(*hi, 0.3);
       }
   }
+}
+
+}  // namespace
+
+TEST(Packing, VectorKernelGivesTheScalarBits) { expect_vector_kernel_gives_scalar_bits<3>(60, 8.0); }
+
+TEST(Packing, VectorKernelGivesTheScalarBitsIn2D) {
+  // Disks: the lens takes four acos per pair (geometry::acos_poly, the same polynomial in
+  // scalar code and in every lane), on both sides of its branch point |c| = 1/2 and at
+  // c < 0 (a partner whose centre lies inside the other's probe).
+  expect_vector_kernel_gives_scalar_bits<2>(60, 12.0);
 }

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "fluid/geometry.hpp"
 
@@ -66,4 +68,48 @@ TEST(Geometry, BelowPlaneAndSlabs) {
     EXPECT_NEAR(s3, measure<3>(0.55), 1e-13);
   }
   EXPECT_NEAR(in_slab<3>(1.0, 0.0, 0.0, 5.0), 2.0 / 3.0 * M_PI, 1e-14);
+}
+
+namespace {
+/// Distance in units in the last place between two finite doubles of the same sign
+/// (or zero): the count of representable doubles between them.
+std::int64_t ulps_apart(double a, double b) {
+  std::int64_t ia = 0, ib = 0;
+  std::memcpy(&ia, &a, sizeof a);
+  std::memcpy(&ib, &b, sizeof b);
+  return ia > ib ? ia - ib : ib - ia;
+}
+}  // namespace
+
+TEST(Geometry, AcosPolyIsWithinOneUlpOfLibm) {
+  // acos_poly replaces std::acos in the disk lens so that the vector probe pass can give
+  // the scalar bits. Its polynomial is SLEEF's (max error 1 ulp claimed there): checked
+  // against glibc's acos (itself correctly rounded to < 1 ulp) on a dense grid of [−1, 1],
+  // on both sides of the branch point |x| = 1/2 and at the ends, where acos(x) → 0 makes
+  // a relative error easiest to see.
+  std::int64_t worst = 0;
+  double worst_x = 0.0;
+  auto check = [&](double x) {
+    const std::int64_t u = ulps_apart(acos_poly(x), std::acos(x));
+    if (u > worst) worst = u, worst_x = x;
+  };
+  constexpr int kGrid = 2000001;
+  for (int k = 0; k < kGrid; ++k) check(-1.0 + 2.0 * k / (kGrid - 1));
+  for (const double edge : {0.5, -0.5, 1.0, -1.0, 0.0, -0.0})
+    for (int k = -2000; k <= 2000; ++k) {
+      const double x = edge + k * 1e-16 * (edge == 0.0 ? 1e-200 : 1.0);
+      if (std::abs(x) <= 1.0) check(x);
+    }
+  EXPECT_LE(worst, 1) << "at x = " << worst_x;
+  EXPECT_EQ(acos_poly(1.0), 0.0);
+  EXPECT_EQ(acos_poly(-1.0), M_PI);
+  EXPECT_EQ(acos_poly(0.0), M_PI / 2);
+  // Not the same function by accident: the polynomial is not glibc's, so some results
+  // differ in the last bit (if none did, this test would not be testing acos_poly).
+  int differ = 0;
+  for (int k = 0; k < 10001; ++k) {
+    const double x = -1.0 + 2.0 * k / 10000.0;
+    differ += acos_poly(x) != std::acos(x);
+  }
+  EXPECT_GT(differ, 0);
 }

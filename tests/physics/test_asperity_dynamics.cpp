@@ -4,7 +4,9 @@
 // integrators.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/asperity.hpp"
 #include "helpers.hpp"
@@ -59,6 +61,35 @@ TEST(AsperityDynamics, ElasticCollisionConservesEnergyAndMomenta) {
     EXPECT_NEAR(e.angular_momentum(), l0, 1e-10 * scale) << n;
     // The collision exchanged spin: shape makes tangential forces.
     EXPECT_GT(std::abs(e.grains().omega[0] - 0.7), 1e-3) << n;
+  }
+}
+
+TEST(AsperityDynamics, OffsetsAreTheRingTurnedByTheOrientation) {
+  // The offsets are computed by angle addition from the ring at orientation 0
+  // (engine_forces.cpp): asperity k of grain i lies at a d_i (cos(θ_i + 2πk/n),
+  // sin(θ_i + 2πk/n)). Against that formula, to 10^-14 of the ring radius: the
+  // addition's rounding is a few ulp, and the reference's own argument θ + 2πk/n carries
+  // up to ulp(θ) ≈ 2·10^-15 at |θ| ≈ 10; a wrong sign or a swapped term errs by O(a d).
+  for (int n = 2; n <= 5; ++n) {
+    const ClusterShape c = cluster_shape(n, 0.4);
+    Grains<2> g;
+    const std::vector<double> theta = {0.0, 0.3, -1.7, 2.5, 9.9, -7.3};
+    for (std::size_t i = 0; i < theta.size(); ++i) {
+      g.add(Vec<2>{{3.0 * static_cast<double>(i) + 2.0, 5.0}}, i % 2 ? 1.0 : 1.4, Species::kSmall);
+      g.orientation[i] = theta[i];
+    }
+    EngineParams p = cluster_params(n, 0.4, 0.5, g);
+    Engine<2> e(std::move(g), testkit::cube<2>(20.0), p);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < theta.size(); ++i) {
+      const double a = c.a * e.grains().diameter[i];
+      for (int k = 0; k < n; ++k) {
+        const double t = theta[i] + 2.0 * kPi * k / n;
+        const Vec<2> off = e.asperity_offset(i, k);
+        worst = std::max(worst, norm(off - Vec<2>{{a * std::cos(t), a * std::sin(t)}}) / a);
+      }
+    }
+    EXPECT_LT(worst, 1e-14) << "n = " << n;
   }
 }
 

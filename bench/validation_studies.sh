@@ -30,6 +30,11 @@ studies=(
   "d-S-1-quick-50-W40|hysteresis|S-1-quick --re-star 3 --restitution 0.9 --onset-sizes 5,10,20,40 --onset-members 50"
   # And W = 80 D (2676 grains), seeded the same way from a copy of d-S-1-quick-50-W40.
   "d-S-1-quick-50-W80|hysteresis|S-1-quick --re-star 3 --restitution 0.9 --onset-sizes 5,10,20,40,80 --onset-members 50"
+  # W = 80 D alone, 16 ramps (what fits one session here): member k has seed run.seed + k
+  # at every size, and the cessation search is rerun (deterministic, the same bracket), so
+  # these are the first 16 ramps of the line above; the joint fit over 5-80 D merges them
+  # with d-S-1-quick-50-W40's (sedonset weibull).
+  "d-S-1-quick-16-W80|hysteresis|S-1-quick --re-star 3 --restitution 0.9 --onset-sizes 80 --onset-members 16"
 )
 if [ "$study" = list ]; then
   for s in "${studies[@]}"; do

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# The onset and hysteresis studies of docs/VALIDATION.md (§d and S-8): each STUDY is one
-# `sedonset onset` or `sedonset hysteresis` run into OUT/STUDY (default runs/validation; a
-# rerun reuses every finished ramp and search, so an interrupted study resumes), its CSV
-# files then kept in docs/data/validation/STUDY-*.csv, the record the tables are made
-# from. Prints the summed wall time of its runs (core-seconds on this machine).
+# The onset, hysteresis and cessation studies of docs/VALIDATION.md (§d and S-8): each
+# STUDY is one `sedonset onset`, `hysteresis` or `threshold` run into OUT/STUDY (default
+# runs/validation; a rerun reuses every finished ramp and search, so an interrupted study
+# resumes), its CSV files then kept in docs/data/validation/STUDY-*.csv, the record the
+# tables are made from. Prints the summed wall time of its runs (core-seconds here).
 #
 #   bench/validation_studies.sh STUDY [OUT]    (STUDY = list prints the studies)
 #   SEDONSET_BIN=path runs that binary instead of build/sedonset (a copy, for long
@@ -35,6 +35,10 @@ studies=(
   # these are the first 16 ramps of the line above; the joint fit over 5-80 D merges them
   # with d-S-1-quick-50-W40's (sedonset weibull).
   "d-S-1-quick-16-W80|hysteresis|S-1-quick --re-star 3 --restitution 0.9 --onset-sizes 80 --onset-members 16"
+  # The cessation side at larger N (the hysteresis command's search is the quick one, N = 200).
+  "d-cessation-N800|threshold|S-1-quick --re-star 3 --set system.n=800"
+  "d-cessation-N1600|threshold|S-1-quick --re-star 3 --set system.n=1600"
+  "d-cessation-N3200|threshold|S-1-quick --re-star 3 --set system.n=3200"
 )
 if [ "$study" = list ]; then
   for s in "${studies[@]}"; do
@@ -63,7 +67,11 @@ wall=$(($(date +%s) - start))
 # shellcheck source=bench/records.sh
 . bench/records.sh
 keep() { keep_record "$1" "$study-$2"; }
-if [ "$cmd" = onset ]; then
+if [ "$cmd" = threshold ]; then
+  keep "$dir/threshold.csv" threshold.csv
+  keep "$dir/levels.csv" levels.csv
+  core=$(core_seconds "$dir/runs.csv")
+elif [ "$cmd" = onset ]; then
   keep "$dir/onset.csv" onset.csv
   keep "$dir/weibull.csv" weibull.csv
   core=$(core_seconds "$dir/runs.csv")

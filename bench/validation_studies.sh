@@ -39,6 +39,9 @@ studies=(
   "d-cessation-N800|threshold|S-1-quick --re-star 3 --set system.n=800"
   "d-cessation-N1600|threshold|S-1-quick --re-star 3 --set system.n=1600"
   "d-cessation-N3200|threshold|S-1-quick --re-star 3 --set system.n=3200"
+  # The same with the run cap x4 (both terms), as §a's cap rows.
+  "d-cessation-N1600-cap-x4|threshold|S-1-quick --re-star 3 --set system.n=1600 --set run.t_max=600 --set run.t_max_advective=400"
+  "d-cessation-N3200-cap-x4|threshold|S-1-quick --re-star 3 --set system.n=3200 --set run.t_max=600 --set run.t_max_advective=400"
 )
 if [ "$study" = list ]; then
   for s in "${studies[@]}"; do

@@ -27,21 +27,18 @@ HWY_INLINE V AcosPoly(V x) {
   const auto small = hn::Lt(a, half);
   const V yy = hn::IfThenElse(small, hn::Mul(a, a), hn::Sub(half, hn::Mul(half, a)));
   const V y = hn::IfThenElse(small, a, hn::Sqrt(yy));
-  // geometry::asin_poly(yy), Estrin's order
+  // geometry::asin_poly(yy), Estrin's order, its coefficients
+  const double* cf = geometry::kAsinPoly;
   const V x2 = hn::Mul(yy, yy), x4 = hn::Mul(x2, x2), x8 = hn::Mul(x4, x4);
-  auto lin = [&](double c1, double c0) { return hn::Add(hn::Mul(hn::Set(df, c1), yy), hn::Set(df, c0)); };
-  const V p8 = hn::Add(hn::Mul(x2, lin(0.03161587650653934628, -0.01581918243329996643)),
-                       lin(0.01929045477267910674, 0.006606077476277170610));
-  const V p4 = hn::Add(hn::Mul(x2, lin(0.01215360525577377331, 0.01388715184501609218)),
-                       lin(0.01735956991223614604, 0.02237176181932048341));
-  const V p0 = hn::Add(hn::Mul(x2, lin(0.03038195928038132237, 0.04464285681377102438)),
-                       lin(0.07500000000378581611, 0.1666666666666497543));
+  auto lin = [&](int k) { return hn::Add(hn::Mul(hn::Set(df, cf[k + 1]), yy), hn::Set(df, cf[k])); };
+  const V p8 = hn::Add(hn::Mul(x2, lin(10)), lin(8));
+  const V p4 = hn::Add(hn::Mul(x2, lin(6)), lin(4));
+  const V p0 = hn::Add(hn::Mul(x2, lin(2)), lin(0));
   const V poly = hn::Add(hn::Mul(x8, p8), hn::Add(hn::Mul(x4, p4), p0));
   const V t = hn::Mul(poly, hn::Mul(y, yy));
   const V ty = hn::Add(t, y);
-  const V z =
-      hn::IfThenElse(small, hn::Sub(hn::Set(df, 1.57079632679489661923), hn::Add(hn::Xor(y, sign), hn::Xor(t, sign))),
-                     hn::Add(ty, ty));
+  const V z = hn::IfThenElse(
+      small, hn::Sub(hn::Set(df, geometry::kHalfPi), hn::Add(hn::Xor(y, sign), hn::Xor(t, sign))), hn::Add(ty, ty));
   return hn::IfThenElse(hn::Or(small, hn::Ge(x, hn::Zero(df))), z, hn::Sub(hn::Set(df, kPi), z));
 }
 

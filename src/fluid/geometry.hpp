@@ -23,18 +23,25 @@ constexpr double measure(double r) {
     return 4.0 / 3.0 * kPi * r * r * r;
 }
 
-/// asin(x)/x − 1 over x², for x² = yy in [0, 1/4]: the minimax polynomial of SLEEF's asin
-/// (as Highway's contrib/math carries it), evaluated in Estrin's order with separate
-/// multiplies and adds. The vector probe pass (core/probe_simd.cpp) repeats these
-/// operations in the same order, so every lane gives these bits on every CPU.
-inline double asin_poly(double x) {
-  const double x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
-  const double p8 = x2 * (0.03161587650653934628 * x + -0.01581918243329996643) +
-                    (0.01929045477267910674 * x + 0.006606077476277170610);
-  const double p4 = x2 * (0.01215360525577377331 * x + 0.01388715184501609218) +
-                    (0.01735956991223614604 * x + 0.02237176181932048341);
-  const double p0 =
-      x2 * (0.03038195928038132237 * x + 0.04464285681377102438) + (0.07500000000378581611 * x + 0.1666666666666497543);
+/// The coefficients c0 … c11 of SLEEF's minimax polynomial p for asin on [0, 1/2]
+/// (as Highway's contrib/math carries them): asin(y) = y + y³ p(y²).
+inline constexpr double kAsinPoly[12] = {0.1666666666666497543,  0.07500000000378581611,  0.04464285681377102438,
+                                         0.03038195928038132237, 0.02237176181932048341,  0.01735956991223614604,
+                                         0.01388715184501609218, 0.01215360525577377331,  0.006606077476277170610,
+                                         0.01929045477267910674, -0.01581918243329996643, 0.03161587650653934628};
+
+/// π/2, as acos_poly uses it.
+inline constexpr double kHalfPi = 1.57079632679489661923;
+
+/// p(yy) for yy = y² in [0, 1/4], in Estrin's order with separate multiplies and adds.
+/// The vector probe pass (core/probe_simd.cpp) repeats these operations in the same
+/// order, so every lane gives these bits on every CPU.
+inline double asin_poly(double yy) {
+  const double* c = kAsinPoly;
+  const double x2 = yy * yy, x4 = x2 * x2, x8 = x4 * x4;
+  const double p8 = x2 * (c[11] * yy + c[10]) + (c[9] * yy + c[8]);
+  const double p4 = x2 * (c[7] * yy + c[6]) + (c[5] * yy + c[4]);
+  const double p0 = x2 * (c[3] * yy + c[2]) + (c[1] * yy + c[0]);
   return x8 * p8 + (x4 * p4 + p0);
 }
 
@@ -48,7 +55,7 @@ inline double acos_poly(double x) {
   const double yy = small ? a * a : 0.5 - 0.5 * a;  // exact for a ≥ 1/2 (Sterbenz)
   const double y = small ? a : std::sqrt(yy);
   const double t = asin_poly(yy) * (y * yy);
-  const double z = small ? 1.57079632679489661923 - (std::copysign(y, x) + std::copysign(t, x)) : (t + y) + (t + y);
+  const double z = small ? kHalfPi - (std::copysign(y, x) + std::copysign(t, x)) : (t + y) + (t + y);
   return small || x >= 0.0 ? z : kPi - z;
 }
 

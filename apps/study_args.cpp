@@ -38,6 +38,7 @@ std::vector<ListOption> list_options(StudyArgs& a) {
   reals("study.sizes", a.sizes);
   reals("study.onset_sizes", a.onset_sizes);
   texts("study.beds", a.beds);
+  texts("study.cessation_set", a.cessation_set);
   l.push_back({"study.reference", nullptr, nullptr, &a.reference, nullptr, nullptr});
   l.push_back({"study.theta_c", nullptr, nullptr, nullptr, &a.theta_c, nullptr});
   l.push_back({"study.onset_members", nullptr, nullptr, nullptr, nullptr, &a.onset_members});
@@ -77,6 +78,10 @@ void add_study_options(CLI::App* cmd, StudyArgs& a, const std::string& kind) {
         ->allow_extra_args(false);
     cmd->add_option("--reference", a.reference,
                     "a second config or preset searched and ramped at its own e_n (e.g. S-1-quick against S-3-quick)");
+    cmd->add_option("--cessation-set", a.cessation_set,
+                    "KEY=VALUE for the cessation searches alone (repeatable), e.g. system.n=1600 for a large bed's "
+                    "cessation Θc against long onset beds")
+        ->allow_extra_args(false);
     cmd->add_option("--onset-members", a.onset_members, "onset ramps per (e_n, Re*) (default study.members)")
         ->check(CLI::Range(1, 10000));
     cmd->add_option("--onset-sizes,--onset-size", a.onset_sizes,

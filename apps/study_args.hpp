@@ -18,19 +18,20 @@ struct StudyArgs {
   std::vector<std::string> set;
   std::vector<double> re_star, theta, mu;
   std::vector<std::string> materials;
-  std::vector<std::string> vary;     // threshold: KEY=v1,v2,… (repeatable; the cartesian product)
-  std::vector<double> sizes;         // onset: W or H values (default study.size_*)
-  std::vector<std::string> beds;     // onset: prepared beds, one per member
-  double theta_c = -1.0;             // onset: Θc of the Weibull excess (< 0: fitted)
-  std::vector<double> lambdas;       // lift: λ values
-  std::vector<double> restitutions;  // hysteresis: e_n values
-  std::string reference;             // hysteresis: a second config (S-1 against S-3)
-  int onset_members = 0;             // hysteresis: ramps per (e_n, Re*) (0: study.members)
-  std::vector<double> onset_sizes;   // hysteresis: W or H of the onset beds (empty: the config's box)
-  int members = 0;                   // 0: study.members
-  double tol = 0;                    // 0: study.tol
-  int fit_levels = -1;               // < 0: study.fit_levels
-  int jobs = 0;                      // 0: every core (one per MPI rank under mpirun)
+  std::vector<std::string> vary;           // threshold: KEY=v1,v2,… (repeatable; the cartesian product)
+  std::vector<std::string> cessation_set;  // hysteresis: KEY=VALUE for the cessation searches alone
+  std::vector<double> sizes;               // onset: W or H values (default study.size_*)
+  std::vector<std::string> beds;           // onset: prepared beds, one per member
+  double theta_c = -1.0;                   // onset: Θc of the Weibull excess (< 0: fitted)
+  std::vector<double> lambdas;             // lift: λ values
+  std::vector<double> restitutions;        // hysteresis: e_n values
+  std::string reference;                   // hysteresis: a second config (S-1 against S-3)
+  int onset_members = 0;                   // hysteresis: ramps per (e_n, Re*) (0: study.members)
+  std::vector<double> onset_sizes;         // hysteresis: W or H of the onset beds (empty: the config's box)
+  int members = 0;                         // 0: study.members
+  double tol = 0;                          // 0: study.tol
+  int fit_levels = -1;                     // < 0: study.fit_levels
+  int jobs = 0;                            // 0: every core (one per MPI rank under mpirun)
   std::string out;
   std::int64_t seed = -1;
   bool quiet = false, no_plot = false;

@@ -277,6 +277,9 @@ const std::vector<KeySpec>& schema() {
            "onset: W or H values of the beds (--sizes; absent: size_points from size_min to size_max)"),
       list("study.onset_sizes", Kind::kRealList, 1.0, 1e5, false, "D",
            "hysteresis: W or H of the onset beds (--onset-sizes; absent: the config's box)"),
+      list("study.cessation_set", Kind::kTextList, 0, 0, false, "",
+           "hysteresis: \"KEY=VALUE\" overrides for the cessation searches alone, e.g. a longer bed or run cap "
+           "than the onset ramps' (--cessation-set)"),
       integer("study.onset_members", 0, 0, 100000, "",
               "hysteresis: onset ramps per (e_n, Re*) (--onset-members; 0: study.members)"),
       special("study.theta_c", Kind::kReal, Missing::kOptional, 0.0, 100.0, true, false, "",

@@ -117,7 +117,15 @@ int run_hysteresis(Executor& ex, const StudyInput& in, const HysteresisOptions& 
   std::string csv =
       "set,config,drag,e_n,re_star,theta_c,theta_c_lo,theta_c_hi,state,onset_members,onset_mobilised,"
       "onset_censored,onset_failed,onset_theta_f_mean,onset_theta_f_sem,onset_theta_f_min,onset_over_cessation,"
-      "onset_sizes,onset_theta_c,onset_theta_c_lo,onset_theta_c_hi,onset_theta_c_over_cessation\n";
+      "onset_sizes,onset_theta_c,onset_theta_c_lo,onset_theta_c_hi,onset_theta_c_over_cessation,cessation_set\n";
+  // The cessation-only overrides, as one CSV field (quoted when a value holds a comma).
+  std::string cset;
+  for (const std::string& o : opt.cessation_overrides) cset += (cset.empty() ? "" : ";") + o;
+  if (cset.find_first_of(",\"") != std::string::npos) {
+    std::string q = "\"";
+    for (char ch : cset) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+    cset = q + "\"";
+  }
   std::filesystem::create_directories(in.out);
   for (const Set& set : sets) {
     const std::filesystem::path base = set.name == "main" ? in.out : in.out / "reference";
@@ -144,6 +152,7 @@ int run_hysteresis(Executor& ex, const StudyInput& in, const HysteresisOptions& 
     StudyInput ci = set.input;
     ci.out = base / "cessation";
     ci.plot = false;
+    ci.overrides.insert(ci.overrides.end(), opt.cessation_overrides.begin(), opt.cessation_overrides.end());
     ThresholdOptions to = opt.threshold;
     to.re_stars.clear(), to.labels.clear(), to.overrides.clear();
     for (const Entry& en : entries)
@@ -202,12 +211,12 @@ int run_hysteresis(Executor& ex, const StudyInput& in, const HysteresisOptions& 
         // fit of one bed, not that limit, so it is reported only for two sizes or more.
         const bool joint = w != weibull.end() && sizes >= 2;
         const double wc = joint ? number(w->second, "theta_c") : NAN;
-        csv += fmt::format("{},{},{},{:g},{:.10g},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", set.name,
+        csv += fmt::format("{},{},{},{:g},{:.10g},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", set.name,
                            set.input.source, drag, en.e_n, re, csv_number(theta_c), text(r, "theta_lo"),
                            text(r, "theta_hi"), text(r, "state"), s.members, s.mobilised, s.censored, s.failed,
                            csv_number(s.mean), csv_number(s.sem), csv_number(s.min), csv_number(s.mean / theta_c),
                            sizes, csv_number(wc), joint ? text(w->second, "theta_c_lo") : "",
-                           joint ? text(w->second, "theta_c_hi") : "", csv_number(wc / theta_c));
+                           joint ? text(w->second, "theta_c_hi") : "", csv_number(wc / theta_c), cset);
       }
   }
   write_file_atomic(in.out / "hysteresis.csv", csv);

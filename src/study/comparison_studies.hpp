@@ -38,6 +38,9 @@ struct HysteresisOptions {
   std::vector<double> onset_sizes;
   SizeAxis axis = SizeAxis::kLength;
   int bootstrap = 200;
+  /// "key=value" overrides for the cessation searches alone (both sets'), e.g. a larger N
+  /// or a longer run cap than the onset ramps have (study.cessation_set).
+  std::vector<std::string> cessation_overrides;
   /// A second configuration (S-1 against S-3) searched and ramped at its own e_n.
   std::optional<StudyInput> reference;
 };

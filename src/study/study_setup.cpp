@@ -171,6 +171,13 @@ StudySetup setup_study(StudyKind k, const Config& c, const StudySource& src, std
       h.onset_sizes = sorted_unique(reals_or(c, "study.onset_sizes", {}));
       h.axis = size_axis(c);
       h.bootstrap = static_cast<int>(c.integer("study.bootstrap"));
+      if (c.has("study.cessation_set")) {
+        const std::vector<std::string> set = c.texts("study.cessation_set");
+        const std::vector<std::string> e =
+            step_override_errors("--cessation-set", set, {"contact.restitution"}, src.text, src.source, src.overrides);
+        errors.insert(errors.end(), e.begin(), e.end());
+        if (e.empty()) h.cessation_overrides = set;
+      }
       break;
     }
     default:

@@ -24,6 +24,45 @@ std::string label_text(std::string v) {
 }
 }  // namespace
 
+std::string study_owned_key(const std::string& key) {
+  const bool study_key = key.rfind("study.", 0) == 0;
+  if (!study_key && key != "fluid.theta" && key != "fluid.re_star" && key != "run.protocol" && key != "run.seed")
+    return "";
+  return fmt::format("{} is set by the study itself ({})", key,
+                     key == "fluid.re_star" ? "use --re-star"
+                     : study_key            ? "give it with --set or the [study] table"
+                                            : "Θ is searched, seeds are run.seed + member");
+}
+
+std::vector<std::string> step_override_errors(const std::string& option, const std::vector<std::string>& args,
+                                              const std::vector<std::string>& forbidden, const std::string& config_text,
+                                              const std::string& source, const std::vector<std::string>& overrides) {
+  std::vector<std::string> errors, keys;
+  for (const std::string& a : args) {
+    const auto eq = a.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == a.size()) {
+      errors.push_back(fmt::format("{} {}: expected KEY=VALUE (e.g. system.n=1600)", option, a));
+      continue;
+    }
+    const std::string key = trim(a.substr(0, eq));
+    if (std::string why = study_owned_key(key); !why.empty() || std::count(forbidden.begin(), forbidden.end(), key)) {
+      if (why.empty()) why = fmt::format("{} is set per entry of the study", key);
+      errors.push_back(fmt::format("{} {}: {}", option, a, why));
+      continue;
+    }
+    if (std::count(keys.begin(), keys.end(), key)) {
+      errors.push_back(fmt::format("{} {}: {} is given twice", option, a, key));
+      continue;
+    }
+    keys.push_back(key);
+    std::vector<std::string> o = overrides;
+    o.push_back(key + "=" + trim(a.substr(eq + 1)));
+    for (const std::string& e : plan_from_text(config_text, source, o).errors)
+      errors.push_back(fmt::format("{} {}: {}", option, a, e));
+  }
+  return errors;
+}
+
 std::vector<VaryAxis> parse_vary(const std::vector<std::string>& args, std::vector<std::string>& errors) {
   std::vector<VaryAxis> axes;
   for (const std::string& a : args) {
@@ -41,13 +80,8 @@ std::vector<VaryAxis> parse_vary(const std::vector<std::string>& args, std::vect
       if (comma == std::string::npos) break;
       from = comma + 1;
     }
-    const bool study_key = ax.key.rfind("study.", 0) == 0;
-    if (study_key || ax.key == "fluid.theta" || ax.key == "fluid.re_star" || ax.key == "run.protocol" ||
-        ax.key == "run.seed") {
-      errors.push_back(fmt::format("--vary {}: {} is set by the study itself ({})", a, ax.key,
-                                   ax.key == "fluid.re_star" ? "use --re-star"
-                                   : study_key               ? "give it with --set or the [study] table"
-                                                             : "Θ is searched, seeds are run.seed + member"));
+    if (const std::string why = study_owned_key(ax.key); !why.empty()) {
+      errors.push_back(fmt::format("--vary {}: {}", a, why));
       continue;
     }
     if (std::any_of(axes.begin(), axes.end(), [&](const VaryAxis& o) { return o.key == ax.key; })) {

@@ -22,6 +22,18 @@ struct VaryGroup {
   std::vector<std::string> values;     ///< the values alone, one per axis (CSV columns)
 };
 
+/// Why a study's own value of KEY may not be overridden per group or per step (fluid.theta
+/// and run.protocol are the protocol's, fluid.re_star the --re-star list's, run.seed the
+/// members', study.* the study's own), or empty when it may.
+std::string study_owned_key(const std::string& key);
+
+/// "key=value" overrides for one step of a study (hysteresis --cessation-set): the form, a
+/// key given twice or owned by the study, and each value planned on the base config with
+/// the user's overrides. Errors name the option (e.g. "--cessation-set") and the argument.
+std::vector<std::string> step_override_errors(const std::string& option, const std::vector<std::string>& args,
+                                              const std::vector<std::string>& forbidden, const std::string& config_text,
+                                              const std::string& source, const std::vector<std::string>& overrides);
+
 /// Parses the --vary arguments. Errors (appended) name the argument and the rule: the
 /// form KEY=v1,v2,…, a key given twice, keys the study itself sets (fluid.theta,
 /// fluid.re_star, run.protocol, run.seed, study.*), empty or repeated values. Whether a

@@ -156,6 +156,46 @@ TEST(HysteresisStudy, SeveralOnsetSizesGiveTheJointWeibullThreshold) {
   EXPECT_NEAR(num(h[0], "onset_theta_c_over_cessation"), num(h[0], "onset_theta_c") / num(h[0], "theta_c"), 1e-8);
 }
 
+TEST(HysteresisStudy, CessationSetChangesTheCessationSearchesAlone) {
+  // --cessation-set KEY=VALUE: the cessation searches run with it (here a shorter run cap),
+  // the onset ramps without it; hysteresis.csv and both parts' config.toml record it.
+  const auto dir = testkit::temp_dir("hysteresis_cessation_set");
+  const auto cfg = write_config(dir, "tiny.toml", kTinyComparison).string();
+  const auto r =
+      cli({"hysteresis", cfg, "--re-star", "10", "--restitution", "0.5", "--onset-members", "2", "--tol", "0.6",
+           "--cessation-set", "run.t_max=30", "--out", (dir / "h").string(), "--quiet", "--no-plot", "--jobs", "2"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Table h = read_csv_table(dir / "h" / "hysteresis.csv");
+  ASSERT_EQ(h.size(), 1u);
+  EXPECT_EQ(h[0].at("cessation_set"), "run.t_max=30");
+  const Table cess = read_csv_table(dir / "h" / "cessation" / "runs.csv");
+  const Table ramps = read_csv_table(dir / "h" / "onset" / "runs.csv");
+  ASSERT_FALSE(cess.empty());
+  ASSERT_FALSE(ramps.empty());
+  for (const auto& row : cess)
+    EXPECT_NE(read_file(dir / "h" / "cessation" / row.at("dir") / "config.toml").find("t_max = 30.0"),
+              std::string::npos)
+        << row.at("dir");
+  for (const auto& row : ramps)
+    EXPECT_NE(read_file(dir / "h" / "onset" / row.at("dir") / "config.toml").find("t_max = 40.0"), std::string::npos)
+        << row.at("dir");
+  for (const char* part : {"cessation", "onset"})  // each part's config.toml holds the whole study
+    EXPECT_NE(read_file(dir / "h" / part / "config.toml").find("cessation_set = [\"run.t_max=30\"]"), std::string::npos)
+        << part;
+
+  // Keys the study sets, values out of range and a malformed argument are config errors.
+  for (const auto& [arg, says] : std::vector<std::pair<std::string, std::string>>{
+           {"run.seed=3", "--cessation-set run.seed=3: run.seed is set by the study itself"},
+           {"contact.restitution=0.2", "--cessation-set contact.restitution=0.2: contact.restitution is set per entry"},
+           {"system.n=0", "--cessation-set system.n=0: system.n = 0"},
+           {"system.n", "--cessation-set system.n: expected KEY=VALUE"}}) {
+    const auto bad = cli({"hysteresis", cfg, "--re-star", "10", "--restitution", "0.5", "--cessation-set", arg, "--out",
+                          (dir / "bad").string(), "--quiet", "--no-plot"});
+    EXPECT_EQ(bad.code, 2) << arg;
+    EXPECT_NE(bad.err.find(says), std::string::npos) << bad.err;
+  }
+}
+
 TEST(StudyPlots, TheNewStudiesDrawTheirFigures) {
   // Every plot kind of the onset, lift, hysteresis and profiles studies renders from the
   // files its study wrote (the study tests above run with --no-plot).

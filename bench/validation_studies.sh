@@ -42,6 +42,12 @@ studies=(
   # The same with the run cap x4 (both terms), as §a's cap rows.
   "d-cessation-N1600-cap-x4|threshold|S-1-quick --re-star 3 --set system.n=1600 --set run.t_max=600 --set run.t_max_advective=400"
   "d-cessation-N3200-cap-x4|threshold|S-1-quick --re-star 3 --set system.n=3200 --set run.t_max=600 --set run.t_max_advective=400"
+  "d-cessation-N200-cap-x4|threshold|S-1-quick --re-star 3 --set run.t_max=600 --set run.t_max_advective=400"
+  # Cessation on the onset study's own W = 80 D strip (lx = 80 D; ly and the fill of the
+  # N = 200 box; 2675 grains), with the cap x4: the same bed on both sides of the comparison.
+  "d-cessation-W80-strip-cap-x4|threshold|S-1-quick --re-star 3 --set system.lx=80 --set system.ly=5.9809729611106475 --set system.n=2675 --set run.t_max=600 --set run.t_max_advective=400"
+  # W = 160 D onset ramps (5350 grains), members 0-15 as in d-S-1-quick-16-W80.
+  "d-S-1-quick-16-W160|hysteresis|S-1-quick --re-star 3 --restitution 0.9 --onset-sizes 160 --onset-members 16"
 )
 if [ "$study" = list ]; then
   for s in "${studies[@]}"; do

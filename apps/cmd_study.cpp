@@ -18,6 +18,7 @@
 #include "study/plots.hpp"
 #include "study/study_setup.hpp"
 #include "study/threshold_study.hpp"
+#include "study/vary.hpp"
 #include "study_args.hpp"
 
 namespace sedonset {
@@ -84,6 +85,15 @@ int cmd_study(const std::string& name, StudyArgs a, std::ostream& out, std::ostr
     r.source = ref;
     if (PlanResult rp = plan_from_text(r.config_text, r.source, r.overrides); !rp.plan) {
       print_errors(ref, rp.errors, err);
+      return 2;
+    }
+    // --cessation-set applies to the reference's searches too: checked on its config here,
+    // before the main set runs, not when its turn comes.
+    if (const std::vector<std::string> e =
+            step_override_errors("--cessation-set", st.hysteresis.cessation_overrides, {"contact.restitution"},
+                                 r.config_text, r.source, r.overrides);
+        !e.empty()) {
+      print_errors(ref, e, err);
       return 2;
     }
     st.hysteresis.reference = r;

@@ -60,6 +60,13 @@ std::vector<std::string> step_override_errors(const std::string& option, const s
     for (const std::string& e : plan_from_text(config_text, source, o).errors)
       errors.push_back(fmt::format("{} {}: {}", option, a, e));
   }
+  // Each value valid alone, all of them together (a derived check may join two keys).
+  if (errors.empty() && args.size() > 1) {
+    std::vector<std::string> o = overrides;
+    o.insert(o.end(), args.begin(), args.end());
+    for (const std::string& e : plan_from_text(config_text, source, o).errors)
+      errors.push_back(fmt::format("{} (all {} together): {}", option, args.size(), e));
+  }
   return errors;
 }
 

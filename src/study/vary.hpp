@@ -28,8 +28,9 @@ struct VaryGroup {
 std::string study_owned_key(const std::string& key);
 
 /// "key=value" overrides for one step of a study (hysteresis --cessation-set): the form, a
-/// key given twice or owned by the study, and each value planned on the base config with
-/// the user's overrides. Errors name the option (e.g. "--cessation-set") and the argument.
+/// key given twice or owned by the study, each value planned on the base config with the
+/// user's overrides, then all of them together. Errors name the option (e.g.
+/// "--cessation-set") and the argument.
 std::vector<std::string> step_override_errors(const std::string& option, const std::vector<std::string>& args,
                                               const std::vector<std::string>& forbidden, const std::string& config_text,
                                               const std::string& source, const std::vector<std::string>& overrides);

@@ -194,6 +194,31 @@ TEST(HysteresisStudy, CessationSetChangesTheCessationSearchesAlone) {
     EXPECT_EQ(bad.code, 2) << arg;
     EXPECT_NE(bad.err.find(says), std::string::npos) << bad.err;
   }
+  // Values valid one by one but not together (a stop check every 0.005 t0 is shorter than
+  // the time step of 5 steps per collision) are refused before anything runs, and so is a
+  // value the --reference config rejects though the main one takes it: the reference's
+  // searches run with the same overrides.
+  const auto both =
+      cli({"hysteresis", cfg, "--re-star", "10", "--restitution", "0.5", "--cessation-set", "run.check_interval=0.005",
+           "--cessation-set", "run.steps_per_collision=5", "--out", (dir / "bad").string(), "--quiet", "--no-plot"});
+  EXPECT_EQ(both.code, 2);
+  EXPECT_NE(both.err.find("--cessation-set (all 2 together): run.check_interval = 0.005: must be at least one time "
+                          "step dt = 0.00643"),
+            std::string::npos)
+      << both.err;
+  std::string coarse = kTinyComparison;
+  coarse.replace(coarse.find("t_max = 40.0\n"), 13, "t_max = 40.0\nsteps_per_collision = 5.0\n");
+  const auto ref = write_config(dir, "coarse.toml", coarse).string();
+  const auto in_ref =
+      cli({"hysteresis", cfg, "--re-star", "10", "--restitution", "0.5", "--reference", ref, "--cessation-set",
+           "run.check_interval=0.005", "--out", (dir / "bad").string(), "--quiet", "--no-plot"});
+  EXPECT_EQ(in_ref.code, 2);
+  EXPECT_NE(in_ref.err.find("coarse.toml"), std::string::npos) << in_ref.err;
+  EXPECT_NE(in_ref.err.find("--cessation-set run.check_interval=0.005: run.check_interval = 0.005: must be at least "
+                            "one time step dt = 0.00643"),
+            std::string::npos)
+      << in_ref.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad" / "cessation" / "runs.csv"));
 }
 
 TEST(StudyPlots, TheNewStudiesDrawTheirFigures) {

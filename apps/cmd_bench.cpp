@@ -6,6 +6,8 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <string>
+#include <vector>
 
 #include "command.hpp"
 #include "core/probe_simd.hpp"
@@ -23,14 +25,65 @@ struct BenchArgs {
   double seconds = 5.0;  // wall time timed
   int repeats = 3;
   int threads = 1;
-  bool scalar_phi = false;  // the scalar probe pass instead of the vector one (A/B)
+  bool scalar_phi = false;       // the scalar probe pass instead of the vector one (A/B)
+  bool scalar_contacts = false;  // the scalar Cundall–Strack contact pass instead of the vector one (A/B)
+  std::string ab;                // "phi" or "contacts": vector against scalar, interleaved
 };
+
+/// `--ab KERNEL`: the vector and the scalar form of one kernel on the same bed, timed in
+/// alternated stretches of 100 steps inside one process, so that the drift of a shared
+/// machine between minutes falls on both alike. Both engines run the same bits (the
+/// kernels are tested bit for bit), so they stay on the same trajectory.
+template <int D>
+int bench_ab(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
+  RunPlan pv = plan, ps = plan;
+  if (a.ab == "phi")
+    ps.engine.fluid.phi_kernel = PhiKernel::kScalar;
+  else
+    ps.engine.contact_kernel = ContactKernel::kScalar;
+  Engine<D> ev = build_engine<D>(pv, a.threads), es = build_engine<D>(ps, a.threads);
+  while (ev.time() < a.settle) ev.step(), es.step();
+  using clock = std::chrono::steady_clock;
+  const auto stretch = [](Engine<D>& e) {
+    const auto t0 = clock::now();
+    for (int k = 0; k < 100; ++k) e.step();
+    return std::chrono::duration<double>(clock::now() - t0).count();
+  };
+  std::vector<double> ratios;
+  double wall_v = 0.0, wall_s = 0.0;
+  long steps = 0;
+  const auto start = clock::now();
+  while (std::chrono::duration<double>(clock::now() - start).count() < a.seconds * a.repeats) {
+    const bool vector_first = ratios.size() % 2 == 0;  // neither always runs first
+    const double tv1 = vector_first ? stretch(ev) : 0.0;
+    const double ts = stretch(es);
+    const double tv = vector_first ? tv1 : stretch(ev);
+    wall_v += tv, wall_s += ts, steps += 100;
+    ratios.push_back(ts / tv);
+  }
+  std::sort(ratios.begin(), ratios.end());
+  const double n = static_cast<double>(plan.n);
+  nlohmann::ordered_json j{{"n", plan.n},
+                           {"dim", plan.dim},
+                           {"ab", a.ab},
+                           {"vector_particle_steps_per_second", n * static_cast<double>(steps) / wall_v},
+                           {"scalar_particle_steps_per_second", n * static_cast<double>(steps) / wall_s},
+                           {"median_speedup", ratios[ratios.size() / 2]},
+                           {"speedup_quartiles", {ratios[ratios.size() / 4], ratios[3 * ratios.size() / 4]}},
+                           {"stretches", ratios.size()},
+                           {"threads", a.threads},
+                           {"settle", a.settle},
+                           {"target", probe_simd_target()}};
+  out << j.dump() << "\n";
+  return 0;
+}
 
 /// Settles the configured bed, then times whole steps: the number users compare.
 template <int D>
 int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
   RunPlan p = plan;
   if (a.scalar_phi) p.engine.fluid.phi_kernel = PhiKernel::kScalar;
+  if (a.scalar_contacts) p.engine.contact_kernel = ContactKernel::kScalar;
   Engine<D> e = build_engine<D>(p, a.threads);
   while (e.time() < a.settle) e.step();
   std::vector<double> rates;
@@ -66,6 +119,10 @@ int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
       {"threads", a.threads},
       {"settle", a.settle},
       {"phi_kernel", a.scalar_phi ? std::string("scalar") : fmt::format("vector ({})", probe_simd_target())},
+      // The vector contact pass serves Cundall–Strack round grains only.
+      {"contact_kernel", a.scalar_contacts || p.engine.friction != Friction::kCundallStrack
+                             ? std::string("scalar")
+                             : fmt::format("vector ({})", probe_simd_target())},
       {"steps_per_list_build", steps_per_build},
       {"contact_pairs_per_grain", static_cast<double>(e.lists().contact().pairs()) / static_cast<double>(plan.n)},
       {"phi_work_fraction", phi_work}};
@@ -87,10 +144,33 @@ Command bench_command() {
             c.add_option("--threads", ba->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
             c.add_flag("--scalar-phi", ba->scalar_phi,
                        "run the scalar probe pass instead of the vector one (same bits; for A/B timing)");
+            c.add_flag(
+                "--scalar-contacts", ba->scalar_contacts,
+                "run the scalar Cundall-Strack contact pass instead of the vector one (same bits; for A/B timing)");
+            c.add_option("--ab", ba->ab,
+                         "time the vector against the scalar form of one kernel, alternated every 100 steps in one "
+                         "process (speed-up = scalar time / vector time)")
+                ->check(CLI::IsMember({"phi", "contacts"}));
           },
           [ba](std::ostream& out, std::ostream& err) {
             const std::optional<RunPlan> plan = load_plan(ba->config, ba->set, err);
             if (!plan) return 2;
+            if (!ba->ab.empty()) {
+              // Both engines would run the same code: the A/B would time nothing.
+              const EngineParams& e = plan->engine;
+              if (ba->ab == "contacts" && e.friction != Friction::kCundallStrack) {
+                err << "error: --ab contacts: the vector contact pass serves contact.friction = \"cundall-strack\" "
+                       "only, and this config has none\n";
+                return 2;
+              }
+              if (ba->ab == "phi" && (!e.fluid.enabled || e.fluid.still || e.fluid.lambda != 0.0 ||
+                                      e.fluid.phi_mode == PhiMode::kLayer || e.fluid.phi_mode == PhiMode::kCentres)) {
+                err << "error: --ab phi: the vector probe pass serves fluid.phi = \"local\" or \"others\" with the "
+                       "fluid on and fluid.lift = 0 only, and this config is not that\n";
+                return 2;
+              }
+              return plan->dim == 2 ? bench_ab<2>(*plan, *ba, out) : bench_ab<3>(*plan, *ba, out);
+            }
             return plan->dim == 2 ? bench_dim<2>(*plan, *ba, out) : bench_dim<3>(*plan, *ba, out);
           }};
 }

@@ -12,6 +12,7 @@
 #include "core/box.hpp"
 #include "core/contact_history.hpp"
 #include "core/contact_law.hpp"
+#include "core/contact_simd.hpp"
 #include "core/grains.hpp"
 #include "core/neighbor_list.hpp"
 #include "core/packing.hpp"
@@ -64,6 +65,9 @@ struct EngineParams {
   /// contact.damping = "relative": −γ m_ij (v_i − v_j), the whole relative velocity,
   /// instead of its normal part (frictionless grains only; no torque, as they do not spin).
   bool relative_damping = false;
+  /// Pass 1 of the Cundall–Strack contact pass (core/contact_simd.hpp): vector code, or
+  /// the scalar reference; the same bits either way (`sedonset bench --scalar-contacts`).
+  ContactKernel contact_kernel = ContactKernel::kVector;
   FluidModel fluid;
 };
 

@@ -175,6 +175,45 @@ TEST(Cli, BenchTimesASettledBed) {
   EXPECT_LT(nlohmann::json::parse(rest.out).at("phi_work_fraction").get<double>(), 0.01) << rest.out;
 }
 
+TEST(Cli, BenchAbTimesTheVectorAgainstTheScalarKernel) {
+  // Cundall–Strack: the vector contact pass against the scalar one, in one process.
+  const Result r = cli({"bench", "S-5", "--set", "system.n=60", "--settle", "1", "--seconds", "0.05", "--repeats", "2",
+                        "--ab", "contacts"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("ab").get<std::string>(), "contacts");
+  EXPECT_GE(j.at("stretches").get<int>(), 1);
+  // A ratio of two timings of the same 100 steps: positive and finite.
+  const double s = j.at("median_speedup").get<double>();
+  EXPECT_GT(s, 0.0);
+  EXPECT_LT(s, 1e3);
+  const auto q = j.at("speedup_quartiles").get<std::vector<double>>();
+  ASSERT_EQ(q.size(), 2u);
+  EXPECT_LE(q[0], s);
+  EXPECT_GE(q[1], s);
+  // The plain bench says which contact pass ran.
+  const Result cs =
+      cli({"bench", "S-5", "--set", "system.n=60", "--settle", "0", "--seconds", "0.02", "--repeats", "1"});
+  ASSERT_EQ(cs.code, 0) << cs.err;
+  EXPECT_EQ(nlohmann::json::parse(cs.out).at("contact_kernel").get<std::string>().rfind("vector", 0), 0u) << cs.out;
+  const Result sc = cli({"bench", "S-5", "--set", "system.n=60", "--settle", "0", "--seconds", "0.02", "--repeats", "1",
+                         "--scalar-contacts"});
+  ASSERT_EQ(sc.code, 0) << sc.err;
+  EXPECT_EQ(nlohmann::json::parse(sc.out).at("contact_kernel").get<std::string>(), "scalar") << sc.out;
+  // Where both engines would run the same code the A/B is refused, with the reason.
+  const Result none = cli({"bench", "S-1-quick", "--set", "system.n=60", "--ab", "contacts"});
+  EXPECT_EQ(none.code, 2);
+  EXPECT_NE(none.err.find("--ab contacts: the vector contact pass serves contact.friction = \"cundall-strack\""),
+            std::string::npos)
+      << none.err;
+  const Result still = cli({"bench", "S-1", "--set", "system.n=60", "--set", "fluid.flow=still", "--ab", "phi"});
+  EXPECT_EQ(still.code, 2);
+  EXPECT_NE(still.err.find("--ab phi"), std::string::npos) << still.err;
+  const Result bad = cli({"bench", "S-5", "--ab", "lists"});
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.err.find("lists"), std::string::npos) << bad.err;
+}
+
 TEST(Cli, ParamsJson) {
   const Result r = cli({"params", "--dim", "3", "--theta", "0.1", "--re-star", "1", "--drag", "linear", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;

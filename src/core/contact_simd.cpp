@@ -1,0 +1,250 @@
+// Compiled once per Highway target (foreach_target.h re-includes this file); see
+// contact_simd.hpp. Built with -ffp-contract=off like every file: a fused multiply-add
+// would round differently from the scalar reference in engine_forces.cpp.
+#include "core/contact_simd.hpp"
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "core/contact_simd.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include <algorithm>
+
+HWY_BEFORE_NAMESPACE();
+namespace sedonset {
+namespace HWY_NAMESPACE {
+
+namespace hn = hwy::HWY_NAMESPACE;
+
+/// Vec's dot, `s = 0; s += a_k b_k …`: the leading 0 + a_0 b_0 turns a −0 product into
+/// +0, so it is kept.
+template <int Dim, class V>
+HWY_INLINE V Dot(const V* a, const V* b, V zero) {
+  V s = zero;
+  for (int c = 0; c < Dim; ++c) s = hn::Add(s, hn::Mul(a[c], b[c]));
+  return s;
+}
+
+template <int Dim>
+double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
+  constexpr int S = Dim == 3 ? 3 : 1;  // components of a spin
+  const hn::ScalableTag<double> df;
+  using V = hn::Vec<decltype(df)>;
+  const std::size_t lanes = hn::Lanes(df);
+  // One block of touching pairs, packed in pair order (several rows, or part of one).
+  constexpr std::size_t kBlock = 64;
+  HWY_ALIGN double d_b[Dim][kBlock], dv_b[Dim][kBlock], u_b[Dim][kBlock], f_b[Dim][kBlock];
+  HWY_ALIGN double wi_b[S][kBlock], wj_b[S][kBlock], ti_b[S][kBlock], tj_b[S][kBlock];
+  HWY_ALIGN double r2_b[kBlock], ri_b[kBlock], rj_b[kBlock], inv_b[kBlock], m_b[kBlock];
+  std::uint32_t q_b[kBlock], i_b[kBlock], j_b[kBlock];
+  std::size_t m = 0;  // pairs in the block
+
+  const V zero = hn::Zero(df), one = hn::Set(df, 1.0), three = hn::Set(df, 3.0);
+  const V K = hn::Set(df, r.stiffness), gamma = hn::Set(df, r.gamma), mu = hn::Set(df, r.mu);
+  const V dt = hn::Set(df, r.dt), tiny = hn::Set(df, 1e-12);
+  V max_xi = zero;
+
+  // Local copies of the arrays: stores through one pointer would otherwise make the
+  // compiler reload the others from `r` after each (they might alias it).
+  const double* const x = r.x;
+  const double* const vp = r.vp;
+  const double* const wp = r.wp;
+  const double* const diameter = r.diameter;
+  const std::uint32_t* const start = r.start;
+  const std::uint32_t* const jl = r.j;
+  const std::uint32_t* const mirror = r.mirror;
+  const std::uint8_t* const image = r.image;
+  const double* const shift = r.shift;
+  const double* const inv_dij_p = r.inv_dij;
+  const double* const mass = r.mass;
+  double* const spring = r.spring;
+  double* const own_force = r.own_force;
+  double* const own_torque = r.own_torque;
+  double* const slot_force = r.slot_force;
+  double* const slot_torque = r.slot_torque;
+
+  // The grain whose sums are open, and the sums (they span blocks when a row does).
+  std::size_t open = e;
+  double fi[Dim] = {}, ti[S] = {};
+  auto close = [&]() {
+    if (open == e) return;
+    for (int c = 0; c < Dim; ++c) own_force[Dim * open + c] = fi[c], fi[c] = 0.0;
+    for (int c = 0; c < S; ++c) own_torque[S * open + c] = ti[c], ti[c] = 0.0;
+  };
+
+  // The block's pairs on whole vectors, the scalar loop's operations lane by lane; then
+  // the sums in pair order and the slots.
+  auto flush = [&]() {
+    // The rest of each touching pair's data, in a loop without branches.
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::size_t i = i_b[k], jj = j_b[k], q = q_b[k];
+      for (int c = 0; c < Dim; ++c) {
+        dv_b[c][k] = vp[Dim * i + c] - vp[Dim * jj + c];
+        u_b[c][k] = spring[Dim * q + c];
+      }
+      for (int c = 0; c < S; ++c) wi_b[c][k] = wp[S * i + c], wj_b[c][k] = wp[S * jj + c];
+      ri_b[k] = 0.5 * diameter[i], rj_b[k] = 0.5 * diameter[jj], inv_b[k] = inv_dij_p[q], m_b[k] = mass[q];
+    }
+    const std::size_t padded = (m + lanes - 1) / lanes * lanes;
+    for (std::size_t k = m; k < padded; ++k) {  // harmless values, never read back
+      for (int c = 0; c < Dim; ++c) d_b[c][k] = c == 0 ? 1.0 : 0.0, dv_b[c][k] = 0.0, u_b[c][k] = 0.0;
+      for (int c = 0; c < S; ++c) wi_b[c][k] = 0.0, wj_b[c][k] = 0.0;
+      r2_b[k] = 1.0, ri_b[k] = 0.5, rj_b[k] = 0.5, inv_b[k] = 1.0, m_b[k] = 0.5;
+    }
+    for (std::size_t k = 0; k < padded; k += lanes) {
+      V d[Dim], dv[Dim], nrm[Dim], u[Dim], vc[Dim], F[Dim], Ft[Dim];
+      for (int c = 0; c < Dim; ++c) {
+        d[c] = hn::Load(df, d_b[c] + k);
+        dv[c] = hn::Load(df, dv_b[c] + k);
+        u[c] = hn::Load(df, u_b[c] + k);
+      }
+      const V dist = hn::Sqrt(hn::Load(df, r2_b + k));
+      const V inv = hn::Div(one, dist);
+      for (int c = 0; c < Dim; ++c) nrm[c] = hn::Mul(d[c], inv);
+      const V inv_dij = hn::Load(df, inv_b + k);
+      const V xi = hn::Sub(one, hn::Mul(dist, inv_dij));
+      max_xi = hn::Max(max_xi, hn::IfThenElseZero(hn::FirstN(df, m - k), xi));
+      const V vn = Dot<Dim>(dv, nrm, zero);
+      const V fn = hn::Sub(hn::Mul(K, xi), hn::Mul(hn::Mul(gamma, hn::Load(df, m_b + k)), vn));  // NormalLaw::force
+      for (int c = 0; c < Dim; ++c) F[c] = hn::Mul(nrm[c], fn);
+      // The contact point's velocity: v_c = Δv − (a_i ω_i + a_j ω_j) × n, v_t = v_c − (v_c·n) n.
+      const V omx = hn::Sub(one, xi);
+      const V ai = hn::Mul(hn::Load(df, ri_b + k), omx), aj = hn::Mul(hn::Load(df, rj_b + k), omx);
+      V w[S];
+      for (int c = 0; c < S; ++c)
+        w[c] = hn::Add(hn::Mul(hn::Load(df, wi_b[c] + k), ai), hn::Mul(hn::Load(df, wj_b[c] + k), aj));
+      if constexpr (Dim == 3) {  // cross(w, n)
+        vc[0] = hn::Sub(dv[0], hn::Sub(hn::Mul(w[1], nrm[2]), hn::Mul(w[2], nrm[1])));
+        vc[1] = hn::Sub(dv[1], hn::Sub(hn::Mul(w[2], nrm[0]), hn::Mul(w[0], nrm[2])));
+        vc[2] = hn::Sub(dv[2], hn::Sub(hn::Mul(w[0], nrm[1]), hn::Mul(w[1], nrm[0])));
+      } else {  // spin_cross(w, n) = (−w n_z, w n_x)
+        vc[0] = hn::Sub(dv[0], hn::Mul(hn::Neg(w[0]), nrm[1]));
+        vc[1] = hn::Sub(dv[1], hn::Mul(w[0], nrm[0]));
+      }
+      const V vcn = Dot<Dim>(vc, nrm, zero);
+      // TangentialLaw::update, its branches as masks.
+      const V kt = hn::Div(hn::Mul(K, inv_dij), three);
+      const V fel = hn::Mul(K, hn::IfThenElse(hn::Lt(xi, zero), zero, xi));  // K std::max(ξ, 0)
+      const V un = Dot<Dim>(u, nrm, zero);
+      const auto turned = hn::Ne(un, zero);
+      const V len2 = Dot<Dim>(u, u, zero);
+      const V t2 = hn::Sub(len2, hn::Mul(un, un));
+      const auto restore = hn::And(turned, hn::Gt(hn::Mul(un, un), hn::Mul(tiny, len2)));
+      const V scale = hn::IfThenElse(hn::Gt(t2, zero), hn::Sqrt(hn::Div(len2, t2)), zero);
+      for (int c = 0; c < Dim; ++c) {
+        V up = hn::Sub(u[c], hn::Mul(nrm[c], un));
+        up = hn::IfThenElse(restore, hn::Mul(up, scale), up);
+        u[c] = hn::IfThenElse(turned, up, u[c]);
+        u[c] = hn::Add(u[c], hn::Mul(hn::Sub(vc[c], hn::Mul(nrm[c], vcn)), dt));
+      }
+      const V cap = hn::Mul(mu, fel);
+      const V f2 = hn::Mul(hn::Mul(kt, kt), Dot<Dim>(u, u, zero));
+      const auto slide = hn::Gt(f2, hn::Mul(cap, cap));
+      const V cut = hn::Div(cap, hn::Sqrt(f2));
+      const V nkt = hn::Neg(kt);
+      for (int c = 0; c < Dim; ++c) {
+        u[c] = hn::IfThenElse(slide, hn::Mul(u[c], cut), u[c]);
+        hn::Store(u[c], df, u_b[c] + k);
+        Ft[c] = hn::Mul(u[c], nkt);
+        hn::Store(hn::Add(F[c], Ft[c]), df, f_b[c] + k);
+      }
+      // Torques (−a_i n) × F^t on i and −a_j n × F^t on j.
+      V nxf[S];
+      if constexpr (Dim == 3) {
+        nxf[0] = hn::Sub(hn::Mul(nrm[1], Ft[2]), hn::Mul(nrm[2], Ft[1]));
+        nxf[1] = hn::Sub(hn::Mul(nrm[2], Ft[0]), hn::Mul(nrm[0], Ft[2]));
+        nxf[2] = hn::Sub(hn::Mul(nrm[0], Ft[1]), hn::Mul(nrm[1], Ft[0]));
+      } else {
+        nxf[0] = hn::Sub(hn::Mul(nrm[0], Ft[1]), hn::Mul(nrm[1], Ft[0]));
+      }
+      const V nai = hn::Neg(ai), naj = hn::Neg(aj);
+      for (int c = 0; c < S; ++c) {
+        hn::Store(hn::Mul(nxf[c], nai), df, ti_b[c] + k);
+        hn::Store(hn::Mul(nxf[c], naj), df, tj_b[c] + k);
+      }
+    }
+    // The sums in registers (as members of the enclosing frame they would be reloaded
+    // after every store through a pointer).
+    double lf[Dim], lt[S];
+    for (int c = 0; c < Dim; ++c) lf[c] = fi[c];
+    for (int c = 0; c < S; ++c) lt[c] = ti[c];
+    std::size_t lopen = open;
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::size_t i = i_b[k];
+      if (i != lopen) {
+        if (lopen != e) {
+          for (int c = 0; c < Dim; ++c) own_force[Dim * lopen + c] = lf[c];
+          for (int c = 0; c < S; ++c) own_torque[S * lopen + c] = lt[c];
+        }
+        for (int c = 0; c < Dim; ++c) lf[c] = 0.0;
+        for (int c = 0; c < S; ++c) lt[c] = 0.0;
+        lopen = i;
+      }
+      const std::uint32_t q = q_b[k];
+      double* sf = slot_force + Dim * static_cast<std::size_t>(mirror[q]);
+      double* st = slot_torque + S * static_cast<std::size_t>(mirror[q]);
+      for (int c = 0; c < Dim; ++c) {
+        lf[c] += f_b[c][k];
+        sf[c] = -f_b[c][k];
+        spring[Dim * static_cast<std::size_t>(q) + c] = u_b[c][k];
+      }
+      for (int c = 0; c < S; ++c) lt[c] += ti_b[c][k], st[c] = tj_b[c][k];
+    }
+    for (int c = 0; c < Dim; ++c) fi[c] = lf[c];
+    for (int c = 0; c < S; ++c) ti[c] = lt[c];
+    open = lopen;
+    m = 0;
+  };
+
+  for (std::size_t i = b; i < e; ++i) {
+    // Zero first: a grain without a touching pair keeps these.
+    for (int c = 0; c < Dim; ++c) own_force[Dim * i + c] = 0.0;
+    for (int c = 0; c < S; ++c) own_torque[S * i + c] = 0.0;
+    const double* xi_pos = x + Dim * i;
+    const double ri = 0.5 * diameter[i];
+    for (std::uint32_t q = start[i], qe = start[i + 1]; q < qe; ++q) {
+      const std::uint32_t jj = jl[q];
+      const double* s = shift + Dim * image[q];
+      double d[Dim], r2 = 0.0;
+      for (int c = 0; c < Dim; ++c) d[c] = xi_pos[c] - (x[Dim * jj + c] + s[c]), r2 += d[c] * d[c];
+      const double rj = 0.5 * diameter[jj];
+      const double dij = ri + rj;
+      if (r2 >= dij * dij) {  // not touching: the slots are zero and the history ends
+        double* sf = slot_force + Dim * static_cast<std::size_t>(mirror[q]);
+        double* st = slot_torque + S * static_cast<std::size_t>(mirror[q]);
+        for (int c = 0; c < Dim; ++c) sf[c] = 0.0, spring[Dim * static_cast<std::size_t>(q) + c] = 0.0;
+        for (int c = 0; c < S; ++c) st[c] = 0.0;
+        continue;
+      }
+      for (int c = 0; c < Dim; ++c) d_b[c][m] = d[c];
+      r2_b[m] = r2, q_b[m] = q, i_b[m] = static_cast<std::uint32_t>(i), j_b[m] = jj;
+      if (++m == kBlock) flush();
+    }
+  }
+  flush();
+  close();
+  return hn::GetLane(hn::MaxOfLanes(df, max_xi));
+}
+
+double FrictionRows2(const FrictionRows& r, std::size_t b, std::size_t e) { return FrictionRowsImpl<2>(r, b, e); }
+double FrictionRows3(const FrictionRows& r, std::size_t b, std::size_t e) { return FrictionRowsImpl<3>(r, b, e); }
+
+}  // namespace HWY_NAMESPACE
+}  // namespace sedonset
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace sedonset {
+
+HWY_EXPORT(FrictionRows2);
+HWY_EXPORT(FrictionRows3);
+
+double friction_rows_2d(const FrictionRows& r, std::size_t b, std::size_t e) {
+  return HWY_DYNAMIC_DISPATCH(FrictionRows2)(r, b, e);
+}
+double friction_rows_3d(const FrictionRows& r, std::size_t b, std::size_t e) {
+  return HWY_DYNAMIC_DISPATCH(FrictionRows3)(r, b, e);
+}
+
+}  // namespace sedonset
+#endif

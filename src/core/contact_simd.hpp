@@ -1,0 +1,59 @@
+// Pass 1 of the Cundall–Strack contact pass (MODEL.md §3) in portable vector code:
+// Highway with runtime dispatch, like the probe pass (probe_simd.hpp). The scalar loop of
+// engine_forces.cpp (compute_forces_with<true>) stays the reference, and both give the
+// same bits: the same operations in the same order, every branch of the scalar law a
+// mask, no fused multiply-adds (tested in ContactKernelBits.VectorGivesTheScalarBits).
+//
+// Why friction and not the frictionless pass: a vector form of the frictionless pass
+// measured slower than its scalar loop (docs/PERFORMANCE.md), as the normal law has too
+// little arithmetic per pair to pay for packing. The tangential spring (its turn into
+// the tangent plane, the restored length, the cap, two cross products) has five times
+// as much per touching pair.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace sedonset {
+
+/// The contact pass's code: vector where it applies (Cundall–Strack round grains), or
+/// the scalar reference (the same bits either way; `sedonset bench --scalar-contacts`
+/// times the two).
+enum class ContactKernel { kVector, kScalar };
+
+/// The contact list and the grains as plain arrays (Grains<D>, PairList, the springs;
+/// see Engine::compute_forces_with). Vectors have `dim` components and spins one (2D,
+/// about y) or three, stored contiguously.
+struct FrictionRows {
+  const double* x;         ///< dim per grain
+  const double* vp;        ///< dim per grain: the predicted velocity
+  const double* wp;        ///< spin per grain: the predicted angular velocity
+  const double* diameter;  ///< per grain
+  const std::uint32_t* start;
+  const std::uint32_t* j;
+  const std::uint32_t* mirror;
+  const std::uint8_t* image;
+  const double* shift;    ///< dim per image code
+  const double* inv_dij;  ///< per pair: 1/D_ij
+  const double* mass;     ///< per pair: m_ij
+  double stiffness;       ///< K
+  double gamma;           ///< γ
+  double mu;              ///< μ
+  double dt;              ///< the time step
+  double* spring;         ///< dim per pair: u_t, updated (zero for a pair not touching)
+  double* own_force;      ///< dim per grain: Σ F over the grain's own pairs, in pair order
+  double* own_torque;     ///< spin per grain: the same for the torques
+  double* slot_force;     ///< dim per slot: −F (zero for a pair not touching)
+  double* slot_torque;    ///< spin per slot: the partner's torque (zero when not touching)
+};
+
+/// For grains [b, e): the forces, torques, slots and springs of every pair of theirs,
+/// exactly as the scalar loop computes them; returns the largest overlap ξ of a touching
+/// pair (0 if none). A scalar loop tests each pair for touching (the scalar loop's own
+/// branch) and packs only the touching ones into a block on the stack; whole vectors then
+/// run the normal law, the contact point's velocity and the spring's update; a last
+/// scalar loop adds each grain's forces and torques in pair order and writes the slots.
+double friction_rows_2d(const FrictionRows& r, std::size_t b, std::size_t e);
+double friction_rows_3d(const FrictionRows& r, std::size_t b, std::size_t e);
+
+}  // namespace sedonset

@@ -1,0 +1,155 @@
+// The Highway Cundall–Strack contact pass (core/contact_simd) against the scalar
+// reference loop of engine_forces.cpp, bit for bit: forces, torques, springs and whole
+// trajectories, 2D and 3D, both integrators, one and two threads, beds where contacts
+// stick, turn and slide.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <ostream>
+#include <utility>
+
+#include "helpers.hpp"
+
+using namespace sedonset;
+
+namespace {
+
+/// Bitwise equality of two arrays (== would call −0 and +0 equal): the number that differ.
+template <class T>
+std::size_t bits_differ(const std::vector<T>& a, const std::vector<T>& b) {
+  if (a.size() != b.size()) return a.size() + b.size();
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) n += std::memcmp(&a[i], &b[i], sizeof(T)) != 0;
+  return n;
+}
+
+/// A dense, jittered lattice of two sizes (1.0 and 1.25 D) with random velocities and
+/// spins, overlapping at the start, in a periodic box narrow enough that grains near its
+/// sides touch images of grains across it; `layers` deep.
+template <int D>
+Grains<D> spinning_bed(int side, int layers, Rng& rng) {
+  Grains<D> g;
+  const double a = 1.02;  // lattice spacing: big grains overlap their neighbours
+  const int ny = D == 3 ? side : 1;
+  for (int iz = 0; iz < layers; ++iz)
+    for (int iy = 0; iy < ny; ++iy)
+      for (int ix = 0; ix < side; ++ix) {
+        const double d = rng.uniform() < 0.5 ? 1.0 : 1.25;
+        Vec<D> p{};
+        p[0] = a * (ix + 0.5) + 0.1 * (rng.uniform() - 0.5);
+        if constexpr (D == 3) p[1] = a * (iy + 0.5) + 0.1 * (rng.uniform() - 0.5);
+        p[kZ<D>] = 0.55 + a * iz + 0.1 * (rng.uniform() - 0.5);
+        g.add(p, d, d > 1.1 ? Species::kLarge : Species::kSmall);
+        for (int k = 0; k < D; ++k) g.v.back()[k] = rng.uniform() - 0.5;
+        if constexpr (D == 3)
+          for (int k = 0; k < 3; ++k) g.omega.back()[k] = 4.0 * (rng.uniform() - 0.5);
+        else
+          g.omega.back() = 4.0 * (rng.uniform() - 0.5);
+      }
+  return g;
+}
+
+struct Case {
+  int dim;
+  Integrator integrator;
+  double mu;
+  int threads;
+};
+
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.dim << "D, " << (c.integrator == Integrator::kGear6 ? "Gear-6" : "Verlet") << ", mu = " << c.mu << ", "
+      << c.threads << " thread(s)";
+}
+
+class ContactKernelBits : public ::testing::TestWithParam<Case> {};
+
+/// Touching pairs whose spring is at the Coulomb cap, |k_t u_t| = μ K ξ to 10^-9 (the
+/// sliding branch ran), and those with a spring at all. With Verlet the forces (and
+/// springs) belong to the grains' current positions.
+template <int D>
+std::pair<int, int> capped_and_loaded(const Engine<D>& e, double mu, double K) {
+  const Grains<D>& g = e.grains();
+  const PairList& l = e.lists().contact();
+  const std::vector<Vec<D>>& u = e.tangential_springs();
+  int capped = 0, loaded = 0;
+  for (std::size_t i = 0; i + 1 < l.start.size(); ++i)
+    for (std::uint32_t q = l.start[i]; q < l.start[i + 1]; ++q) {
+      const std::uint32_t j = l.j[q];
+      const double dij = 0.5 * (g.diameter[i] + g.diameter[j]);
+      const double xi = 1.0 - norm(g.x[i] - (g.x[j] + e.lists().shift(l.image[q]))) / dij;
+      if (xi <= 0.0 || norm2(u[q]) == 0.0) continue;
+      ++loaded;
+      const double ft = K / (3.0 * dij) * norm(u[q]);
+      capped += std::abs(ft / (mu * K * xi) - 1.0) < 1e-9;
+    }
+  return {capped, loaded};
+}
+
+template <int D>
+void compare(const Case& c) {
+  Rng rng(11 + c.dim);
+  // Two threads share the loops only from 2000 grains on (parallel.hpp).
+  const int side = c.threads > 1 ? (D == 3 ? 13 : 100) : (D == 3 ? 6 : 20);
+  const int layers = D == 3 ? 12 : 20;
+  const Grains<D> g = spinning_bed<D>(side, layers, rng);
+  Box<D> box = testkit::cube<D>(1.02 * side);
+  EngineParams p = testkit::bare_params(0.5);
+  p.gravity = 1.0;
+  p.floor = true;
+  p.d_large = 1.25;
+  p.friction = Friction::kCundallStrack;
+  p.tangential.mu = c.mu;
+  p.integrator = c.integrator;
+  p.threads = c.threads;
+  EngineParams ps = p;
+  ps.contact_kernel = ContactKernel::kScalar;
+  Engine<D> vec(g, box, p), ref(g, box, ps);
+  ASSERT_EQ(vec.threads_in_use(), c.threads);
+  EXPECT_EQ(bits_differ(vec.grains().f, ref.grains().f), 0u) << "forces of the first evaluation";
+  EXPECT_EQ(bits_differ(vec.grains().torque, ref.grains().torque), 0u) << "torques of the first evaluation";
+  EXPECT_EQ(vec.max_overlap(), ref.max_overlap());
+  // Not a vacuous comparison: overlaps are large and most contacts carry a spring.
+  EXPECT_GT(vec.max_overlap(), 0.05);
+  for (int k = 0; k < 300; ++k) vec.step(), ref.step();
+  EXPECT_GT(vec.lists().builds(), 1);  // rows change, blocks wrap differently
+  EXPECT_EQ(bits_differ(vec.grains().x, ref.grains().x), 0u);
+  EXPECT_EQ(bits_differ(vec.grains().v, ref.grains().v), 0u);
+  EXPECT_EQ(bits_differ(vec.grains().omega, ref.grains().omega), 0u);
+  EXPECT_EQ(bits_differ(vec.grains().f, ref.grains().f), 0u);
+  EXPECT_EQ(bits_differ(vec.grains().torque, ref.grains().torque), 0u);
+  EXPECT_EQ(bits_differ(vec.tangential_springs(), ref.tangential_springs()), 0u);
+  EXPECT_EQ(vec.max_overlap(), ref.max_overlap());
+  // Both branches of the law ran: springs that stick and, at μ = 0.05, springs that slide.
+  if (c.integrator == Integrator::kVerlet) {
+    const auto [capped, loaded] = capped_and_loaded(vec, c.mu, p.normal.stiffness);
+    EXPECT_GT(loaded, 50);
+    if (c.mu < 0.1) {
+      EXPECT_GT(capped, 10);
+    }
+    EXPECT_LT(capped, loaded);
+  }
+}
+
+TEST_P(ContactKernelBits, VectorGivesTheScalarBits) {
+  const Case c = GetParam();
+  if (c.dim == 2)
+    compare<2>(c);
+  else
+    compare<3>(c);
+}
+
+INSTANTIATE_TEST_SUITE_P(Beds, ContactKernelBits,
+                         ::testing::Values(Case{3, Integrator::kVerlet, 0.5, 1}, Case{3, Integrator::kVerlet, 0.05, 1},
+                                           Case{2, Integrator::kVerlet, 0.5, 1}, Case{2, Integrator::kGear6, 0.05, 1},
+                                           Case{3, Integrator::kGear6, 0.5, 1}, Case{3, Integrator::kVerlet, 0.5, 2},
+                                           Case{2, Integrator::kVerlet, 0.05, 2}),
+                         [](const auto& p) {
+                           const Case& c = p.param;
+                           return std::to_string(c.dim) + "D" +
+                                  (c.integrator == Integrator::kGear6 ? "Gear6" : "Verlet") + "Mu" +
+                                  std::to_string(static_cast<int>(std::lround(100 * c.mu))) + "_" +
+                                  std::to_string(c.threads) + "Threads";
+                         });
+
+}  // namespace

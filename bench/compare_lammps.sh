@@ -127,7 +127,7 @@ timestep $dt
 thermo 100000
 run $settle_steps
 LMP
-  for r in $(seq "$REPEATS"); do echo "run $timed_steps" >> "$work/bed.in"; done
+  for _ in $(seq "$REPEATS"); do echo "run $timed_steps" >> "$work/bed.in"; done
   lmp -in "$work/bed.in" -log none -screen "$work/lmp.out" >/dev/null 2>&1 || { tail -5 "$work/lmp.out"; exit 1; }
   lmp_rate=$(grep -E "^Loop time of" "$work/lmp.out" | tail -n "$REPEATS" |
              awk '{printf "%.6g ", $12 * $9 / $4}' | median)

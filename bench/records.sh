@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Shared by bench/validation_maps.sh and bench/validation_studies.sh (sourced, not run):
 # keeping a study's CSV files in docs/data/validation and summing its runs' wall time.
 record=docs/data/validation

@@ -150,7 +150,9 @@ Command bench_command() {
             c.add_option("--ab", ba->ab,
                          "time the vector against the scalar form of one kernel, alternated every 100 steps in one "
                          "process (speed-up = scalar time / vector time)")
-                ->check(CLI::IsMember({"phi", "contacts"}));
+                ->check(CLI::IsMember({"phi", "contacts"}))
+                ->excludes("--scalar-phi")
+                ->excludes("--scalar-contacts");
           },
           [ba](std::ostream& out, std::ostream& err) {
             const std::optional<RunPlan> plan = load_plan(ba->config, ba->set, err);

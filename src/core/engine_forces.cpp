@@ -97,40 +97,36 @@ void Engine<D>::compute_forces_with() {
     return max_xi;
   };
   double max_pair = 0.0;
-  if constexpr (kFriction) {
-    if (p_.contact_kernel == ContactKernel::kVector) {  // the same bits, in vector code
-      // Vec<D> and Spin<D> arrays as flat doubles (a Vec is its array c; empty arrays give
-      // null, which the kernel then never reads).
-      const auto flat = [](auto& a) { return reinterpret_cast<double*>(a.data()); };
-      const FrictionRows rows{flat(g_.x),
-                              flat(g_.vp),
-                              flat(carried_.wp),
-                              g_.diameter.data(),
-                              list.start.data(),
-                              list.j.data(),
-                              list.mirror.data(),
-                              list.image.data(),
-                              lists_.shift(0).c,
-                              pair_inv_dij_.data(),
-                              pair_mass_.data(),
-                              K,
-                              gamma,
-                              p_.tangential.mu,
-                              p_.dt,
-                              flat(springs),
-                              flat(own_force_),
-                              flat(own_torque_),
-                              flat(pair_force_),
-                              flat(pair_torque_)};
-      // One call per thread on its block of grains, the blocks of parallel_for.
-      const int T = team_;
-      max_pair = parallel_max(T, static_cast<std::size_t>(T), [&](std::size_t t) {
-        const std::size_t b = block_begin(n, static_cast<int>(t), T), e = block_begin(n, static_cast<int>(t) + 1, T);
-        return D == 2 ? friction_rows_2d(rows, b, e) : friction_rows_3d(rows, b, e);
-      });
-    } else {
-      max_pair = parallel_max(team_, n, scalar_pass);
-    }
+  if (kFriction && p_.contact_kernel == ContactKernel::kVector) {  // the same bits, in vector code
+    // Vec<D> and Spin<D> arrays as flat doubles (a Vec is its array c; empty arrays give
+    // null, which the kernel then never reads).
+    const auto flat = [](auto& a) { return reinterpret_cast<double*>(a.data()); };
+    const FrictionRows rows{flat(g_.x),
+                            flat(g_.vp),
+                            flat(carried_.wp),
+                            g_.diameter.data(),
+                            list.start.data(),
+                            list.j.data(),
+                            list.mirror.data(),
+                            list.image.data(),
+                            lists_.shift(0).c,
+                            pair_inv_dij_.data(),
+                            pair_mass_.data(),
+                            K,
+                            gamma,
+                            p_.tangential.mu,
+                            p_.dt,
+                            flat(springs),
+                            flat(own_force_),
+                            flat(own_torque_),
+                            flat(pair_force_),
+                            flat(pair_torque_)};
+    // One call per thread on its block of grains, the blocks of parallel_for.
+    const int T = team_;
+    max_pair = parallel_max(T, static_cast<std::size_t>(T), [&](std::size_t t) {
+      const std::size_t b = block_begin(n, static_cast<int>(t), T), e = block_begin(n, static_cast<int>(t) + 1, T);
+      return D == 2 ? friction_rows_2d(rows, b, e) : friction_rows_3d(rows, b, e);
+    });
   } else {
     max_pair = parallel_max(team_, n, scalar_pass);
   }

@@ -209,6 +209,16 @@ TEST(Cli, BenchAbTimesTheVectorAgainstTheScalarKernel) {
   const Result still = cli({"bench", "S-1", "--set", "system.n=60", "--set", "fluid.flow=still", "--ab", "phi"});
   EXPECT_EQ(still.code, 2);
   EXPECT_NE(still.err.find("--ab phi"), std::string::npos) << still.err;
+  // The probe pass the same way, on a bed with the fluid on.
+  const Result phi = cli({"bench", "S-1-quick", "--set", "system.n=60", "--settle", "1", "--seconds", "0.05",
+                          "--repeats", "1", "--ab", "phi"});
+  ASSERT_EQ(phi.code, 0) << phi.err;
+  EXPECT_EQ(nlohmann::json::parse(phi.out).at("ab").get<std::string>(), "phi");
+  EXPECT_GT(nlohmann::json::parse(phi.out).at("median_speedup").get<double>(), 0.0);
+  // --ab picks the scalar engine itself: a --scalar-* flag with it is refused.
+  const Result both = cli({"bench", "S-5", "--ab", "contacts", "--scalar-contacts"});
+  EXPECT_NE(both.code, 0);
+  EXPECT_NE(both.err.find("excludes"), std::string::npos) << both.err;
   const Result bad = cli({"bench", "S-5", "--ab", "lists"});
   EXPECT_NE(bad.code, 0);
   EXPECT_NE(bad.err.find("lists"), std::string::npos) << bad.err;

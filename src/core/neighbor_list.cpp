@@ -116,6 +116,9 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
   cell_items_.resize(n);
   cell_fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i) cell_items_[cell_fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  std::size_t fullest = 0;  // grains in the fullest cell: bounds a row's candidates
+  for (std::size_t c = 0; c < n_cells; ++c)
+    fullest = std::max<std::size_t>(fullest, cell_start_[c + 1] - cell_start_[c]);
 
   const double cc2 = (contact_cut_ + skin_) * (contact_cut_ + skin_);
   const double pc2 = probe_cut_ > 0.0 ? (probe_cut_ + skin_) * (probe_cut_ + skin_) : -1.0;
@@ -130,8 +133,8 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
   // The inner loop appends without branching: every candidate is written at the end of
   // both lists, and each end advances only when the candidate is within that list's
   // cut-off (the order of the pairs is that of the candidates, as with push_back).
-  // Room for all of a grain's candidates is made before its row, so the loop keeps its
-  // pointers in registers.
+  // Room for all of a grain's candidates (at most its stencil's cells times the fullest
+  // cell's count) is made before its row, so the loop keeps its pointers in registers.
   auto fill = [&](int t) {
     Part& part = parts_[static_cast<std::size_t>(t)];
     for (PairList* l : {&part.contact, &part.probe}) {
@@ -145,14 +148,14 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
       l.image.resize(grown);
     };
     const Vec<D>* const x = g.x.data();
+    const double contact_r2 = cc2, probe_r2 = pc2;  // locals: the byte stores below may alias any capture
     const std::uint32_t* const items = cell_items_.data();
     const std::uint32_t* const cstart = cell_start_.data();
     std::size_t n_contact = 0, n_probe = 0;  // pairs so far in this share
     for (std::size_t i = block_begin(n, t, T); i < block_begin(n, t + 1, T); ++i) {
       const std::uint32_t cell = cell_of_[i];
       const std::uint32_t s0 = stencil_start_[cell], s1 = stencil_start_[cell + 1];
-      std::size_t candidates = 0;
-      for (std::uint32_t s = s0; s < s1; ++s) candidates += cstart[stencil_[s].cell + 1] - cstart[stencil_[s].cell];
+      const std::size_t candidates = (s1 - s0) * fullest;  // at most
       room(part.contact, n_contact + candidates);
       room(part.probe, n_probe + candidates);
       std::uint32_t* const cj = part.contact.j.data();
@@ -172,10 +175,10 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
           const double r2 = norm2(xs - x[j]);
           pj[n_probe] = j;
           pimg[n_probe] = code;
-          n_probe += r2 < pc2 ? 1 : 0;
+          n_probe += r2 < probe_r2 ? 1 : 0;
           cj[n_contact] = j;
           cimg[n_contact] = code;
-          n_contact += r2 < cc2 ? 1 : 0;
+          n_contact += r2 < contact_r2 ? 1 : 0;
         }
       }
       contact_.start[i + 1] = static_cast<std::uint32_t>(n_contact - c0);

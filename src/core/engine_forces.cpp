@@ -42,6 +42,11 @@ void Engine<D>::compute_forces_with() {
     own_torque_.resize(n);
   }
   std::vector<Vec<D>>& springs = history_.values();
+  // Locals, not members: the pass's stores of doubles may alias any double of the engine,
+  // so members read in the loop would be re-read after every store.
+  const NormalLaw law = p_.normal;
+  const double* const inv_dij = pair_inv_dij_.data();
+  const double* const pair_mass = pair_mass_.data();
   const auto scalar_pass = [&](std::size_t i) {
     const Vec<D> xi_pos = g_.x[i];
     const double ri = 0.5 * g_.diameter[i];
@@ -65,14 +70,14 @@ void Engine<D>::compute_forces_with() {
       }
       const double r = std::sqrt(r2);
       const Vec<D> nrm = d * (1.0 / r);
-      const double xi = 1.0 - r * pair_inv_dij_[q];
+      const double xi = 1.0 - r * inv_dij[q];
       max_xi = std::max(max_xi, xi);
       const Vec<D> dv = g_.vp[i] - g_.vp[j];
       const double vn = dot(dv, nrm);
-      Vec<D> F = nrm * p_.normal.force(xi, pair_mass_[q], vn);
+      Vec<D> F = nrm * law.force(xi, pair_mass[q], vn);
       // The whole-velocity reading of the study's −γ m_ij (v_i − v_j)·r̂_ij: its
       // tangential part damps sliding too, −γ m_ij (Δv − v_n n).
-      if constexpr (kRelativeDamping) F -= (dv - nrm * vn) * (gamma * pair_mass_[q]);
+      if constexpr (kRelativeDamping) F -= (dv - nrm * vn) * (gamma * pair_mass[q]);
       if constexpr (kFriction) {
         // Contact point at arms a_i = R_i (1 − ξ), a_j = R_j (1 − ξ) from the centres
         // (the study's R_i to first order in ξ; a_i + a_j = r exactly, so the pair's torques
@@ -81,7 +86,7 @@ void Engine<D>::compute_forces_with() {
         const double ai = ri * (1.0 - xi), aj = rj * (1.0 - xi);
         const Vec<D> vc = dv - spin_cross(carried_.wp[i] * ai + carried_.wp[j] * aj, nrm);
         const Vec<D> vt = vc - nrm * dot(vc, nrm);
-        const double k_t = TangentialLaw::stiffness(K, pair_inv_dij_[q]);
+        const double k_t = TangentialLaw::stiffness(K, inv_dij[q]);
         const Vec<D> Ft = p_.tangential.update(springs[q], nrm, vt, p_.dt, k_t, K * std::max(xi, 0.0));
         F += Ft;
         // Torques (−a_i n) × F^t on i and (a_j n) × (−F^t) = −a_j n × F^t on j.

@@ -73,6 +73,14 @@ class StateReader {
     if (count != 1) fail(name, "holds " + std::to_string(count) + " values, expected 1");
     take(&value, sizeof(T), name);
   }
+  /// A flag is one byte, 0 or 1 as the writer stores a bool. Any other byte is damage,
+  /// refused here: copied into a bool, it would be undefined behaviour.
+  void field(std::string_view name, bool& value) {
+    std::uint8_t byte = 0;
+    field(name, byte);
+    if (byte > 1) fail(name, "holds " + std::to_string(byte) + ", not a flag (0 or 1)");
+    value = byte == 1;
+  }
   template <class T>
   void field(std::string_view name, std::vector<T>& values) {
     static_assert(std::is_trivially_copyable_v<T>);

@@ -217,3 +217,42 @@ TEST(Checkpoint, AStateWithoutAnArrayTheStepReadsIsRefused) {
     EXPECT_NE(std::string(err.what()).find("Gear-6 spin derivatives missing"), std::string::npos) << err.what();
   }
 }
+
+TEST(Checkpoint, AFlagThatIsNeitherZeroNorOneIsRefused) {
+  // Found by the fuzzer: a flag's byte flipped to 64 was copied into a bool (undefined
+  // behaviour, reported by UBSan) instead of being refused as damage.
+  const RunPlan plan = plan_of(beds()[3]);
+  Engine<2> e = build_engine<2>(plan, 1);
+  for (int k = 0; k < 5; ++k) e.step();
+  StateWriter w;
+  e.save(w);
+  std::string bytes = w.bytes();
+  // Fields are (u16 name length, name, u32 size, u64 count, bytes).
+  const std::string name = "engine.phi_terms_valid";
+  const std::size_t at = bytes.find(name);
+  ASSERT_NE(at, std::string::npos);
+  std::uint32_t size;
+  std::uint64_t count;
+  std::memcpy(&size, bytes.data() + at + name.size(), 4);
+  std::memcpy(&count, bytes.data() + at + name.size() + 4, 8);
+  ASSERT_EQ(size, 1u);
+  ASSERT_EQ(count, 1u);
+  for (const int flag : {0, 1, 2, 64, 255}) {
+    bytes[at + name.size() + 12] = static_cast<char>(flag);
+    Engine<2> fresh = build_engine<2>(plan, 1);
+    StateReader r(bytes, "crafted");
+    if (flag <= 1) {
+      EXPECT_NO_THROW(fresh.load(r)) << "flag " << flag;
+      continue;
+    }
+    try {
+      fresh.load(r);
+      ADD_FAILURE() << "a flag of " << flag << " was loaded";
+    } catch (const StateError& err) {
+      const std::string what = err.what();
+      EXPECT_NE(what.find("field 'engine.phi_terms_valid' holds " + std::to_string(flag) + ", not a flag (0 or 1)"),
+                std::string::npos)
+          << what;
+    }
+  }
+}

@@ -59,6 +59,15 @@ class StateWriter {
   std::string buf_;
 };
 
+/// Whether a bool copied from a file as part of a struct holds 0 or 1. Its byte is
+/// inspected, not the bool read, since a bool of another byte is undefined behaviour to
+/// read. Loaders of arrays of structs with flags call it (StateReader::invalid otherwise).
+inline bool is_flag(const bool& b) {
+  unsigned char c = 0;
+  std::memcpy(&c, &b, 1);
+  return c <= 1;
+}
+
 class StateReader {
  public:
   static constexpr bool kLoading = true;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/engine.hpp"
+#include "core/state_io.hpp"
 
 namespace sedonset {
 
@@ -64,8 +65,11 @@ class HopTracker {
     if constexpr (!A::kLoading) compact();
     a.field("hops.landings", landings_);
     if constexpr (A::kLoading) head_ = 0;
-    if constexpr (A::kLoading)
+    if constexpr (A::kLoading) {
       if (!flight_.empty() && flight_.size() != n) a.invalid("hop flights are not for this bed's grains");
+      for (const Flight& f : flight_)
+        if (!is_flag(f.airborne)) a.invalid("hops.flights: a flag is neither 0 nor 1");
+    }
   }
 
  private:

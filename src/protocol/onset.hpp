@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "core/state_io.hpp"
+
 namespace sedonset {
 
 struct OnsetSettings {
@@ -116,9 +118,14 @@ struct RampState {
     a.field("ramp.t_hold", t_hold);
     a.field("ramp.ht", ht);
     a.field("ramp.hq", hq);
-    if constexpr (A::kLoading)
+    if constexpr (A::kLoading) {
       if (level < 0 || static_cast<std::size_t>(level) + 1 != r.levels.size() || ht.size() != hq.size())
         a.invalid("a ramp state out of range");
+      for (const RampLevel& l : r.levels)
+        if (!is_flag(l.moved) || !is_flag(l.failed)) a.invalid("ramp.levels: a flag is neither 0 nor 1");
+      for (const RampRow& h : r.history)
+        if (!is_flag(h.hold)) a.invalid("ramp.history: a flag is neither 0 nor 1");
+    }
   }
 };
 

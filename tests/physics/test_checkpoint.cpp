@@ -21,6 +21,8 @@
 #include "io/files.hpp"
 #include "io/run_output.hpp"
 #include "io/run_plan.hpp"
+#include "protocol/hops.hpp"
+#include "protocol/onset.hpp"
 #include "run/run.hpp"
 
 using namespace sedonset;
@@ -255,4 +257,64 @@ TEST(Checkpoint, AFlagThatIsNeitherZeroNorOneIsRefused) {
           << what;
     }
   }
+}
+
+TEST(Checkpoint, FlagsInsideSavedStructsAreCheckedToo) {
+  // Arrays of structs with a bool member (ramp levels and rows, hop flights) are copied
+  // whole; a damaged byte in a flag is refused after the copy, by is_flag.
+  auto patched = [](std::string bytes, const std::string& name, std::size_t offset, char value) {
+    const std::size_t at = bytes.find(name);
+    EXPECT_NE(at, std::string::npos) << name;
+    bytes[at + name.size() + 12 + offset] = value;  // past the u32 size and the u64 count
+    return bytes;
+  };
+  auto error = [](auto& object, const std::string& bytes, auto&&... args) {
+    StateReader r(bytes, "crafted");
+    try {
+      object.transfer(r, args...);
+    } catch (const StateError& err) {
+      return std::string(err.what());
+    }
+    return std::string();
+  };
+  RampState ramp;
+  ramp.level = 0;
+  ramp.r.levels.push_back(RampLevel{0.1, 0.0, 1.0, true, 0.5, false});
+  ramp.r.history.push_back(RampRow{0.5, 0.1, 0, true, 0.2, 0.0, 0.0, 3});
+  StateWriter w;
+  ramp.transfer(w);
+  const std::string good = w.bytes();
+  RampState back;
+  EXPECT_EQ(error(back, good), "");
+  EXPECT_TRUE(back.r.levels[0].moved);
+  EXPECT_TRUE(back.r.history[0].hold);
+  for (char flag : {'\x00', '\x01'}) {
+    RampState ok;
+    EXPECT_EQ(error(ok, patched(good, "ramp.levels", offsetof(RampLevel, failed), flag)), "");
+  }
+  RampState bad;
+  EXPECT_EQ(error(bad, patched(good, "ramp.levels", offsetof(RampLevel, moved), '\x40')),
+            "crafted: ramp.levels: a flag is neither 0 nor 1");
+  EXPECT_EQ(error(bad, patched(good, "ramp.levels", offsetof(RampLevel, failed), '\x02')),
+            "crafted: ramp.levels: a flag is neither 0 nor 1");
+  EXPECT_EQ(error(bad, patched(good, "ramp.history", offsetof(RampRow, hold), '\xff')),
+            "crafted: ramp.history: a flag is neither 0 nor 1");
+
+  // Hop flights: a grain on the floor at the first look has a flight record whose first
+  // member is its airborne flag.
+  Grains<3> g;
+  Vec<3> x{};
+  x[0] = x[1] = 1.0;
+  x[2] = 0.5;
+  g.add(x, 1.0, Species::kSmall);
+  EngineParams p;
+  Engine<3> e(std::move(g), testkit::cube<3>(4.0), p);
+  HopTracker<3> hops(0.5);
+  hops.update(e);
+  StateWriter hw;
+  hops.transfer(hw, 1);
+  HopTracker<3> fine(0.5), damaged(0.5);
+  EXPECT_EQ(error(fine, hw.bytes(), std::size_t{1}), "");
+  EXPECT_EQ(error(damaged, patched(hw.bytes(), "hops.flights", 0, '\x07'), std::size_t{1}),
+            "crafted: hops.flights: a flag is neither 0 nor 1");
 }

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -26,7 +27,8 @@ struct BenchArgs {
   int repeats = 3;
   int threads = 1;
   bool scalar_phi = false;       // the scalar probe pass instead of the vector one (A/B)
-  bool scalar_contacts = false;  // the scalar Cundall–Strack contact pass instead of the vector one (A/B)
+  bool scalar_contacts = false;  // the scalar contact pass, never the vector one (A/B)
+  bool vector_contacts = false;  // the vector contact pass, never the scalar one (A/B)
   std::string ab;                // "phi" or "contacts": vector against scalar, interleaved
 };
 
@@ -37,10 +39,12 @@ struct BenchArgs {
 template <int D>
 int bench_ab(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
   RunPlan pv = plan, ps = plan;
-  if (a.ab == "phi")
+  if (a.ab == "phi") {
     ps.engine.fluid.phi_kernel = PhiKernel::kScalar;
-  else
+  } else {
+    pv.engine.contact_kernel = ContactKernel::kVector;
     ps.engine.contact_kernel = ContactKernel::kScalar;
+  }
   Engine<D> ev = build_engine<D>(pv, a.threads), es = build_engine<D>(ps, a.threads);
   while (ev.time() < a.settle) ev.step(), es.step();
   using clock = std::chrono::steady_clock;
@@ -78,17 +82,33 @@ int bench_ab(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
   return 0;
 }
 
+/// Which contact pass the timed steps ran: "scalar", "vector (TARGET)", or for the timed
+/// choice the share of evaluations each took since the choice's counts were `before`.
+template <int D>
+std::string contact_kernel_name(const Engine<D>& e, const EngineParams& p, std::array<long, 2> before) {
+  const std::string vec = fmt::format("vector ({})", probe_simd_target());
+  if (p.friction == Friction::kAsperity || p.contact_kernel == ContactKernel::kScalar) return "scalar";
+  if (p.friction == Friction::kCundallStrack || p.contact_kernel == ContactKernel::kVector) return vec;
+  const KernelChoice& c = e.contact_choice();
+  const long scalar = c.runs(0) - before[0], vector = c.runs(1) - before[1];
+  const double all = static_cast<double>(std::max(1L, scalar + vector));
+  return fmt::format("auto: {} in {:.0f} % of evaluations, scalar in {:.0f} %", vec,
+                     100.0 * static_cast<double>(vector) / all, 100.0 * static_cast<double>(scalar) / all);
+}
+
 /// Settles the configured bed, then times whole steps: the number users compare.
 template <int D>
 int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
   RunPlan p = plan;
   if (a.scalar_phi) p.engine.fluid.phi_kernel = PhiKernel::kScalar;
   if (a.scalar_contacts) p.engine.contact_kernel = ContactKernel::kScalar;
+  if (a.vector_contacts) p.engine.contact_kernel = ContactKernel::kVector;
   Engine<D> e = build_engine<D>(p, a.threads);
   while (e.time() < a.settle) e.step();
   std::vector<double> rates;
   const long steps0 = e.steps(), builds0 = e.lists().builds();
   const long scheduled0 = e.phi_refreshes() + e.phi_skips(), refreshed0 = e.phi_grains_refreshed();
+  const std::array<long, 2> choice0{e.contact_choice().runs(0), e.contact_choice().runs(1)};
   for (int r = 0; r < a.repeats; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
     const long s0 = e.steps();
@@ -120,9 +140,7 @@ int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
       {"settle", a.settle},
       {"phi_kernel", a.scalar_phi ? std::string("scalar") : fmt::format("vector ({})", probe_simd_target())},
       // The vector contact pass serves Cundall–Strack round grains only.
-      {"contact_kernel", a.scalar_contacts || p.engine.friction != Friction::kCundallStrack
-                             ? std::string("scalar")
-                             : fmt::format("vector ({})", probe_simd_target())},
+      {"contact_kernel", contact_kernel_name(e, p.engine, choice0)},
       {"steps_per_list_build", steps_per_build},
       {"contact_pairs_per_grain", static_cast<double>(e.lists().contact().pairs()) / static_cast<double>(plan.n)},
       {"phi_work_fraction", phi_work}};
@@ -144,15 +162,18 @@ Command bench_command() {
             c.add_option("--threads", ba->threads, "OpenMP threads")->check(CLI::Range(1, 1024));
             c.add_flag("--scalar-phi", ba->scalar_phi,
                        "run the scalar probe pass instead of the vector one (same bits; for A/B timing)");
-            c.add_flag(
-                "--scalar-contacts", ba->scalar_contacts,
-                "run the scalar Cundall-Strack contact pass instead of the vector one (same bits; for A/B timing)");
+            auto* scalar = c.add_flag("--scalar-contacts", ba->scalar_contacts,
+                                      "run the scalar contact pass, never the vector one (same bits; for A/B timing)");
+            c.add_flag("--vector-contacts", ba->vector_contacts,
+                       "run the vector contact pass, never the scalar one (same bits; for A/B timing)")
+                ->excludes(scalar);
             c.add_option("--ab", ba->ab,
                          "time the vector against the scalar form of one kernel, alternated every 100 steps in one "
                          "process (speed-up = scalar time / vector time)")
                 ->check(CLI::IsMember({"phi", "contacts"}))
                 ->excludes("--scalar-phi")
-                ->excludes("--scalar-contacts");
+                ->excludes("--scalar-contacts")
+                ->excludes("--vector-contacts");
           },
           [ba](std::ostream& out, std::ostream& err) {
             const std::optional<RunPlan> plan = load_plan(ba->config, ba->set, err);
@@ -160,9 +181,9 @@ Command bench_command() {
             if (!ba->ab.empty()) {
               // Both engines would run the same code: the A/B would time nothing.
               const EngineParams& e = plan->engine;
-              if (ba->ab == "contacts" && e.friction != Friction::kCundallStrack) {
-                err << "error: --ab contacts: the vector contact pass serves contact.friction = \"cundall-strack\" "
-                       "only, and this config has none\n";
+              if (ba->ab == "contacts" && e.friction == Friction::kAsperity) {
+                err << "error: --ab contacts: the vector contact pass serves round grains only, and this config "
+                       "has contact.friction = \"asperity\"\n";
                 return 2;
               }
               if (ba->ab == "phi" && (!e.fluid.enabled || e.fluid.still || e.fluid.lambda != 0.0 ||

@@ -227,6 +227,120 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
   return hn::GetLane(hn::MaxOfLanes(df, max_xi));
 }
 
+/// The frictionless pass (and its whole-velocity damping, kRelative), branch-free: a
+/// scalar loop packs every listed pair and keeps it by advancing the block's count only
+/// when it touches, so no branch depends on which pairs touch (a coin toss for the
+/// predictor in a bed whose contacts open and close; see contact_simd.hpp).
+template <int Dim, bool kRelative>
+double NormalRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
+  const hn::ScalableTag<double> df;
+  using V = hn::Vec<decltype(df)>;
+  const std::size_t lanes = hn::Lanes(df);
+  constexpr std::size_t kBlock = 64;
+  // A pair is packed at entry m before the count says whether it is kept (m < kBlock
+  // then: a full block is flushed at once).
+  HWY_ALIGN double d_b[Dim][kBlock], dv_b[Dim][kBlock], f_b[Dim][kBlock];
+  HWY_ALIGN double r2_b[kBlock], inv_b[kBlock], m_b[kBlock];
+  std::uint32_t q_b[kBlock], i_b[kBlock];
+  std::size_t m = 0;  // pairs in the block
+
+  const V zero = hn::Zero(df), one = hn::Set(df, 1.0);
+  const V K = hn::Set(df, r.stiffness), gamma = hn::Set(df, r.gamma);
+  V max_xi = zero;
+
+  // Local copies of the arrays (stores through one pointer would otherwise make the
+  // compiler reload the others from `r`).
+  const double* const x = r.x;
+  const double* const vp = r.vp;
+  const double* const diameter = r.diameter;
+  const std::uint32_t* const start = r.start;
+  const std::uint32_t* const jl = r.j;
+  const std::uint32_t* const mirror = r.mirror;
+  const std::uint8_t* const image = r.image;
+  const double* const shift = r.shift;
+  const double* const inv_dij_p = r.inv_dij;
+  const double* const mass = r.mass;
+  double* const own_force = r.own_force;
+  double* const slot_force = r.slot_force;
+
+  auto flush = [&]() {
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::size_t i = i_b[k], q = q_b[k], jj = jl[q];
+      const double* s = shift + Dim * image[q];
+      double r2 = 0.0;  // again, as the pack found it: the same operations
+      for (int c = 0; c < Dim; ++c) {
+        const double d = x[Dim * i + c] - (x[Dim * jj + c] + s[c]);
+        d_b[c][k] = d, r2 += d * d;
+        dv_b[c][k] = vp[Dim * i + c] - vp[Dim * jj + c];
+      }
+      r2_b[k] = r2;
+      inv_b[k] = inv_dij_p[q], m_b[k] = mass[q];
+    }
+    const std::size_t padded = (m + lanes - 1) / lanes * lanes;
+    for (std::size_t k = m; k < padded; ++k) {  // harmless values, never read back
+      for (int c = 0; c < Dim; ++c) d_b[c][k] = c == 0 ? 1.0 : 0.0, dv_b[c][k] = 0.0;
+      r2_b[k] = 1.0, inv_b[k] = 1.0, m_b[k] = 0.5;
+    }
+    for (std::size_t k = 0; k < padded; k += lanes) {
+      V nrm[Dim], dv[Dim];
+      const V dist = hn::Sqrt(hn::Load(df, r2_b + k));
+      const V inv = hn::Div(one, dist);
+      for (int c = 0; c < Dim; ++c) {
+        nrm[c] = hn::Mul(hn::Load(df, d_b[c] + k), inv);
+        dv[c] = hn::Load(df, dv_b[c] + k);
+      }
+      const V xi = hn::Sub(one, hn::Mul(dist, hn::Load(df, inv_b + k)));
+      max_xi = hn::Max(max_xi, hn::IfThenElseZero(hn::FirstN(df, m - k), xi));
+      const V vn = Dot<Dim>(dv, nrm, zero);
+      const V gm = hn::Mul(gamma, hn::Load(df, m_b + k));
+      const V fn = hn::Sub(hn::Mul(K, xi), hn::Mul(gm, vn));  // NormalLaw::force
+      for (int c = 0; c < Dim; ++c) {
+        V F = hn::Mul(nrm[c], fn);
+        if constexpr (kRelative) F = hn::Sub(F, hn::Mul(hn::Sub(dv[c], hn::Mul(nrm[c], vn)), gm));
+        hn::Store(F, df, f_b[c] + k);
+      }
+    }
+    // The sums in pair order, in memory (a grain's row may span blocks), and the slots.
+    for (std::size_t k = 0; k < m; ++k) {
+      double* fi = own_force + Dim * static_cast<std::size_t>(i_b[k]);
+      double* sf = slot_force + Dim * static_cast<std::size_t>(mirror[q_b[k]]);
+      for (int c = 0; c < Dim; ++c) fi[c] += f_b[c][k], sf[c] = -f_b[c][k];
+    }
+    m = 0;
+  };
+
+  for (std::size_t i = b; i < e; ++i) {
+    for (int c = 0; c < Dim; ++c) own_force[Dim * i + c] = 0.0;
+    const double* xi_pos = x + Dim * i;
+    const double ri = 0.5 * diameter[i];
+    for (std::uint32_t q = start[i], qe = start[i + 1]; q < qe; ++q) {
+      const std::uint32_t jj = jl[q];
+      const double* s = shift + Dim * image[q];
+      double r2 = 0.0;
+      for (int c = 0; c < Dim; ++c) {
+        const double d = xi_pos[c] - (x[Dim * jj + c] + s[c]);
+        r2 += d * d;
+      }
+      const double rj = 0.5 * diameter[jj];
+      const double dij = ri + rj;
+      // Two stores whose address waits for the count; the touching pairs' geometry is
+      // found again in the flush (as many stores per pair here cost more than that).
+      q_b[m] = q, i_b[m] = static_cast<std::uint32_t>(i);
+      m += r2 < dij * dij ? 1 : 0;
+      if (m == kBlock) flush();
+    }
+  }
+  flush();
+  return hn::GetLane(hn::MaxOfLanes(df, max_xi));
+}
+
+double NormalRows2(const FrictionRows& r, std::size_t b, std::size_t e) {
+  return r.relative_damping ? NormalRowsImpl<2, true>(r, b, e) : NormalRowsImpl<2, false>(r, b, e);
+}
+double NormalRows3(const FrictionRows& r, std::size_t b, std::size_t e) {
+  return r.relative_damping ? NormalRowsImpl<3, true>(r, b, e) : NormalRowsImpl<3, false>(r, b, e);
+}
+
 double FrictionRows2(const FrictionRows& r, std::size_t b, std::size_t e) { return FrictionRowsImpl<2>(r, b, e); }
 double FrictionRows3(const FrictionRows& r, std::size_t b, std::size_t e) { return FrictionRowsImpl<3>(r, b, e); }
 
@@ -239,12 +353,20 @@ namespace sedonset {
 
 HWY_EXPORT(FrictionRows2);
 HWY_EXPORT(FrictionRows3);
+HWY_EXPORT(NormalRows2);
+HWY_EXPORT(NormalRows3);
 
 double friction_rows_2d(const FrictionRows& r, std::size_t b, std::size_t e) {
   return HWY_DYNAMIC_DISPATCH(FrictionRows2)(r, b, e);
 }
 double friction_rows_3d(const FrictionRows& r, std::size_t b, std::size_t e) {
   return HWY_DYNAMIC_DISPATCH(FrictionRows3)(r, b, e);
+}
+double normal_rows_2d(const FrictionRows& r, std::size_t b, std::size_t e) {
+  return HWY_DYNAMIC_DISPATCH(NormalRows2)(r, b, e);
+}
+double normal_rows_3d(const FrictionRows& r, std::size_t b, std::size_t e) {
+  return HWY_DYNAMIC_DISPATCH(NormalRows3)(r, b, e);
 }
 
 }  // namespace sedonset

@@ -4,11 +4,13 @@
 // same bits: the same operations in the same order, every branch of the scalar law a
 // mask, no fused multiply-adds (tested in ContactKernelBits.VectorGivesTheScalarBits).
 //
-// Why friction and not the frictionless pass: a vector form of the frictionless pass
-// measured slower than its scalar loop (docs/PERFORMANCE.md), as the normal law has too
-// little arithmetic per pair to pay for packing. The tangential spring (its turn into
-// the tangent plane, the restored length, the cap, two cross products) has five times
-// as much per touching pair.
+// The frictionless pass has a vector form too, branch-free. It is not always faster than
+// its scalar loop: the normal law has little arithmetic per pair, and in a small settled
+// bed the predictor learns which pairs touch, so the scalar loop's branch costs nothing
+// there; in a large or moving bed it does (docs/PERFORMANCE.md). ContactKernel::kAuto
+// times the two as the run goes. The tangential spring (its turn into the tangent
+// plane, the restored length, the cap, two cross products) has five times as much per
+// touching pair, so the Cundall–Strack vector pass wins in every bed measured.
 #pragma once
 
 #include <cstddef>
@@ -16,10 +18,12 @@
 
 namespace sedonset {
 
-/// The contact pass's code: vector where it applies (Cundall–Strack round grains), or
-/// the scalar reference (the same bits either way; `sedonset bench --scalar-contacts`
-/// times the two).
-enum class ContactKernel { kVector, kScalar };
+/// The contact pass's code, the same bits whichever runs (`sedonset bench
+/// --scalar-contacts`, `--vector-contacts` and `--ab contacts` time them). kAuto: the
+/// vector pass for Cundall–Strack round grains, and for frictionless ones whichever of
+/// the two measures faster on the bed as it runs (core/kernel_choice.hpp); kVector: the
+/// vector pass for both; kScalar: the scalar reference for both.
+enum class ContactKernel { kAuto, kVector, kScalar };
 
 /// The contact list and the grains as plain arrays (Grains<D>, PairList, the springs;
 /// see Engine::compute_forces_with). Vectors have `dim` components and spins one (2D,
@@ -33,18 +37,19 @@ struct FrictionRows {
   const std::uint32_t* j;
   const std::uint32_t* mirror;
   const std::uint8_t* image;
-  const double* shift;    ///< dim per image code
-  const double* inv_dij;  ///< per pair: 1/D_ij
-  const double* mass;     ///< per pair: m_ij
-  double stiffness;       ///< K
-  double gamma;           ///< γ
-  double mu;              ///< μ
-  double dt;              ///< the time step
-  double* spring;         ///< dim per pair: u_t, updated (zero for a pair not touching)
-  double* own_force;      ///< dim per grain: Σ F over the grain's own pairs, in pair order
-  double* own_torque;     ///< spin per grain: the same for the torques
-  double* slot_force;     ///< dim per slot: −F (zero for a pair not touching)
-  double* slot_torque;    ///< spin per slot: the partner's torque (zero when not touching)
+  const double* shift;            ///< dim per image code
+  const double* inv_dij;          ///< per pair: 1/D_ij
+  const double* mass;             ///< per pair: m_ij
+  double stiffness;               ///< K
+  double gamma;                   ///< γ
+  double mu;                      ///< μ
+  double dt;                      ///< the time step
+  double* spring;                 ///< dim per pair: u_t, updated (zero for a pair not touching)
+  double* own_force;              ///< dim per grain: Σ F over the grain's own pairs, in pair order
+  double* own_torque;             ///< spin per grain: the same for the torques
+  double* slot_force;             ///< dim per slot: −F (zero for a pair not touching)
+  double* slot_torque;            ///< spin per slot: the partner's torque (zero when not touching)
+  bool relative_damping = false;  ///< normal_rows: contact.damping = "relative"
 };
 
 /// For grains [b, e): the forces, torques, slots and springs of every pair of theirs,
@@ -55,5 +60,11 @@ struct FrictionRows {
 /// scalar loop adds each grain's forces and torques in pair order and writes the slots.
 double friction_rows_2d(const FrictionRows& r, std::size_t b, std::size_t e);
 double friction_rows_3d(const FrictionRows& r, std::size_t b, std::size_t e);
+
+/// The frictionless pass over grains [b, e) (wp, spring and the torques unused, may be
+/// null): the forces and slots exactly as the scalar loop computes them, and the largest
+/// overlap. Every listed pair is packed without a branch and kept when it touches.
+double normal_rows_2d(const FrictionRows& r, std::size_t b, std::size_t e);
+double normal_rows_3d(const FrictionRows& r, std::size_t b, std::size_t e);
 
 }  // namespace sedonset

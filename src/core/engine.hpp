@@ -14,6 +14,7 @@
 #include "core/contact_law.hpp"
 #include "core/contact_simd.hpp"
 #include "core/grains.hpp"
+#include "core/kernel_choice.hpp"
 #include "core/neighbor_list.hpp"
 #include "core/packing.hpp"
 #include "core/state_io.hpp"
@@ -65,9 +66,9 @@ struct EngineParams {
   /// contact.damping = "relative": −γ m_ij (v_i − v_j), the whole relative velocity,
   /// instead of its normal part (frictionless grains only; no torque, as they do not spin).
   bool relative_damping = false;
-  /// Pass 1 of the Cundall–Strack contact pass (core/contact_simd.hpp): vector code, or
-  /// the scalar reference; the same bits either way (`sedonset bench --scalar-contacts`).
-  ContactKernel contact_kernel = ContactKernel::kVector;
+  /// Pass 1 of the contact pass (core/contact_simd.hpp): vector code, the scalar
+  /// reference, or (kAuto) whichever is faster; the same bits in every case.
+  ContactKernel contact_kernel = ContactKernel::kAuto;
   FluidModel fluid;
 };
 
@@ -146,6 +147,9 @@ class Engine {
   const NeighborLists<D>& lists() const { return lists_; }
   /// Spatial re-sorts done so far (run.sort_interval).
   long sorts() const { return sorts_; }
+  /// The timed choice of the frictionless contact pass (kernel 0 scalar, 1 vector; only
+  /// with ContactKernel::kAuto and round frictionless grains).
+  const KernelChoice& contact_choice() const { return contact_choice_; }
   /// Threads the per-grain loops actually use (params().threads, fewer for small beds).
   int threads_in_use() const { return team_; }
 
@@ -244,6 +248,7 @@ class Engine {
   long sorts_ = 0;
   int team_ = 1;  // threads for the per-grain loops (team_size of p_.threads and N)
   double max_overlap_ = 0.0;
+  KernelChoice contact_choice_;  // not state: a resumed run times the kernels afresh
   long phi_refreshes_ = 0, phi_skips_ = 0, phi_grains_refreshed_ = 0;
 };
 

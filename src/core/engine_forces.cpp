@@ -3,6 +3,7 @@
 // (MODEL.md §3–4), in the pair-slot scheme of core/neighbor_list.hpp that keeps every
 // sum in one order whatever the number of threads.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "core/contact_simd.hpp"
@@ -101,8 +102,16 @@ void Engine<D>::compute_forces_with() {
     if constexpr (kFriction) own_torque_[i] = ti;
     return max_xi;
   };
+  // Which pass runs (the same bits either way): Cundall–Strack's vector pass unless told
+  // otherwise; for the frictionless law, with kAuto, the faster as timed on this bed.
+  const bool choose = !kFriction && p_.contact_kernel == ContactKernel::kAuto;
+  const bool timed = choose && contact_choice_.timing();
+  const bool vector_pass =
+      kFriction ? p_.contact_kernel != ContactKernel::kScalar
+                : (p_.contact_kernel == ContactKernel::kVector || (choose && contact_choice_.pick() == 1));
+  const auto t_start = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   double max_pair = 0.0;
-  if (kFriction && p_.contact_kernel == ContactKernel::kVector) {  // the same bits, in vector code
+  if (vector_pass) {  // the same bits, in vector code
     // Vec<D> and Spin<D> arrays as flat doubles (a Vec is its array c; empty arrays give
     // null, which the kernel then never reads).
     const auto flat = [](auto& a) { return reinterpret_cast<double*>(a.data()); };
@@ -125,16 +134,23 @@ void Engine<D>::compute_forces_with() {
                             flat(own_force_),
                             flat(own_torque_),
                             flat(pair_force_),
-                            flat(pair_torque_)};
+                            flat(pair_torque_),
+                            kRelativeDamping};
+    // The frictionless pass writes the slots of touching pairs only.
+    if constexpr (!kFriction) std::fill(pair_force_.begin(), pair_force_.end(), Vec<D>{});
     // One call per thread on its block of grains, the blocks of parallel_for.
     const int T = team_;
     max_pair = parallel_max(T, static_cast<std::size_t>(T), [&](std::size_t t) {
       const std::size_t b = block_begin(n, static_cast<int>(t), T), e = block_begin(n, static_cast<int>(t) + 1, T);
-      return D == 2 ? friction_rows_2d(rows, b, e) : friction_rows_3d(rows, b, e);
+      if constexpr (kFriction) return D == 2 ? friction_rows_2d(rows, b, e) : friction_rows_3d(rows, b, e);
+      return D == 2 ? normal_rows_2d(rows, b, e) : normal_rows_3d(rows, b, e);
     });
   } else {
     max_pair = parallel_max(team_, n, scalar_pass);
   }
+  if (choose)
+    contact_choice_.record(timed ? std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count()
+                                 : 0.0);
 
   // Pass 2 and the one-grain forces: gravity, the fluid (MODEL.md §4),
   // F_f = B1_i w + B2_i |w| w + λ (B1_i v0 + B2_i v0²) l_i ẑ, w = u_i x̂ − v_i, and the

@@ -200,11 +200,21 @@ TEST(Cli, BenchAbTimesTheVectorAgainstTheScalarKernel) {
                          "--scalar-contacts"});
   ASSERT_EQ(sc.code, 0) << sc.err;
   EXPECT_EQ(nlohmann::json::parse(sc.out).at("contact_kernel").get<std::string>(), "scalar") << sc.out;
+  // Frictionless grains: the plain bench says how often the timed choice took each pass,
+  // and --vector-contacts pins it.
+  const Result fl =
+      cli({"bench", "S-1-quick", "--set", "system.n=60", "--settle", "0", "--seconds", "0.02", "--repeats", "1"});
+  ASSERT_EQ(fl.code, 0) << fl.err;
+  EXPECT_EQ(nlohmann::json::parse(fl.out).at("contact_kernel").get<std::string>().rfind("auto: vector", 0), 0u)
+      << fl.out;
+  const Result fv = cli({"bench", "S-1-quick", "--set", "system.n=60", "--settle", "0", "--seconds", "0.02",
+                         "--repeats", "1", "--vector-contacts"});
+  ASSERT_EQ(fv.code, 0) << fv.err;
+  EXPECT_EQ(nlohmann::json::parse(fv.out).at("contact_kernel").get<std::string>().rfind("vector (", 0), 0u) << fv.out;
   // Where both engines would run the same code the A/B is refused, with the reason.
-  const Result none = cli({"bench", "S-1-quick", "--set", "system.n=60", "--ab", "contacts"});
+  const Result none = cli({"bench", "S-6-quick", "--set", "system.n=60", "--ab", "contacts"});
   EXPECT_EQ(none.code, 2);
-  EXPECT_NE(none.err.find("--ab contacts: the vector contact pass serves contact.friction = \"cundall-strack\""),
-            std::string::npos)
+  EXPECT_NE(none.err.find("--ab contacts: the vector contact pass serves round grains only"), std::string::npos)
       << none.err;
   const Result still = cli({"bench", "S-1", "--set", "system.n=60", "--set", "fluid.flow=still", "--ab", "phi"});
   EXPECT_EQ(still.code, 2);

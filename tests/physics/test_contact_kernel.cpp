@@ -1,7 +1,7 @@
-// The Highway Cundall–Strack contact pass (core/contact_simd) against the scalar
-// reference loop of engine_forces.cpp, bit for bit: forces, torques, springs and whole
-// trajectories, 2D and 3D, both integrators, one and two threads, beds where contacts
-// stick, turn and slide.
+// The Highway contact passes (core/contact_simd) against the scalar reference loop of
+// engine_forces.cpp, bit for bit: forces, torques, springs and whole trajectories, 2D
+// and 3D, both integrators, one and two threads; Cundall–Strack in beds where contacts
+// stick, turn and slide, and the frictionless law with either damping.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -55,11 +55,14 @@ struct Case {
   Integrator integrator;
   double mu;
   int threads;
+  Friction friction = Friction::kCundallStrack;
+  bool relative_damping = false;  ///< contact.damping = "relative" (frictionless only)
 };
 
 void PrintTo(const Case& c, std::ostream* os) {
-  *os << c.dim << "D, " << (c.integrator == Integrator::kGear6 ? "Gear-6" : "Verlet") << ", mu = " << c.mu << ", "
-      << c.threads << " thread(s)";
+  *os << c.dim << "D, " << (c.integrator == Integrator::kGear6 ? "Gear-6" : "Verlet") << ", "
+      << (c.friction == Friction::kCundallStrack ? "mu = " + std::to_string(c.mu) : std::string("frictionless"))
+      << (c.relative_damping ? ", relative damping" : "") << ", " << c.threads << " thread(s)";
 }
 
 class ContactKernelBits : public ::testing::TestWithParam<Case> {};
@@ -98,20 +101,23 @@ void compare(const Case& c) {
   p.gravity = 1.0;
   p.floor = true;
   p.d_large = 1.25;
-  p.friction = Friction::kCundallStrack;
+  p.friction = c.friction;
+  p.relative_damping = c.relative_damping;
   p.tangential.mu = c.mu;
   p.integrator = c.integrator;
   p.threads = c.threads;
-  EngineParams ps = p;
+  p.contact_kernel = ContactKernel::kVector;
+  EngineParams ps = p, pa = p;
   ps.contact_kernel = ContactKernel::kScalar;
-  Engine<D> vec(g, box, p), ref(g, box, ps);
+  pa.contact_kernel = ContactKernel::kAuto;  // frictionless: both passes, by turns in its trials
+  Engine<D> vec(g, box, p), ref(g, box, ps), aut(g, box, pa);
   ASSERT_EQ(vec.threads_in_use(), c.threads);
   EXPECT_EQ(bits_differ(vec.grains().f, ref.grains().f), 0u) << "forces of the first evaluation";
   EXPECT_EQ(bits_differ(vec.grains().torque, ref.grains().torque), 0u) << "torques of the first evaluation";
   EXPECT_EQ(vec.max_overlap(), ref.max_overlap());
   // Not a vacuous comparison: overlaps are large and most contacts carry a spring.
   EXPECT_GT(vec.max_overlap(), 0.05);
-  for (int k = 0; k < 300; ++k) vec.step(), ref.step();
+  for (int k = 0; k < 300; ++k) vec.step(), ref.step(), aut.step();
   EXPECT_GT(vec.lists().builds(), 1);  // rows change, blocks wrap differently
   EXPECT_EQ(bits_differ(vec.grains().x, ref.grains().x), 0u);
   EXPECT_EQ(bits_differ(vec.grains().v, ref.grains().v), 0u);
@@ -120,8 +126,16 @@ void compare(const Case& c) {
   EXPECT_EQ(bits_differ(vec.grains().torque, ref.grains().torque), 0u);
   EXPECT_EQ(bits_differ(vec.tangential_springs(), ref.tangential_springs()), 0u);
   EXPECT_EQ(vec.max_overlap(), ref.max_overlap());
+  // The timed choice switches passes between evaluations and stays on the same bits.
+  EXPECT_EQ(bits_differ(aut.grains().x, ref.grains().x), 0u);
+  EXPECT_EQ(bits_differ(aut.grains().v, ref.grains().v), 0u);
+  EXPECT_EQ(bits_differ(aut.grains().f, ref.grains().f), 0u);
+  if (c.friction == Friction::kNone) {
+    EXPECT_GE(aut.contact_choice().runs(0), KernelChoice::kTrial);
+    EXPECT_GE(aut.contact_choice().runs(1), KernelChoice::kTrial);
+  }
   // Both branches of the law ran: springs that stick and, at μ = 0.05, springs that slide.
-  if (c.integrator == Integrator::kVerlet) {
+  if (c.friction == Friction::kCundallStrack && c.integrator == Integrator::kVerlet) {
     const auto [capped, loaded] = capped_and_loaded(vec, c.mu, p.normal.stiffness);
     EXPECT_GT(loaded, 50);
     if (c.mu < 0.1) {
@@ -143,12 +157,21 @@ INSTANTIATE_TEST_SUITE_P(Beds, ContactKernelBits,
                          ::testing::Values(Case{3, Integrator::kVerlet, 0.5, 1}, Case{3, Integrator::kVerlet, 0.05, 1},
                                            Case{2, Integrator::kVerlet, 0.5, 1}, Case{2, Integrator::kGear6, 0.05, 1},
                                            Case{3, Integrator::kGear6, 0.5, 1}, Case{3, Integrator::kVerlet, 0.5, 2},
-                                           Case{2, Integrator::kVerlet, 0.05, 2}),
+                                           Case{2, Integrator::kVerlet, 0.05, 2},
+                                           Case{3, Integrator::kVerlet, 0.0, 1, Friction::kNone},
+                                           Case{2, Integrator::kVerlet, 0.0, 1, Friction::kNone},
+                                           Case{3, Integrator::kGear6, 0.0, 1, Friction::kNone},
+                                           Case{3, Integrator::kVerlet, 0.0, 2, Friction::kNone},
+                                           Case{3, Integrator::kVerlet, 0.0, 1, Friction::kNone, true},
+                                           Case{2, Integrator::kVerlet, 0.0, 2, Friction::kNone, true}),
                          [](const auto& p) {
                            const Case& c = p.param;
+                           const std::string law =
+                               c.friction == Friction::kCundallStrack
+                                   ? "Mu" + std::to_string(static_cast<int>(std::lround(100 * c.mu)))
+                                   : std::string(c.relative_damping ? "FrictionlessRelative" : "Frictionless");
                            return std::to_string(c.dim) + "D" +
-                                  (c.integrator == Integrator::kGear6 ? "Gear6" : "Verlet") + "Mu" +
-                                  std::to_string(static_cast<int>(std::lround(100 * c.mu))) + "_" +
+                                  (c.integrator == Integrator::kGear6 ? "Gear6" : "Verlet") + law + "_" +
                                   std::to_string(c.threads) + "Threads";
                          });
 

@@ -28,7 +28,8 @@ Engine<D>::Engine(Grains<D> grains, const Box<D>& box, const EngineParams& param
     : g_(std::move(grains)),
       box_(box),
       p_(params),
-      lists_(contact_cut_for(params), probe_cut_for(params), params.skin) {
+      lists_(contact_cut_for(params), probe_cut_for(params), params.skin),
+      contact_choice_(params.contact_choice) {
   if (params.friction == Friction::kAsperity && (D != 2 || params.asperity.n < 2 || params.asperity.n > 5))
     throw std::invalid_argument("asperity clusters need system.dim = 2 and 2 … 5 asperities");
   const std::size_t n = g_.size();

@@ -69,6 +69,7 @@ struct EngineParams {
   /// Pass 1 of the contact pass (core/contact_simd.hpp): vector code, the scalar
   /// reference, or (kAuto) whichever is faster; the same bits in every case.
   ContactKernel contact_kernel = ContactKernel::kAuto;
+  KernelChoice::Schedule contact_choice;  ///< kAuto's trial schedule (core/kernel_choice.hpp)
   FluidModel fluid;
 };
 

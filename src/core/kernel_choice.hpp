@@ -6,35 +6,72 @@
 // bits, the choice changes only the speed: results stay reproducible whatever it picks.
 #pragma once
 
+#include <algorithm>
 #include <array>
 
 namespace sedonset {
 
-/// Trials alternate the two kernels for kTrial evaluations each, then the one with the
-/// smaller total time runs for kPeriod evaluations, then the next trial. The caller asks
-/// which kernel to run (`pick`), and, when `timing()`, reports how long it took.
+/// KernelChoice's trial schedule, in evaluations (the defaults are the engine's; tests
+/// shorten it).
+struct KernelSchedule {
+  long steady = 500;     ///< timed evaluations of each kernel per trial
+  long warm = 1000;      ///< untimed evaluations of the other kernel first
+  long first = 2000;     ///< evaluations before the first trial (≥ steady)
+  long period = 4000;    ///< evaluations from a trial's end to the next (≥ steady) …
+  long longest = 64000;  ///< … doubled after each trial that keeps the kernel, up to this
+};
+
+/// The kernel in use runs; its last `steady` evaluations before a trial are timed. The
+/// trial then runs the other kernel for `warm` + `steady` evaluations and times the last
+/// `steady`; the other becomes the one in use if its total is smaller. The next trial
+/// comes `period` evaluations later (the first after `first`); each trial that keeps the
+/// kernel doubles that wait, up to `longest`, and a switch resets it, so a bed that stays
+/// as it is pays for few trials, and one that changes is tried again soon. The warm-up is long because
+/// the scalar frictionless pass is fast in a settled bed only once the branch predictor
+/// has learnt it: after even 24 evaluations of the vector pass, its next 500 ran 1.2×
+/// slower, and it took about 1000 to recover (docs/PERFORMANCE.md). Alternating the two
+/// every evaluation therefore picked the vector pass in a settled N = 4000 bed where the
+/// learnt scalar pass is 1.2× faster. The caller asks which kernel to run (`pick`), and,
+/// when `timing()`, reports how long it took.
 class KernelChoice {
  public:
-  static constexpr int kTrial = 8;       ///< evaluations of each kernel per trial
-  static constexpr long kPeriod = 4000;  ///< evaluations between trials
+  using Schedule = KernelSchedule;
+
+  KernelChoice() : KernelChoice(Schedule{}) {}
+  explicit KernelChoice(Schedule s) : s_(s), left_(s.first - s.steady), wait_(s.period / 2) {}
 
   /// The kernel for this evaluation: 0 or 1.
-  int pick() const { return trial_ < 2 * kTrial ? trial_ % 2 : choice_; }
-  /// Whether this evaluation is part of a trial (then report its time).
-  bool timing() const { return trial_ < 2 * kTrial; }
+  int pick() const { return phase_ >= kTrying ? 1 - current_ : current_; }
+  /// Whether this evaluation is timed (then report its time).
+  bool timing() const { return phase_ == kTimingCurrent || phase_ == kTimingOther; }
+  /// The kernel in use between trials.
+  int current() const { return current_; }
 
   /// Ends an evaluation: `seconds` is its time when timing(), else ignored.
   void record(double seconds) {
     ++runs_[pick()];
-    if (timing()) {
-      sum_[pick()] += seconds;
-      if (++trial_ == 2 * kTrial) {  // decided: the faster, kernel 0 on a tie
-        choice_ = sum_[1] < sum_[0] ? 1 : 0;
+    if (timing()) sum_[phase_ == kTimingOther ? 1 : 0] += seconds;
+    if (--left_ > 0) return;
+    switch (phase_) {
+      case kRunning:
+        phase_ = kTimingCurrent, left_ = s_.steady;
+        break;
+      case kTimingCurrent:
+        phase_ = kTrying, left_ = s_.warm;
+        break;
+      case kTrying:
+        phase_ = kTimingOther, left_ = s_.steady;
+        break;
+      case kTimingOther:  // decided: the other only if it was faster
+        if (sum_[1] < sum_[0]) {
+          current_ = 1 - current_;
+          wait_ = s_.period;
+        } else {
+          wait_ = std::min(2 * wait_, s_.longest);
+        }
         sum_ = {0.0, 0.0};
-        since_ = 0;
-      }
-    } else if (++since_ == kPeriod) {
-      trial_ = 0;
+        phase_ = kRunning, left_ = wait_ - s_.steady;
+        break;
     }
   }
 
@@ -42,10 +79,13 @@ class KernelChoice {
   long runs(int kernel) const { return runs_[kernel]; }
 
  private:
-  int trial_ = 0;  // evaluations into the current trial; 2 kTrial: none running
-  int choice_ = 0;
-  long since_ = 0;  // evaluations since the last trial
-  std::array<double, 2> sum_{0.0, 0.0};
+  enum Phase { kRunning, kTimingCurrent, kTrying, kTimingOther };
+  Schedule s_;
+  Phase phase_ = kRunning;
+  long left_;  // evaluations left in this phase (a phase of 0 evaluations lasts one)
+  long wait_;  // the wait before the next trial: period after a switch, doubled after a keep
+  int current_ = 0;
+  std::array<double, 2> sum_{0.0, 0.0};  // timed totals: the kernel in use, the other
   std::array<long, 2> runs_{0, 0};
 };
 

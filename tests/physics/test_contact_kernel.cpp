@@ -110,6 +110,7 @@ void compare(const Case& c) {
   EngineParams ps = p, pa = p;
   ps.contact_kernel = ContactKernel::kScalar;
   pa.contact_kernel = ContactKernel::kAuto;  // frictionless: both passes, by turns in its trials
+  pa.contact_choice = {20, 30, 40, 60};      // a trial every 100 evaluations
   Engine<D> vec(g, box, p), ref(g, box, ps), aut(g, box, pa);
   ASSERT_EQ(vec.threads_in_use(), c.threads);
   EXPECT_EQ(bits_differ(vec.grains().f, ref.grains().f), 0u) << "forces of the first evaluation";
@@ -131,8 +132,8 @@ void compare(const Case& c) {
   EXPECT_EQ(bits_differ(aut.grains().v, ref.grains().v), 0u);
   EXPECT_EQ(bits_differ(aut.grains().f, ref.grains().f), 0u);
   if (c.friction == Friction::kNone) {
-    EXPECT_GE(aut.contact_choice().runs(0), KernelChoice::kTrial);
-    EXPECT_GE(aut.contact_choice().runs(1), KernelChoice::kTrial);
+    EXPECT_GE(aut.contact_choice().runs(0), 50);
+    EXPECT_GE(aut.contact_choice().runs(1), 50);
   }
   // Both branches of the law ran: springs that stick and, at μ = 0.05, springs that slide.
   if (c.friction == Friction::kCundallStrack && c.integrator == Integrator::kVerlet) {

@@ -1,9 +1,10 @@
 // A choice between two kernels that give the same bits, by their measured time on this
-// machine and this bed (docs/PERFORMANCE.md, "Which frictionless contact pass is
-// faster"). Neither wins everywhere: the scalar frictionless pass branches on whether
-// each pair touches, which the predictor learns in a small settled bed and cannot in a
-// large or moving one, where the branch-free vector pass wins. As both give the same
-// bits, the choice changes only the speed: results stay reproducible whatever it picks.
+// machine and this bed (docs/PERFORMANCE.md, "How settled the bed is sets the scalar
+// contact pass's rate"). Neither wins everywhere: the scalar frictionless pass branches
+// on whether each pair touches, which the predictor learns in a small settled bed and
+// cannot in a large or moving one, where the branch-free vector pass wins. As both give
+// the same bits, the choice changes only the speed: results stay reproducible whatever
+// it picks.
 #pragma once
 
 #include <algorithm>
@@ -26,13 +27,14 @@ struct KernelSchedule {
 /// `steady`; the other becomes the one in use if its total is smaller. The next trial
 /// comes `period` evaluations later (the first after `first`); each trial that keeps the
 /// kernel doubles that wait, up to `longest`, and a switch resets it, so a bed that stays
-/// as it is pays for few trials, and one that changes is tried again soon. The warm-up is long because
-/// the scalar frictionless pass is fast in a settled bed only once the branch predictor
-/// has learnt it: after even 24 evaluations of the vector pass, its next 500 ran 1.2×
-/// slower, and it took about 1000 to recover (docs/PERFORMANCE.md). Alternating the two
-/// every evaluation therefore picked the vector pass in a settled N = 4000 bed where the
-/// learnt scalar pass is 1.2× faster. The caller asks which kernel to run (`pick`), and,
-/// when `timing()`, reports how long it took.
+/// as it is pays for few trials, and one that changes is tried again soon.
+///
+/// The warm-up is long because the scalar frictionless pass is fast in a settled bed only
+/// once the branch predictor has learnt it: after even 24 evaluations of the vector pass,
+/// its next 500 ran 1.2× slower, and it took about 1000 to recover (docs/PERFORMANCE.md).
+/// Alternating the two every evaluation therefore picked the vector pass in a settled
+/// N = 4000 bed where the learnt scalar pass is 1.2× faster. The caller asks which kernel
+/// to run (`pick`), and, when `timing()`, reports how long it took.
 class KernelChoice {
  public:
   using Schedule = KernelSchedule;

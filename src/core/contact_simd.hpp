@@ -1,8 +1,8 @@
-// Pass 1 of the Cundall–Strack contact pass (MODEL.md §3) in portable vector code:
-// Highway with runtime dispatch, like the probe pass (probe_simd.hpp). The scalar loop of
-// engine_forces.cpp (compute_forces_with<true>) stays the reference, and both give the
-// same bits: the same operations in the same order, every branch of the scalar law a
-// mask, no fused multiply-adds (tested in ContactKernelBits.VectorGivesTheScalarBits).
+// Pass 1 of the contact pass (MODEL.md §3), Cundall–Strack and frictionless, in portable
+// vector code: Highway with runtime dispatch, like the probe pass (probe_simd.hpp). The
+// scalar loop of engine_forces.cpp (compute_forces_with) stays the reference, and both
+// give the same bits: the same operations in the same order, every branch of the scalar
+// law a mask, no fused multiply-adds (tested in ContactKernelBits.VectorGivesTheScalarBits).
 //
 // The frictionless pass has a vector form too, branch-free. It is not always faster than
 // its scalar loop: the normal law has little arithmetic per pair, and in a small settled

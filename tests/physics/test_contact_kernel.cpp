@@ -60,9 +60,12 @@ struct Case {
 };
 
 void PrintTo(const Case& c, std::ostream* os) {
-  *os << c.dim << "D, " << (c.integrator == Integrator::kGear6 ? "Gear-6" : "Verlet") << ", "
-      << (c.friction == Friction::kCundallStrack ? "mu = " + std::to_string(c.mu) : std::string("frictionless"))
-      << (c.relative_damping ? ", relative damping" : "") << ", " << c.threads << " thread(s)";
+  *os << c.dim << "D, " << (c.integrator == Integrator::kGear6 ? "Gear-6" : "Verlet") << ", ";
+  if (c.friction == Friction::kCundallStrack)
+    *os << "mu = " << c.mu;
+  else
+    *os << "frictionless" << (c.relative_damping ? ", relative damping" : "");
+  *os << ", " << c.threads << " thread(s)";
 }
 
 class ContactKernelBits : public ::testing::TestWithParam<Case> {};

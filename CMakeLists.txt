@@ -189,4 +189,8 @@ if(SEDONSET_BENCH)
   find_package(benchmark REQUIRED)
   add_executable(sedonset_bench bench/bench_engine.cpp)
   target_link_libraries(sedonset_bench PRIVATE sedonset_io benchmark::benchmark)
+  # A diagnostic of settling and of the contact passes' speed (docs/PERFORMANCE.md).
+  add_executable(sedonset_settling bench/settling.cpp)
+  target_link_libraries(sedonset_settling PRIVATE sedonset_io)
+  target_compile_options(sedonset_settling PRIVATE ${SEDONSET_WARNINGS})
 endif()

@@ -139,7 +139,6 @@ int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
       {"threads", a.threads},
       {"settle", a.settle},
       {"phi_kernel", a.scalar_phi ? std::string("scalar") : fmt::format("vector ({})", probe_simd_target())},
-      // The vector contact pass serves Cundall–Strack round grains only.
       {"contact_kernel", contact_kernel_name(e, p.engine, choice0)},
       {"steps_per_list_build", steps_per_build},
       {"contact_pairs_per_grain", static_cast<double>(e.lists().contact().pairs()) / static_cast<double>(plan.n)},

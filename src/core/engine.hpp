@@ -151,6 +151,9 @@ class Engine {
   /// The timed choice of the frictionless contact pass (kernel 0 scalar, 1 vector; only
   /// with ContactKernel::kAuto and round frictionless grains).
   const KernelChoice& contact_choice() const { return contact_choice_; }
+  /// Switches the contact pass from the next evaluation on; safe mid-run, as every pass
+  /// gives the same bits (bench/settling.cpp times one after the other).
+  void set_contact_kernel(ContactKernel k) { p_.contact_kernel = k; }
   /// Threads the per-grain loops actually use (params().threads, fewer for small beds).
   int threads_in_use() const { return team_; }
 

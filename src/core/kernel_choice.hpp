@@ -31,7 +31,7 @@ struct KernelSchedule {
 ///
 /// The warm-up is long because the scalar frictionless pass is fast in a settled bed only
 /// once the branch predictor has learnt it: after even 24 evaluations of the vector pass,
-/// its next 500 ran 1.2× slower, and it took about 1000 to recover (docs/PERFORMANCE.md).
+/// its next 500 ran 1.2–1.35× slower, and it took 1000–3000 to recover (docs/PERFORMANCE.md).
 /// Alternating the two every evaluation therefore picked the vector pass in a settled
 /// N = 4000 bed where the learnt scalar pass is 1.2× faster. The caller asks which kernel
 /// to run (`pick`), and, when `timing()`, reports how long it took.

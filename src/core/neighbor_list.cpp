@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -326,6 +327,8 @@ void NeighborLists<D>::index_rows(PairList& l) {
   fill_.assign(l.row.begin(), l.row.end() - 1);
   l.mirror.resize(l.pairs());
   for (std::uint32_t q = 0; q < l.pairs(); ++q) l.mirror[q] = fill_[l.j[q]]++;
+  static std::atomic<std::uint64_t> fillings{0};
+  l.stamp = ++fillings;
 }
 
 template <int D>

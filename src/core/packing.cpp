@@ -137,6 +137,24 @@ void finish_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bo
   });
 }
 
+/// The probe list's partner data per pair for the vector pass (PackingScratch::pair_rj),
+/// filled again only when the list or the grains' arrays are not those it was read from.
+template <int D>
+void partner_data(const Grains<D>& g, const PairList& list, PackingScratch& s, int T) {
+  constexpr std::size_t kPad = 64;  // ProbeRows::pair_rj
+  if (s.pair_stamp == list.stamp && s.pair_of == g.diameter.data() && s.pair_rj.size() == list.pairs() + kPad) return;
+  s.pair_rj.assign(list.pairs() + kPad, 0.5);
+  s.pair_vj.assign(list.pairs() + kPad, 0.0);
+  parallel_for(T, g.size(), [&](std::size_t i) {
+    for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
+      s.pair_rj[q] = 0.5 * g.diameter[list.j[q]];
+      s.pair_vj[q] = g.volume[list.j[q]];
+    }
+  });
+  s.pair_stamp = list.stamp;
+  s.pair_of = g.diameter.data();
+}
+
 /// The vector pass 1 (core/probe_simd) over grains [b, e), for D's lens.
 template <int D>
 void probe_rows(const ProbeRows& rows, std::size_t b, std::size_t e) {
@@ -177,6 +195,8 @@ void probe_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, boo
                      list.j.data(), list.mirror.data(), list.image.data(), nl.shift(0).c,
                      d_large,       g.phi.data(),       scratch.phi.data()};
       rows.own_pair = keep ? scratch.own_pair.data() : nullptr;
+      partner_data(g, list, scratch, T);
+      rows.pair_rj = scratch.pair_rj.data(), rows.pair_vj = scratch.pair_vj.data();
       parallel_for(T, static_cast<std::size_t>(T), [&](std::size_t t) {
         probe_rows<D>(rows, block_begin(n, static_cast<int>(t), T), block_begin(n, static_cast<int>(t) + 1, T));
       });
@@ -228,6 +248,8 @@ void probe_packing_moved(Grains<D>& g, const NeighborLists<D>& nl, double d_larg
                    s.phi.data()};
     rows.moved = moved;
     rows.own_pair = s.own_pair.data();
+    partner_data(g, list, s, T);
+    rows.pair_rj = s.pair_rj.data(), rows.pair_vj = s.pair_vj.data();
     parallel_for(T, static_cast<std::size_t>(T), [&](std::size_t t) {
       probe_rows<D>(rows, block_begin(n, static_cast<int>(t), T), block_begin(n, static_cast<int>(t) + 1, T));
     });

@@ -31,6 +31,12 @@ struct PackingScratch {
   // grains it refreshed.
   std::vector<double> own_pair, own_pair_below, own_pair_above;
   std::vector<unsigned char> slot_fresh, refreshed;
+  // The vector pass's partner data per probe pair, R_j and |grain j|, in pair order and
+  // padded (the lanes past a row's end read them): fixed between builds, so kept for the
+  // list filling `pair_stamp` and the grains' arrays they were read from.
+  std::vector<double> pair_rj, pair_vj;
+  std::uint64_t pair_stamp = 0;
+  const double* pair_of = nullptr;
 };
 
 /// Sum of slot values b .. e in slot order (the fixed order every per-grain sum uses).

@@ -79,7 +79,8 @@ HWY_INLINE void ProbeRowsOf(const ProbeRows& r, std::size_t b, std::size_t e) {
   const hn::ScalableTag<double> df;
   using V = hn::Vec<decltype(df)>;
   const std::size_t lanes = hn::Lanes(df);
-  // A block of a row's pairs: partner radius and volume, squared distance in, the two
+  // A block of a row's pairs: squared distance in (and, when only some pairs are
+  // selected, the partner's radius and volume; else those are read in place), the two
   // covered measures out. 64 pairs cover most rows in one block (≈ 27 on average).
   constexpr std::size_t kBlock = 64;
   HWY_ALIGN double rj_b[kBlock], vj_b[kBlock], d2_b[kBlock], own_b[kBlock], cov_b[kBlock];
@@ -94,6 +95,7 @@ HWY_INLINE void ProbeRowsOf(const ProbeRows& r, std::size_t b, std::size_t e) {
     const double* xi = r.x + Dim * i;
     double own = 0.0;
     const bool every = !r.moved || r.moved[i];  // else only the pairs with a moved partner
+    // A pair's squared distance at block entry k (its partner data are read in place).
     auto pack = [&](std::size_t k, std::uint32_t q) {
       const std::uint32_t jj = r.j[q];
       const double* s = r.shift + Dim * r.image[q];
@@ -106,12 +108,11 @@ HWY_INLINE void ProbeRowsOf(const ProbeRows& r, std::size_t b, std::size_t e) {
       } else {
         d2_b[k] = dx * dx + dy * dy;
       }
-      rj_b[k] = 0.5 * r.diameter[jj];
-      vj_b[k] = r.volume[jj];
     };
     for (std::uint32_t q = r.start[i], qe = r.start[i + 1]; q < qe;) {
       const std::uint32_t q0 = q;
       std::size_t m = 0;
+      const double *rj_p = r.pair_rj + q0, *vj_p = r.pair_vj + q0;  // partner data by entry
       if (every) {  // the next kBlock pairs, in order (pair q0 + k at entry k)
         m = std::min<std::size_t>(kBlock, qe - q0);
         for (std::size_t k = 0; k < m; ++k) pack(k, q0 + static_cast<std::uint32_t>(k));
@@ -122,17 +123,19 @@ HWY_INLINE void ProbeRowsOf(const ProbeRows& r, std::size_t b, std::size_t e) {
         for (; q < qe && m < kBlock; ++q) {
           q_b[m] = q;
           pack(m, q);
+          rj_b[m] = r.pair_rj[q], vj_b[m] = r.pair_vj[q];
           m += r.moved[r.j[q]];
         }
+        rj_p = rj_b, vj_p = vj_b;
       }
       const std::size_t padded = (m + lanes - 1) / lanes * lanes;
       for (std::size_t k = m; k < padded; ++k) {  // out of every reach: masked to 0
         d2_b[k] = 1e300;
-        rj_b[k] = 0.5;
+        rj_b[k] = 0.5;  // (the packed entries' partner data; in place, the padding's)
         vj_b[k] = 0.0;
       }
       for (std::size_t k = 0; k < padded; k += lanes) {
-        const V rj = hn::Load(df, rj_b + k), d2 = hn::Load(df, d2_b + k), vj = hn::Load(df, vj_b + k);
+        const V rj = hn::LoadU(df, rj_p + k), d2 = hn::Load(df, d2_b + k), vj = hn::LoadU(df, vj_p + k);
         const V pj = hn::Add(rj, dl);
         const V reach = hn::Add(vpi, rj);
         const auto out = hn::Ge(d2, hn::Mul(reach, reach));

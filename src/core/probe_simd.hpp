@@ -30,6 +30,10 @@ struct ProbeRows {
   /// the pairs with a moved grain are computed (own is then left unwritten, pass null).
   const unsigned char* moved = nullptr;
   double* own_pair = nullptr;  ///< per pair: |P_i ∩ grain_j|, kept (null: not written)
+  /// Per pair, R_j and |grain j| (the partner's radius and measure), with at least 64
+  /// entries of padding past the last pair: the pass loads them in place of packing them.
+  const double* pair_rj = nullptr;
+  const double* pair_vj = nullptr;
 };
 
 /// For grains [b, e): own[i] and the slots of every pair of theirs (of every selected

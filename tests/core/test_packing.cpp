@@ -397,3 +397,41 @@ TEST(Packing, VectorKernelGivesTheScalarBitsIn2D) {
   // c < 0 (a partner whose centre lies inside the other's probe).
   expect_vector_kernel_gives_scalar_bits<2>(60, 12.0);
 }
+
+TEST(Packing, VectorKernelReadsThePartnersAgainAfterEachBuild) {
+  // The vector pass keeps each probe pair's partner radius and volume from one pass to
+  // the next (PackingScratch::pair_rj), for as long as the list is the same filling.
+  // Here a build leaves everything else as it was: the same grains' arrays (the sizes
+  // swapped in place between neighbours), the same positions, so as many pairs. A pass
+  // that kept the old partner data would differ from the scalar reference.
+  Rng rng(5);
+  Grains<3> g;
+  const Box<3> box = testkit::cube<3>(3.0);
+  for (int k = 0; k < 60; ++k)
+    g.add({3.0 * rng.uniform(), 3.0 * rng.uniform(), 0.3 + 8.0 * rng.uniform()}, k % 2 == 0 ? 1.0 : 1.3,
+          k % 2 == 0 ? Species::kSmall : Species::kLarge);
+  const double dl = 1.3;
+  NeighborLists<3> nl(dl, probe_reach(dl, false), 0.3);
+  nl.build(g, box);
+  const std::size_t pairs = nl.probe().pairs();
+  PackingScratch sv;
+  local_packing(g, nl, dl, false, sv, 1, PhiMode::kLocal, PhiKernel::kVector);
+  const std::vector<double> before = g.phi;
+  for (std::size_t i = 0; i + 1 < g.size(); i += 2) {
+    std::swap(g.diameter[i], g.diameter[i + 1]);
+    std::swap(g.volume[i], g.volume[i + 1]);
+  }
+  nl.build(g, box);
+  ASSERT_EQ(nl.probe().pairs(), pairs);
+  Grains<3> scalar = g;
+  PackingScratch ss;
+  local_packing(scalar, nl, dl, false, ss, 1, PhiMode::kLocal, PhiKernel::kScalar);
+  local_packing(g, nl, dl, false, sv, 1, PhiMode::kLocal, PhiKernel::kVector);
+  std::size_t differ = 0, changed = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    differ += scalar.phi[i] != g.phi[i];
+    changed += std::abs(g.phi[i] - before[i]) > 1e-3;
+  }
+  EXPECT_EQ(differ, 0u);
+  EXPECT_GT(changed, g.size() / 2);  // the swap changed φ: the comparison means something
+}

@@ -86,8 +86,8 @@ void Engine<D>::refresh_fluid() {
   } else {
     local_packing(g_, lists_, p_.d_large, lift, packing_scratch_, p_.threads, p_.fluid.phi_mode, p_.fluid.phi_kernel);
   }
-  parallel_for(team_, g_.size(),
-               [&](std::size_t i) { g_.u_fluid[i] = p_.fluid.v0 * p_.fluid.profile.template f<D>(g_.phi[i]); });
+  const auto f = p_.fluid.profile.template curve<D>();
+  parallel_for(team_, g_.size(), [&](std::size_t i) { g_.u_fluid[i] = p_.fluid.v0 * f(g_.phi[i]); });
   if (p_.fluid.phi_skip > 0.0) {
     carried_.x_phi.resize(g_.size());
     parallel_for(team_, g_.size(), [&](std::size_t i) { carried_.x_phi[i] = continuous_position(i); });
@@ -152,8 +152,9 @@ void Engine<D>::refresh_moved_grains() {
   local_packing_moved(g_, lists_, p_.d_large, lift, packing_scratch_, phi_moved_.data(), p_.threads, p_.fluid.phi_mode,
                       p_.fluid.phi_kernel);
   const unsigned char* fresh = packing_scratch_.refreshed.data();
+  const auto f = p_.fluid.profile.template curve<D>();
   parallel_for(team_, n, [&](std::size_t i) {
-    if (fresh[i]) g_.u_fluid[i] = p_.fluid.v0 * p_.fluid.profile.template f<D>(g_.phi[i]);
+    if (fresh[i]) g_.u_fluid[i] = p_.fluid.v0 * f(g_.phi[i]);
   });
   for (std::size_t i = 0; i < n; ++i) phi_grains_refreshed_ += fresh[i];
 }

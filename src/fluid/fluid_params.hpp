@@ -82,6 +82,26 @@ struct FluidProfile {
   /// defaults, so a cap of a few limits the clear-fluid speed above the bed.
   double f_max = std::numeric_limits<double>::infinity();
 
+  /// f with its constant exponentials (3D: e^(−bφ_m), e^(−bφ_t)) taken once: one
+  /// exponential per φ in a loop over grains, the same operations as f, so the same bits.
+  template <int D>
+  struct Curve {
+    double b, phi_t, em, den, f_max;
+    double operator()(double phi) const {
+      if constexpr (D == 2) {
+        return std::min(std::exp(-b * (phi - phi_t)), f_max);
+      } else {
+        const double v = (std::exp(-b * phi) - em) / den;
+        return std::min(v > 0.0 ? v : 0.0, f_max);
+      }
+    }
+  };
+  template <int D>
+  Curve<D> curve() const {
+    const double em = D == 3 ? std::exp(-b * phi_m) : 0.0;
+    return {b, phi_t, em, D == 3 ? std::exp(-b * phi_t) - em : 1.0, f_max};
+  }
+
   /// 2D: exp(−b(φ − φ_t)).
   double f2(double phi) const { return std::exp(-b * (phi - phi_t)); }
   /// 3D: max(0, (e^(−bφ) − e^(−bφ_m)) / (e^(−bφ_t) − e^(−bφ_m))).
@@ -90,12 +110,10 @@ struct FluidProfile {
     const double v = (std::exp(-b * phi) - em) / (std::exp(-b * phi_t) - em);
     return v > 0.0 ? v : 0.0;
   }
+  /// f of MODEL.md §4 with its cap: f2 or f3, then min(·, f_max).
   template <int D>
   double f(double phi) const {
-    if constexpr (D == 2)
-      return std::min(f2(phi), f_max);
-    else
-      return std::min(f3(phi), f_max);
+    return curve<D>()(phi);
   }
 };
 

@@ -2,7 +2,9 @@
 // round trip, the physical-units form and the profile f(φ).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "fluid/fluid_params.hpp"
 
@@ -108,4 +110,28 @@ TEST(FluidProfile, CapLimitsOnlyTheClearFluid) {
   // No cap by default.
   const FluidProfile r{0.5, 1.0, 5.0};
   EXPECT_NEAR(r.f<2>(0.0), std::exp(2.5), 1e-12);
+}
+
+TEST(FluidProfile, CurveGivesTheFormulasBits) {
+  // FluidProfile::curve takes 3D's constant exponentials once; every value must be the
+  // formula's to the bit (f3 and f2 compute all of it per call), capped or not.
+  for (const double cap : {std::numeric_limits<double>::infinity(), 4.0}) {
+    FluidProfile p{0.42, 0.70, 5.0};
+    p.f_max = cap;
+    const auto c3 = p.curve<3>();
+    const auto c2 = p.curve<2>();
+    int capped = 0, clipped = 0;
+    for (int k = 0; k <= 1000; ++k) {
+      const double phi = 0.9 * k / 1000.0 + 1e-7 * (k % 7);
+      EXPECT_EQ(c3(phi), std::min(p.f3(phi), cap)) << phi;
+      EXPECT_EQ(c2(phi), std::min(p.f2(phi), cap)) << phi;
+      EXPECT_EQ(p.f<3>(phi), c3(phi));
+      capped += c3(phi) == cap;
+      clipped += c3(phi) == 0.0;
+    }
+    EXPECT_GT(clipped, 100);  // φ > φ_m: f3 clipped at 0
+    if (cap < 10.0) {
+      EXPECT_GT(capped, 10);
+    }
+  }
 }

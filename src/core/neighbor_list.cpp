@@ -134,6 +134,9 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
   // The inner loop appends without branching: every candidate is written at the end of
   // both lists, and each end advances only when the candidate is within that list's
   // cut-off (the order of the pairs is that of the candidates, as with push_back).
+  // When the contact cut-off is the shorter, the contact row is the probe row's pairs
+  // within it, in the same order: it is taken from the probe row, so the candidates
+  // (≈ 5 for each probe pair) are written to one list only.
   // Room for all of a grain's candidates (at most its stencil's cells times the fullest
   // cell's count) is made before its row, so the loop keeps its pointers in registers.
   auto fill = [&](int t) {
@@ -150,6 +153,7 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
     };
     const Vec<D>* const x = g.x.data();
     const double contact_r2 = cc2, probe_r2 = pc2;  // locals: the byte stores below may alias any capture
+    const bool nested = contact_r2 <= probe_r2;     // every contact pair is a probe pair
     const std::uint32_t* const items = cell_items_.data();
     const std::uint32_t* const cstart = cell_start_.data();
     std::size_t n_contact = 0, n_probe = 0;  // pairs so far in this share
@@ -165,22 +169,43 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
       std::uint8_t* const pimg = part.probe.image.data();
       const std::size_t c0 = n_contact, p0 = n_probe;
       const Vec<D> xi = x[i];
-      for (std::uint32_t s = s0; s < s1; ++s) {
-        const StencilEntry& st = stencil_[s];
-        const Vec<D> xs = xi - shift_[st.code];
-        const std::uint8_t code = st.code;
-        for (std::uint32_t q = cstart[st.cell]; q < cstart[st.cell + 1]; ++q) {
-          const std::uint32_t j = items[q];
-          // Half list: each (pair, image) once; a grain's own images once, positive shift.
-          if (st.filter && (j < i || (j == i && !st.positive_shift))) continue;
-          const double r2 = norm2(xs - x[j]);
+      // Every candidate of the row, in stencil and cell order, to `take(j, code, r²)`.
+      auto scan = [&](auto&& take) {
+        for (std::uint32_t s = s0; s < s1; ++s) {
+          const StencilEntry& st = stencil_[s];
+          const Vec<D> xs = xi - shift_[st.code];
+          const std::uint8_t code = st.code;
+          for (std::uint32_t q = cstart[st.cell]; q < cstart[st.cell + 1]; ++q) {
+            const std::uint32_t j = items[q];
+            // Half list: each (pair, image) once; a grain's own images once, positive shift.
+            if (st.filter && (j < i || (j == i && !st.positive_shift))) continue;
+            take(j, code, norm2(xs - x[j]));
+          }
+        }
+      };
+      if (nested) {
+        if (part.r2.size() < candidates) part.r2.resize(candidates);
+        double* const pr2 = part.r2.data();  // the row's probe pairs, from 0
+        scan([&](std::uint32_t j, std::uint8_t code, double r2) {
+          pj[n_probe] = j;
+          pimg[n_probe] = code;
+          pr2[n_probe - p0] = r2;
+          n_probe += r2 < probe_r2 ? 1 : 0;
+        });
+        for (std::size_t k = p0; k < n_probe; ++k) {
+          cj[n_contact] = pj[k];
+          cimg[n_contact] = pimg[k];
+          n_contact += pr2[k - p0] < contact_r2 ? 1 : 0;
+        }
+      } else {
+        scan([&](std::uint32_t j, std::uint8_t code, double r2) {
           pj[n_probe] = j;
           pimg[n_probe] = code;
           n_probe += r2 < probe_r2 ? 1 : 0;
           cj[n_contact] = j;
           cimg[n_contact] = code;
           n_contact += r2 < contact_r2 ? 1 : 0;
-        }
+        });
       }
       contact_.start[i + 1] = static_cast<std::uint32_t>(n_contact - c0);
       probe_.start[i + 1] = static_cast<std::uint32_t>(n_probe - p0);

@@ -147,6 +147,7 @@ class NeighborLists {
   long builds_ = 0;
   struct Part {  // one thread's share of a build
     PairList contact, probe;
+    std::vector<double> r2;  // a row's probe pairs' squared distances
   };
   std::vector<Part> parts_;
   PairList contact_, probe_;

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <utility>
+#include <vector>
 
 #include "core/neighbor_list.hpp"
 #include "core/rng.hpp"
@@ -26,10 +28,10 @@ Grains<D> random_grains(std::size_t n, const Box<D>& box, double height, std::ui
 }
 
 template <int D>
-void expect_lists_match(double L, std::size_t n, std::uint64_t seed) {
+void expect_lists_match(double L, std::size_t n, std::uint64_t seed, double contact = 1.1, double probe = 2.2) {
   const Box<D> box = testkit::cube<D>(L);
   Grains<D> g = random_grains<D>(n, box, 6.0, seed);
-  const double contact = 1.1, probe = 2.2, skin = 0.3;
+  const double skin = 0.3;
   NeighborLists<D> nl(contact, probe, skin);
   nl.build(g, box);
   EXPECT_EQ(nl.keys(nl.contact()), (NeighborLists<D>::brute_force(g, box, contact + skin)));
@@ -72,7 +74,48 @@ void expect_lists_match(double L, std::size_t n, std::uint64_t seed) {
     }
 }
 
+/// Both lists come from one pass over the candidates, each row in candidate order: the
+/// shorter list's row is the longer one's pairs within its cut-off, in the same order
+/// (whichever list is the shorter, and so whichever way the build fills them).
+template <int D>
+void expect_rows_nested(const Grains<D>& g, const NeighborLists<D>& nl, const PairList& inner, double cut,
+                        const PairList& outer) {
+  std::size_t kept = 0, dropped = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    std::vector<std::pair<std::uint32_t, std::uint8_t>> want, got;
+    for (std::uint32_t q = outer.start[i]; q < outer.start[i + 1]; ++q) {
+      const bool within = norm2((g.x[i] - nl.shift(outer.image[q])) - g.x[outer.j[q]]) < cut * cut;
+      if (within) want.emplace_back(outer.j[q], outer.image[q]);
+      kept += within, dropped += !within;
+    }
+    for (std::uint32_t q = inner.start[i]; q < inner.start[i + 1]; ++q) got.emplace_back(inner.j[q], inner.image[q]);
+    ASSERT_EQ(got, want) << "row " << i;
+  }
+  EXPECT_GT(kept, g.size());     // rows with pairs,
+  EXPECT_GT(dropped, g.size());  // and pairs of the longer list only
+}
+
 }  // namespace
+
+TEST(NeighborLists, ContactCutWiderThanTheProbe) {
+  // Asperity clusters can reach further than the probe list does.
+  expect_lists_match<3>(8.0, 400, 5, 2.2, 1.1);
+  expect_lists_match<2>(20.0, 120, 6, 2.2, 1.1);
+}
+
+TEST(NeighborLists, EachRowOfTheShorterListIsTheLongerRowFiltered) {
+  const Box<3> box = testkit::cube<3>(6.0);
+  for (const bool contact_shorter : {true, false}) {
+    Grains<3> g = random_grains<3>(300, box, 6.0, 9);
+    const double a = 1.1, b = 2.2, skin = 0.3;
+    NeighborLists<3> nl(contact_shorter ? a : b, contact_shorter ? b : a, skin);
+    nl.build(g, box);
+    if (contact_shorter)
+      expect_rows_nested(g, nl, nl.contact(), a + skin, nl.probe());
+    else
+      expect_rows_nested(g, nl, nl.probe(), a + skin, nl.contact());
+  }
+}
 
 TEST(NeighborLists, Match2D) { expect_lists_match<2>(20.0, 120, 1); }
 TEST(NeighborLists, Match3D) { expect_lists_match<3>(8.0, 400, 2); }

@@ -38,8 +38,10 @@ struct PairList {
   std::vector<std::uint8_t> image;  ///< index into NeighborLists::shift()
   std::vector<std::uint32_t> row;
   std::vector<std::uint32_t> mirror;
-  /// Names this filling of the list: no other build or load in the process has the same
-  /// stamp, so data kept per pair (PackingScratch's partner data) knows when it is stale.
+  /// Names this filling of the list: no other build or load of a list of the same
+  /// dimension in the process has the same stamp (one counter per NeighborLists<D>), so
+  /// data kept per pair (PackingScratch's partner data, used by one Engine<D>) knows when
+  /// it is stale.
   std::uint64_t stamp = 0;
   std::size_t pairs() const { return j.size(); }
   std::size_t slots() const { return j.size(); }

@@ -254,33 +254,35 @@ void Engine<D>::step_verlet() {
   const std::size_t n = g_.size();
   const double dt = p_.dt;
   const double h = 0.5 * dt;
-  // Half kick and drift: v(t + dt/2) = v + a dt/2, x(t + dt) = x + v(t + dt/2) dt.
   const bool spin = p_.friction != Friction::kNone;
-  parallel_for(team_, n, [&](std::size_t i) {
-    g_.v[i] += g_.f[i] * (h * g_.inv_mass[i]);
-    if (spin) g_.omega[i] += g_.torque[i] * (h / g_.inertia[i]);
+  // One pass: the half kick and drift, v(t + dt/2) = v + a dt/2, x(t + dt) = x + v(t + dt/2) dt;
+  // the predicted velocity v(t) + a(t) dt for the dissipative, frictional and fluid forces
+  // (the re-sort of a rebuild carries it with the grains); and how far each grain has
+  // moved since the lists were built.
+  const std::vector<Vec<D>>& x_build = lists_.x_build();
+  const bool built = x_build.size() == n;
+  const double moved = parallel_max(team_, n, [&](std::size_t i) {
+    const Vec<D> a = g_.f[i] * (h * g_.inv_mass[i]);
+    g_.v[i] += a;
+    g_.vp[i] = g_.v[i] + a;
+    if (spin) {
+      const Spin<D> b = g_.torque[i] * (h / g_.inertia[i]);
+      g_.omega[i] += b;
+      carried_.wp[i] = g_.omega[i] + b;
+    }
     g_.x[i] += g_.v[i] * dt;
     if constexpr (D == 2)
       if (spin) g_.orientation[i] += g_.omega[i] * dt;  // θ(t + dt) = θ + ω(t + dt/2) dt
+    return built ? norm2(g_.x[i] - x_build[i]) : 0.0;
   });
-  if (lists_.needs_rebuild(g_)) rebuild();
-  // Predicted velocity v(t) + a(t) dt for the dissipative, frictional and fluid forces.
-  parallel_for(team_, n, [&](std::size_t i) {
-    g_.vp[i] = g_.v[i] + g_.f[i] * (h * g_.inv_mass[i]);
-    if (spin) carried_.wp[i] = g_.omega[i] + g_.torque[i] * (h / g_.inertia[i]);
-  });
+  if (lists_.needs_rebuild(moved, n)) rebuild();
   ++steps_;
   time_ += dt;
   if (steps_ % p_.fluid.phi_interval == 0) refresh_fluid_on_schedule();
-  compute_forces();
-  // Second half kick: v(t + dt) = v(t + dt/2) + a(t + dt) dt/2. The floor has infinite
-  // friction: a touching grain's horizontal velocity and spin are held at zero (its
-  // horizontal force was zeroed in compute_forces).
-  parallel_for(team_, n, [&](std::size_t i) {
-    g_.v[i] += g_.f[i] * (h * g_.inv_mass[i]);
-    if (spin) g_.omega[i] += g_.torque[i] * (h / g_.inertia[i]);
-    if (p_.floor && on_floor(i)) hold_on_floor(g_.v[i], g_.omega[i]);
-  });
+  // Second half kick, v(t + dt) = v(t + dt/2) + a(t + dt) dt/2, grain by grain as its force
+  // is summed. The floor has infinite friction: a touching grain's horizontal velocity and
+  // spin are held at zero (its horizontal force was zeroed with it).
+  compute_forces(h);
 }
 
 template <int D>

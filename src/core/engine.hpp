@@ -202,7 +202,11 @@ class Engine {
   Vec<D> asperity_offset(std::size_t i, int k) const { return asp_off_[i * p_.asperity.n + k]; }
 
  private:
-  void compute_forces();
+  /// The forces of the current state. With kick_h > 0, each grain also gets velocity
+  /// Verlet's second half kick as soon as its force is summed, v += F/m · kick_h (and ω
+  /// with friction), held at the floor: the same operations as a separate pass, without
+  /// streaming the grains once more.
+  void compute_forces(double kick_h = 0.0);
   /// The φ schedule's refresh, skipped while no grain has moved fluid.phi_skip since the last.
   void refresh_fluid_on_schedule();
   /// The same for fluid.phi_skip_scope = "grain": only the pairs of moved grains.
@@ -215,8 +219,8 @@ class Engine {
   void step_verlet();
   void step_gear6();
   template <bool kFriction, bool kRelativeDamping = false>
-  void compute_forces_with();
-  void compute_forces_asperity();
+  void compute_forces_with(double kick_h);
+  void compute_forces_asperity(double kick_h);
   /// Rebuilds the lists, first re-sorting the grains into the last build's cell order
   /// when it is due.
   void rebuild();

@@ -13,21 +13,35 @@
 
 namespace sedonset {
 
+namespace {
+
+/// Velocity Verlet's second half kick of grain i, v += F/m · h (ω += τ/I · h with spin),
+/// and the floor's hold of a grain that touches it.
 template <int D>
-void Engine<D>::compute_forces() {
+inline void half_kick(Grains<D>& g, std::size_t i, const Vec<D>& f, const Spin<D>& t, double h, bool spin,
+                      bool floored) {
+  g.v[i] += f * (h * g.inv_mass[i]);
+  if (spin) g.omega[i] += t * (h / g.inertia[i]);
+  if (floored) hold_on_floor(g.v[i], g.omega[i]);
+}
+
+}  // namespace
+
+template <int D>
+void Engine<D>::compute_forces(double kick_h) {
   if (p_.friction == Friction::kAsperity)
-    compute_forces_asperity();
+    compute_forces_asperity(kick_h);
   else if (p_.friction == Friction::kCundallStrack)
-    compute_forces_with<true>();
+    compute_forces_with<true>(kick_h);
   else if (p_.relative_damping)
-    compute_forces_with<false, true>();
+    compute_forces_with<false, true>(kick_h);
   else
-    compute_forces_with<false>();
+    compute_forces_with<false>(kick_h);
 }
 
 template <int D>
 template <bool kFriction, bool kRelativeDamping>
-void Engine<D>::compute_forces_with() {
+void Engine<D>::compute_forces_with(double kick_h) {
   constexpr int Z = kZ<D>;
   const std::size_t n = g_.size();
   const double K = p_.normal.stiffness;
@@ -158,19 +172,22 @@ void Engine<D>::compute_forces_with() {
   // (MODEL.md §2); the horizontal force on a touching grain is taken up by the floor's
   // infinite friction.
   const bool fluid = p_.fluid.enabled;
-  const double max_floor = parallel_max(team_, n, [&](std::size_t i) {
+  const bool kick = kick_h > 0.0;
+  const double max_floor = parallel_max(team_, n, [&](std::size_t i) SEDONSET_INLINE {
     double max_xi = 0.0;
     Vec<D> f = own_force_[i];
     f[Z] -= g_.mass[i] * p_.gravity;
     if (!carried_.external.empty()) f += carried_.external[i];
     for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) f += pair_force_[k];
+    Spin<D> t{};
     if constexpr (kFriction) {
-      Spin<D> t = own_torque_[i];
+      t = own_torque_[i];
       for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) t += pair_torque_[k];
       g_.torque[i] = t;
     }
     if (fluid)
       add_fluid_force(f, g_.vp[i], g_.u_fluid[i], carried_.b1[i], carried_.b2[i], carried_.lift_force[i], g_.lift[i]);
+    bool floored = false;
     if (p_.floor) {
       const double z = g_.x[i][Z];
       const double ri = 0.5 * g_.diameter[i];
@@ -179,16 +196,18 @@ void Engine<D>::compute_forces_with() {
         max_xi = std::max(max_xi, xi);
         f[Z] += floor_normal_force(xi, g_.vp[i][Z], K, gamma, g_.mass[i]);
         hold_force_on_floor(f);
+        floored = true;
       }
     }
     g_.f[i] = f;
+    if (kick) half_kick(g_, i, f, t, kick_h, kFriction, floored);
     return max_xi;
   });
   max_overlap_ = std::max(max_pair, max_floor);
 }
 
 template <int D>
-void Engine<D>::compute_forces_asperity() {
+void Engine<D>::compute_forces_asperity([[maybe_unused]] double kick_h) {
   // Asperity clusters (MODEL.md §3): every asperity pair of two grains interacts by the
   // normal law with the asperity diameter, d_ij = (d_i + d_j)/2, and the grains' reduced
   // mass; the force acts at the asperities, so grain i gets the torque off_ik × F. The
@@ -272,6 +291,7 @@ void Engine<D>::compute_forces_asperity() {
       return max_xi;
     });
     const bool fluid = p_.fluid.enabled;
+    const bool kick = kick_h > 0.0;
     const double max_floor = parallel_max(team_, n, [&](std::size_t i) {
       double max_xi = 0.0;
       Vec<D> f = own_force_[i];
@@ -302,6 +322,7 @@ void Engine<D>::compute_forces_asperity() {
       }
       g_.f[i] = f;
       g_.torque[i] = t;
+      if (kick) half_kick(g_, i, f, t, kick_h, true, on_floor(i));
       return max_xi;
     });
     max_overlap_ = std::max(max_pair, max_floor);
@@ -310,9 +331,9 @@ void Engine<D>::compute_forces_asperity() {
 
 // engine.hpp's `extern template class` stops implicit instantiation here: every member
 // defined in this file is instantiated explicitly.
-template void Engine<2>::compute_forces();
-template void Engine<3>::compute_forces();
-template void Engine<2>::compute_forces_asperity();
-template void Engine<3>::compute_forces_asperity();
+template void Engine<2>::compute_forces(double);
+template void Engine<3>::compute_forces(double);
+template void Engine<2>::compute_forces_asperity(double);
+template void Engine<3>::compute_forces_asperity(double);
 
 }  // namespace sedonset

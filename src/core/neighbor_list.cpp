@@ -359,9 +359,9 @@ void NeighborLists<D>::index_rows(PairList& l) {
 template <int D>
 bool NeighborLists<D>::needs_rebuild(const Grains<D>& g) const {
   if (x_build_.size() != g.size()) return true;
-  const double limit = 0.25 * skin_ * skin_;  // (skin/2)²
-  return parallel_max(team_size(threads_, g.size()), g.size(),
-                      [&](std::size_t i) { return norm2(g.x[i] - x_build_[i]); }) > limit;
+  return needs_rebuild(
+      parallel_max(team_size(threads_, g.size()), g.size(), [&](std::size_t i) { return norm2(g.x[i] - x_build_[i]); }),
+      g.size());
 }
 
 template <int D>

@@ -83,6 +83,14 @@ class NeighborLists {
 
   /// True when some grain moved more than skin/2 since the last build.
   bool needs_rebuild(const Grains<D>& g) const;
+  /// The same test when the caller has taken max_i |x_i − x_build_i|² itself (in a pass
+  /// over the grains it makes anyway) for n grains; x_build() is empty or of another size
+  /// when the lists were built for other grains, and then the answer is true.
+  bool needs_rebuild(double max_moved2, std::size_t n) const {
+    return x_build_.size() != n || max_moved2 > 0.25 * skin_ * skin_;
+  }
+  /// The positions at the last build.
+  const std::vector<Vec<D>>& x_build() const { return x_build_; }
 
   const PairList& contact() const { return contact_; }
   const PairList& probe() const { return probe_; }

@@ -38,7 +38,6 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
   HWY_ALIGN double wi_b[S][kBlock], wj_b[S][kBlock], ti_b[S][kBlock], tj_b[S][kBlock];
   HWY_ALIGN double r2_b[kBlock], ri_b[kBlock], rj_b[kBlock], inv_b[kBlock], m_b[kBlock];
   std::uint32_t q_b[kBlock], i_b[kBlock], j_b[kBlock];
-  std::size_t m = 0;  // pairs in the block
 
   const V zero = hn::Zero(df), one = hn::Set(df, 1.0), three = hn::Set(df, 3.0);
   const V K = hn::Set(df, r.stiffness), gamma = hn::Set(df, r.gamma), mu = hn::Set(df, r.mu);
@@ -74,8 +73,9 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
   };
 
   // The block's pairs on whole vectors, the scalar loop's operations lane by lane; then
-  // the sums in pair order and the slots.
-  auto flush = [&]() {
+  // the sums in pair order and the slots. (m, the block's pairs, is the caller's local
+  // and the flush is not inlined, as in NormalRowsImpl below.)
+  auto flush = [&](const std::size_t m) __attribute__((noinline)) {
     // The rest of each touching pair's data, in a loop without branches.
     for (std::size_t k = 0; k < m; ++k) {
       const std::size_t i = i_b[k], jj = j_b[k], q = q_b[k];
@@ -194,9 +194,9 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
     for (int c = 0; c < Dim; ++c) fi[c] = lf[c];
     for (int c = 0; c < S; ++c) ti[c] = lt[c];
     open = lopen;
-    m = 0;
   };
 
+  std::size_t m = 0;  // pairs in the block
   for (std::size_t i = b; i < e; ++i) {
     // Zero first: a grain without a touching pair keeps these.
     for (int c = 0; c < Dim; ++c) own_force[Dim * i + c] = 0.0;
@@ -219,10 +219,10 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
       }
       for (int c = 0; c < Dim; ++c) d_b[c][m] = d[c];
       r2_b[m] = r2, q_b[m] = q, i_b[m] = static_cast<std::uint32_t>(i), j_b[m] = jj;
-      if (++m == kBlock) flush();
+      if (++m == kBlock) flush(m), m = 0;
     }
   }
-  flush();
+  flush(m);
   close();
   return hn::GetLane(hn::MaxOfLanes(df, max_xi));
 }
@@ -242,7 +242,6 @@ double NormalRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
   HWY_ALIGN double d_b[Dim][kBlock], dv_b[Dim][kBlock], f_b[Dim][kBlock];
   HWY_ALIGN double r2_b[kBlock], inv_b[kBlock], m_b[kBlock];
   std::uint32_t q_b[kBlock], i_b[kBlock];
-  std::size_t m = 0;  // pairs in the block
 
   const V zero = hn::Zero(df), one = hn::Set(df, 1.0);
   const V K = hn::Set(df, r.stiffness), gamma = hn::Set(df, r.gamma);
@@ -263,7 +262,11 @@ double NormalRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
   double* const own_force = r.own_force;
   double* const slot_force = r.slot_force;
 
-  auto flush = [&]() {
+  // The block's m pairs. m is the caller's local, not captured: a count that the lambda
+  // shares by reference was kept in memory, so each pair's count waited for the store of
+  // the last one (perf put a quarter of the pass there). And the flush is not inlined:
+  // inlined into the pack loop, it left the loop's pointers too few registers.
+  auto flush = [&](const std::size_t m) __attribute__((noinline)) {
     for (std::size_t k = 0; k < m; ++k) {
       const std::size_t i = i_b[k], q = q_b[k], jj = jl[q];
       const double* s = shift + Dim * image[q];
@@ -306,9 +309,9 @@ double NormalRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
       double* sf = slot_force + Dim * static_cast<std::size_t>(mirror[q_b[k]]);
       for (int c = 0; c < Dim; ++c) fi[c] += f_b[c][k], sf[c] = -f_b[c][k];
     }
-    m = 0;
   };
 
+  std::size_t m = 0;  // pairs in the block
   for (std::size_t i = b; i < e; ++i) {
     for (int c = 0; c < Dim; ++c) own_force[Dim * i + c] = 0.0;
     const double* xi_pos = x + Dim * i;
@@ -327,10 +330,10 @@ double NormalRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
       // found again in the flush (as many stores per pair here cost more than that).
       q_b[m] = q, i_b[m] = static_cast<std::uint32_t>(i);
       m += r2 < dij * dij ? 1 : 0;
-      if (m == kBlock) flush();
+      if (m == kBlock) flush(m), m = 0;
     }
   }
-  flush();
+  flush(m);
   return hn::GetLane(hn::MaxOfLanes(df, max_xi));
 }
 

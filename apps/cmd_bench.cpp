@@ -88,12 +88,16 @@ template <int D>
 std::string contact_kernel_name(const Engine<D>& e, const EngineParams& p, std::array<long, 2> before) {
   const std::string vec = fmt::format("vector ({})", probe_simd_target());
   if (p.friction == Friction::kAsperity || p.contact_kernel == ContactKernel::kScalar) return "scalar";
-  if (p.friction == Friction::kCundallStrack || p.contact_kernel == ContactKernel::kVector) return vec;
+  const bool cs = p.friction == Friction::kCundallStrack;
+  if (p.contact_kernel == ContactKernel::kVector) return cs ? vec + ", branch-free" : vec;
+  // The timed choice's two: the scalar loop and the vector pass, or for Cundall–Strack the
+  // vector pass with its touching test as a branch and without.
   const KernelChoice& c = e.contact_choice();
-  const long scalar = c.runs(0) - before[0], vector = c.runs(1) - before[1];
-  const double all = static_cast<double>(std::max(1L, scalar + vector));
-  return fmt::format("auto: {} in {:.0f} % of evaluations, scalar in {:.0f} %", vec,
-                     100.0 * static_cast<double>(vector) / all, 100.0 * static_cast<double>(scalar) / all);
+  const long first = c.runs(0) - before[0], second = c.runs(1) - before[1];
+  const double all = static_cast<double>(std::max(1L, first + second));
+  return fmt::format("auto: {} in {:.0f} % of evaluations, {} in {:.0f} %", cs ? vec + ", branch-free" : vec,
+                     100.0 * static_cast<double>(second) / all, cs ? "with the branch" : "scalar",
+                     100.0 * static_cast<double>(first) / all);
 }
 
 /// Settles the configured bed, then times whole steps: the number users compare.

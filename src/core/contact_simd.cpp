@@ -26,6 +26,19 @@ HWY_INLINE V Dot(const V* a, const V* b, V zero) {
   return s;
 }
 
+/// A listed pair's squared distance |x_i − (x_j + s)|² in norm2's order, each component
+/// of the separation also passed to keep(c, d).
+template <int Dim, class Keep>
+HWY_INLINE double PairR2(const double* xi, const double* xj, const double* s, Keep&& keep) {
+  double r2 = 0.0;
+  for (int c = 0; c < Dim; ++c) {
+    const double d = xi[c] - (xj[c] + s[c]);
+    keep(c, d);
+    r2 += d * d;
+  }
+  return r2;
+}
+
 template <int Dim>
 double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
   constexpr int S = Dim == 3 ? 3 : 1;  // components of a spin
@@ -38,6 +51,7 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
   HWY_ALIGN double wi_b[S][kBlock], wj_b[S][kBlock], ti_b[S][kBlock], tj_b[S][kBlock];
   HWY_ALIGN double r2_b[kBlock], ri_b[kBlock], rj_b[kBlock], inv_b[kBlock], m_b[kBlock];
   std::uint32_t q_b[kBlock], i_b[kBlock], j_b[kBlock];
+  std::uint32_t gone_b[kBlock];  // pairs that have just come apart
 
   const V zero = hn::Zero(df), one = hn::Set(df, 1.0), three = hn::Set(df, 3.0);
   const V K = hn::Set(df, r.stiffness), gamma = hn::Set(df, r.gamma), mu = hn::Set(df, r.mu);
@@ -75,7 +89,15 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
   // The block's pairs on whole vectors, the scalar loop's operations lane by lane; then
   // the sums in pair order and the slots. (m, the block's pairs, is the caller's local
   // and the flush is not inlined, as in NormalRowsImpl below.)
-  auto flush = [&](const std::size_t m) __attribute__((noinline)) {
+  auto flush = [&](const std::size_t m, const std::size_t gone) __attribute__((noinline)) {
+    // Pairs that have just come apart: zero slots, and the history ends.
+    for (std::size_t k = 0; k < gone; ++k) {
+      const std::size_t q = gone_b[k];
+      double* sf = slot_force + Dim * static_cast<std::size_t>(mirror[q]);
+      double* st = slot_torque + S * static_cast<std::size_t>(mirror[q]);
+      for (int c = 0; c < Dim; ++c) sf[c] = 0.0, spring[Dim * q + c] = 0.0;
+      for (int c = 0; c < S; ++c) st[c] = 0.0;
+    }
     // The rest of each touching pair's data, in a loop without branches.
     for (std::size_t k = 0; k < m; ++k) {
       const std::size_t i = i_b[k], jj = j_b[k], q = q_b[k];
@@ -196,13 +218,31 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
     open = lopen;
   };
 
-  std::size_t m = 0;  // pairs in the block
+  std::size_t m = 0, gone = 0;  // pairs in the block, and pairs just come apart
+  std::uint8_t* const touched = r.touched;
   for (std::size_t i = b; i < e; ++i) {
     // Zero first: a grain without a touching pair keeps these.
     for (int c = 0; c < Dim; ++c) own_force[Dim * i + c] = 0.0;
     for (int c = 0; c < S; ++c) own_torque[S * i + c] = 0.0;
     const double* xi_pos = x + Dim * i;
     const double ri = 0.5 * diameter[i];
+    if (touched) {  // branch-free: every pair packed, kept when it touches
+      for (std::uint32_t q = start[i], qe = start[i + 1]; q < qe; ++q) {
+        const std::uint32_t jj = jl[q];
+        const double r2 =
+            PairR2<Dim>(xi_pos, x + Dim * jj, shift + Dim * image[q], [&](int c, double d) { d_b[c][m] = d; });
+        const double rj = 0.5 * diameter[jj];
+        const double dij = ri + rj;
+        const std::uint8_t now = r2 < dij * dij ? 1 : 0;
+        r2_b[m] = r2, q_b[m] = q, i_b[m] = static_cast<std::uint32_t>(i), j_b[m] = jj;
+        gone_b[gone] = q;
+        gone += touched[q] & (now ^ 1);
+        touched[q] = now;
+        m += now;
+        if (m == kBlock || gone == kBlock) flush(m, gone), m = 0, gone = 0;
+      }
+      continue;
+    }
     for (std::uint32_t q = start[i], qe = start[i + 1]; q < qe; ++q) {
       const std::uint32_t jj = jl[q];
       const double* s = shift + Dim * image[q];
@@ -219,10 +259,10 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
       }
       for (int c = 0; c < Dim; ++c) d_b[c][m] = d[c];
       r2_b[m] = r2, q_b[m] = q, i_b[m] = static_cast<std::uint32_t>(i), j_b[m] = jj;
-      if (++m == kBlock) flush(m), m = 0;
+      if (++m == kBlock) flush(m, 0), m = 0;
     }
   }
-  flush(m);
+  flush(m, gone);
   close();
   return hn::GetLane(hn::MaxOfLanes(df, max_xi));
 }
@@ -318,12 +358,7 @@ double NormalRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
     const double ri = 0.5 * diameter[i];
     for (std::uint32_t q = start[i], qe = start[i + 1]; q < qe; ++q) {
       const std::uint32_t jj = jl[q];
-      const double* s = shift + Dim * image[q];
-      double r2 = 0.0;
-      for (int c = 0; c < Dim; ++c) {
-        const double d = xi_pos[c] - (x[Dim * jj + c] + s[c]);
-        r2 += d * d;
-      }
+      const double r2 = PairR2<Dim>(xi_pos, x + Dim * jj, shift + Dim * image[q], [](int, double) {});
       const double rj = 0.5 * diameter[jj];
       const double dij = ri + rj;
       // Two stores whose address waits for the count; the touching pairs' geometry is

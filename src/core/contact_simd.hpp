@@ -19,10 +19,12 @@
 namespace sedonset {
 
 /// The contact pass's code, the same bits whichever runs (`sedonset bench
-/// --scalar-contacts`, `--vector-contacts` and `--ab contacts` time them). kAuto: the
-/// vector pass for Cundall–Strack round grains, and for frictionless ones whichever of
-/// the two measures faster on the bed as it runs (core/kernel_choice.hpp); kVector: the
-/// vector pass for both; kScalar: the scalar reference for both.
+/// --scalar-contacts`, `--vector-contacts` and `--ab contacts` time them). kAuto: whichever
+/// of two measures faster on the bed as it runs (core/kernel_choice.hpp): for
+/// frictionless grains the scalar loop or the vector pass, for Cundall–Strack the vector
+/// pass with its touching test as a branch or without (FrictionRows::touched); kVector:
+/// the vector pass for both (Cundall–Strack's branch-free); kScalar: the scalar reference
+/// for both.
 enum class ContactKernel { kAuto, kVector, kScalar };
 
 /// The contact list and the grains as plain arrays (Grains<D>, PairList, the springs;
@@ -50,14 +52,22 @@ struct FrictionRows {
   double* slot_force;             ///< dim per slot: −F (zero for a pair not touching)
   double* slot_torque;            ///< spin per slot: the partner's torque (zero when not touching)
   bool relative_damping = false;  ///< normal_rows: contact.damping = "relative"
+  /// friction_rows: one byte per listed pair, 1 when the pair touched at the last
+  /// evaluation (or is not known to have been apart then): a pair that was apart has
+  /// zero slots and spring already, so an apart pair's zeros are written only when it
+  /// has just come apart. Null: every apart pair's zeros are written.
+  std::uint8_t* touched = nullptr;
 };
 
 /// For grains [b, e): the forces, torques, slots and springs of every pair of theirs,
 /// exactly as the scalar loop computes them; returns the largest overlap ξ of a touching
-/// pair (0 if none). A scalar loop tests each pair for touching (the scalar loop's own
-/// branch) and packs only the touching ones into a block on the stack; whole vectors then
-/// run the normal law, the contact point's velocity and the spring's update; a last
-/// scalar loop adds each grain's forces and torques in pair order and writes the slots.
+/// pair (0 if none). A scalar loop tests each pair for touching and packs only the
+/// touching ones into a block on the stack: with a branch (the scalar loop's own, writing
+/// an apart pair's zeros at once) when `touched` is null, else without one (every pair is
+/// packed and kept by advancing the count, and the zeros go only to pairs that have just
+/// come apart). Whole vectors then run the normal law, the contact point's velocity and
+/// the spring's update; a last scalar loop adds each grain's forces and torques in pair
+/// order and writes the slots.
 double friction_rows_2d(const FrictionRows& r, std::size_t b, std::size_t e);
 double friction_rows_3d(const FrictionRows& r, std::size_t b, std::size_t e);
 

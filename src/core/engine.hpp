@@ -246,6 +246,11 @@ class Engine {
   std::vector<Vec<D>> pair_force_;                // one per contact-list slot
   std::vector<Vec<D>> own_force_;                 // per grain: the sum over its own pairs
   std::vector<double> pair_inv_dij_, pair_mass_;  // one per contact pair: 1/D_ij, m_ij
+  // Cundall–Strack's vector pass: per listed pair, whether it touched at the last
+  // evaluation, valid for the list whose stamp is touched_stamp_ (0: for none). While
+  // valid, an apart pair's slots and spring are zero from an earlier evaluation.
+  std::vector<std::uint8_t> touched_;
+  std::uint64_t touched_stamp_ = 0;
   std::vector<double> layer_scratch_;
   // fluid.phi_skip_scope = "grain": grains moved δ/2 since their last refresh (scratch),
   // and whether packing_scratch_ holds the pair terms of the current lists (state).

@@ -116,15 +116,33 @@ void Engine<D>::compute_forces_with(double kick_h) {
     if constexpr (kFriction) own_torque_[i] = ti;
     return max_xi;
   };
-  // Which pass runs (the same bits either way): Cundall–Strack's vector pass unless told
-  // otherwise; for the frictionless law, with kAuto, the faster as timed on this bed.
-  const bool choose = !kFriction && p_.contact_kernel == ContactKernel::kAuto;
+  // Which pass runs (the same bits either way). With kAuto, the faster of two as timed on
+  // this bed: for the frictionless law, the scalar loop (0) or the vector pass (1); for
+  // Cundall–Strack, the vector pass with its touching test as a branch (0) or without (1).
+  // The branch-free form keeps, per listed pair, whether it touched at its last
+  // evaluation, and writes an apart pair's zeros only when it has just come apart: it wins
+  // in large beds, where the branch mispredicts, and loses a few per cent in small
+  // settled ones, where the predictor learns it (docs/PERFORMANCE.md).
+  const bool choose = p_.contact_kernel == ContactKernel::kAuto;
   const bool timed = choose && contact_choice_.timing();
-  const bool vector_pass =
-      kFriction ? p_.contact_kernel != ContactKernel::kScalar
-                : (p_.contact_kernel == ContactKernel::kVector || (choose && contact_choice_.pick() == 1));
+  const int picked = choose ? contact_choice_.pick() : (p_.contact_kernel == ContactKernel::kVector ? 1 : 0);
+  const bool vector_pass = kFriction ? p_.contact_kernel != ContactKernel::kScalar : picked == 1;
   const auto t_start = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   double max_pair = 0.0;
+  // The flags are valid for the list they were taken on, and only while no other pass
+  // has written the slots since.
+  std::uint8_t* touched = nullptr;
+  if constexpr (kFriction) {
+    if (vector_pass && picked == 1) {
+      if (touched_stamp_ != list.stamp || touched_.size() != list.pairs()) {
+        touched_.assign(list.pairs(), 1);  // unknown: as if every pair had touched
+        touched_stamp_ = list.stamp;
+      }
+      touched = touched_.data();
+    } else {
+      touched_stamp_ = 0;  // another pass wrote the slots
+    }
+  }
   if (vector_pass) {  // the same bits, in vector code
     // Vec<D> and Spin<D> arrays as flat doubles (a Vec is its array c; empty arrays give
     // null, which the kernel then never reads).
@@ -149,7 +167,8 @@ void Engine<D>::compute_forces_with(double kick_h) {
                             flat(own_torque_),
                             flat(pair_force_),
                             flat(pair_torque_),
-                            kRelativeDamping};
+                            kRelativeDamping,
+                            touched};
     // The frictionless pass writes the slots of touching pairs only.
     if constexpr (!kFriction) std::fill(pair_force_.begin(), pair_force_.end(), Vec<D>{});
     // One call per thread on its block of grains, the blocks of parallel_for.

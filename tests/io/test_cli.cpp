@@ -191,11 +191,15 @@ TEST(Cli, BenchAbTimesTheVectorAgainstTheScalarKernel) {
   ASSERT_EQ(q.size(), 2u);
   EXPECT_LE(q[0], s);
   EXPECT_GE(q[1], s);
-  // The plain bench says which contact pass ran.
+  // The plain bench says which contact pass ran: for Cundall–Strack, how often the timed
+  // choice took each form of the vector pass.
   const Result cs =
       cli({"bench", "S-5", "--set", "system.n=60", "--settle", "0", "--seconds", "0.02", "--repeats", "1"});
   ASSERT_EQ(cs.code, 0) << cs.err;
-  EXPECT_EQ(nlohmann::json::parse(cs.out).at("contact_kernel").get<std::string>().rfind("vector", 0), 0u) << cs.out;
+  const std::string cs_kernel = nlohmann::json::parse(cs.out).at("contact_kernel").get<std::string>();
+  EXPECT_EQ(cs_kernel.rfind("auto: vector", 0), 0u) << cs.out;
+  EXPECT_NE(cs_kernel.find("branch-free in"), std::string::npos) << cs.out;
+  EXPECT_NE(cs_kernel.find("with the branch in"), std::string::npos) << cs.out;
   const Result sc = cli({"bench", "S-5", "--set", "system.n=60", "--settle", "0", "--seconds", "0.02", "--repeats", "1",
                          "--scalar-contacts"});
   ASSERT_EQ(sc.code, 0) << sc.err;

@@ -4,10 +4,12 @@
 // stick, turn and slide, and the frictionless law with either damping.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <ostream>
 #include <utility>
+#include <vector>
 
 #include "helpers.hpp"
 
@@ -92,14 +94,8 @@ std::pair<int, int> capped_and_loaded(const Engine<D>& e, double mu, double K) {
   return {capped, loaded};
 }
 
-template <int D>
-void compare(const Case& c) {
-  Rng rng(11 + c.dim);
-  // Two threads share the loops only from 2000 grains on (parallel.hpp).
-  const int side = c.threads > 1 ? (D == 3 ? 13 : 100) : (D == 3 ? 6 : 20);
-  const int layers = D == 3 ? 12 : 20;
-  const Grains<D> g = spinning_bed<D>(side, layers, rng);
-  Box<D> box = testkit::cube<D>(1.02 * side);
+/// The engine of a case, on the vector pass.
+EngineParams case_params(const Case& c) {
   EngineParams p = testkit::bare_params(0.5);
   p.gravity = 1.0;
   p.floor = true;
@@ -110,9 +106,21 @@ void compare(const Case& c) {
   p.integrator = c.integrator;
   p.threads = c.threads;
   p.contact_kernel = ContactKernel::kVector;
+  return p;
+}
+
+template <int D>
+void compare(const Case& c) {
+  Rng rng(11 + c.dim);
+  // Two threads share the loops only from 2000 grains on (parallel.hpp).
+  const int side = c.threads > 1 ? (D == 3 ? 13 : 100) : (D == 3 ? 6 : 20);
+  const int layers = D == 3 ? 12 : 20;
+  const Grains<D> g = spinning_bed<D>(side, layers, rng);
+  Box<D> box = testkit::cube<D>(1.02 * side);
+  const EngineParams p = case_params(c);
   EngineParams ps = p, pa = p;
   ps.contact_kernel = ContactKernel::kScalar;
-  pa.contact_kernel = ContactKernel::kAuto;  // frictionless: both passes, by turns in its trials
+  pa.contact_kernel = ContactKernel::kAuto;  // both of the choice's passes, by turns in its trials
   pa.contact_choice = {20, 30, 40, 60};      // a trial every 100 evaluations
   Engine<D> vec(g, box, p), ref(g, box, ps), aut(g, box, pa);
   ASSERT_EQ(vec.threads_in_use(), c.threads);
@@ -134,10 +142,10 @@ void compare(const Case& c) {
   EXPECT_EQ(bits_differ(aut.grains().x, ref.grains().x), 0u);
   EXPECT_EQ(bits_differ(aut.grains().v, ref.grains().v), 0u);
   EXPECT_EQ(bits_differ(aut.grains().f, ref.grains().f), 0u);
-  if (c.friction == Friction::kNone) {
-    EXPECT_GE(aut.contact_choice().runs(0), 50);
-    EXPECT_GE(aut.contact_choice().runs(1), 50);
-  }
+  // Both of the choice's passes ran (frictionless: scalar and vector; Cundall–Strack: the
+  // vector pass with its touching test as a branch and without).
+  EXPECT_GE(aut.contact_choice().runs(0), 50);
+  EXPECT_GE(aut.contact_choice().runs(1), 50);
   // Both branches of the law ran: springs that stick and, at μ = 0.05, springs that slide.
   if (c.friction == Friction::kCundallStrack && c.integrator == Integrator::kVerlet) {
     const auto [capped, loaded] = capped_and_loaded(vec, c.mu, p.normal.stiffness);
@@ -155,6 +163,46 @@ TEST_P(ContactKernelBits, VectorGivesTheScalarBits) {
     compare<2>(c);
   else
     compare<3>(c);
+}
+
+/// Cundall–Strack's vector pass keeps which pairs touched at its last evaluation and
+/// writes an apart pair's zeros (slots, spring) only when the pair has just come apart.
+/// Scalar evaluations in between (`sedonset bench --ab contacts` switches so) may open and
+/// close a contact it did not see, so after them it must write every apart pair's zeros
+/// again. Two grains collide obliquely, the scalar pass runs exactly while they touch and
+/// the vector pass before and after, with no list rebuild in between: the trajectory stays
+/// the scalar pass's, bit for bit. (If the vector pass trusted its old flags, the pair's
+/// last scalar force and spring would stay in its slot after they part.)
+TEST(ContactKernelBits, CundallStrackVectorPassAfterScalarEvaluations) {
+  Grains<3> g;
+  g.add(Vec<3>{{2.0, 2.0, 2.0}}, 1.0, Species::kSmall);
+  g.add(Vec<3>{{2.98, 2.3, 2.0}}, 1.0, Species::kSmall);
+  g.v[0] = Vec<3>{{0.5, 0.0, 0.0}};
+  g.omega[0] = Vec<3>{{0.0, 0.0, 3.0}};
+  const Box<3> box = testkit::cube<3>(6.0);
+  EngineParams p = case_params(Case{3, Integrator::kVerlet, 0.5, 1});
+  p.gravity = 0.0;
+  p.floor = false;
+  EngineParams ps = p;
+  ps.contact_kernel = ContactKernel::kScalar;
+  Engine<3> ref(g, box, ps);
+  std::vector<bool> touching;  // at each step's evaluation
+  for (int k = 0; k < 150; ++k) ref.step(), touching.push_back(ref.max_overlap() > 0.0);
+  const auto first = std::find(touching.begin(), touching.end(), true) - touching.begin();
+  const auto after = std::find(touching.begin() + first, touching.end(), false) - touching.begin();
+  ASSERT_GT(first, 10);                                       // apart at first, on the vector pass
+  ASSERT_LT(after + 10, static_cast<long>(touching.size()));  // and apart again by the end
+  EXPECT_EQ(ref.lists().builds(), 1);                         // one list for the whole run: its flags stay valid
+  Engine<3> mixed(g, box, p);
+  for (int k = 0; k < 150; ++k) {
+    mixed.set_contact_kernel(touching[k] ? ContactKernel::kScalar : ContactKernel::kVector);
+    mixed.step();
+  }
+  EXPECT_EQ(bits_differ(mixed.grains().x, ref.grains().x), 0u);
+  EXPECT_EQ(bits_differ(mixed.grains().v, ref.grains().v), 0u);
+  EXPECT_EQ(bits_differ(mixed.grains().omega, ref.grains().omega), 0u);
+  EXPECT_EQ(bits_differ(mixed.tangential_springs(), ref.tangential_springs()), 0u);
+  EXPECT_GT(norm(mixed.grains().omega[1]), 0.0);  // the spring acted on the second grain
 }
 
 INSTANTIATE_TEST_SUITE_P(Beds, ContactKernelBits,

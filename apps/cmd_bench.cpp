@@ -168,7 +168,8 @@ Command bench_command() {
             auto* scalar = c.add_flag("--scalar-contacts", ba->scalar_contacts,
                                       "run the scalar contact pass, never the vector one (same bits; for A/B timing)");
             c.add_flag("--vector-contacts", ba->vector_contacts,
-                       "run the vector contact pass, never the scalar one (same bits; for A/B timing)")
+                       "run the vector contact pass, never the scalar one (Cundall-Strack: its branch-free form; "
+                       "same bits; for A/B timing)")
                 ->excludes(scalar);
             c.add_option("--ab", ba->ab,
                          "time the vector against the scalar form of one kernel, alternated every 100 steps in one "

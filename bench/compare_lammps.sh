@@ -3,8 +3,16 @@
 # settled bed: frictionless Hookean normal contacts of the same stiffness, damping and
 # time step, gravity, a rigid floor, a linear drag toward zero velocity (LAMMPS
 # `fix viscous`, sedonset `fluid.flow = "still"` with linear drag), the same neighbor
-# skin, box and N. Each code settles its bed from a loose start, then runs REPEATS timed
-# stretches of at least SECONDS; the table gives medians in particle-steps/s.
+# skin, box and N. Each code settles its bed from a loose start, then runs a timed
+# stretch of at least SECONDS_EACH; the table gives medians over REPEATS in
+# particle-steps/s.
+#
+# The two codes take turns: each repeat runs sedonset (fluid off), LAMMPS and sedonset
+# (full model) one after the other, each in a process of its own that settles the same
+# bed again, and each ratio is the median of the repeats' own ratios. This VM's speed
+# swings by up to 30 % for minutes at a time (docs/PERFORMANCE.md); a repeat lasts well
+# under a minute, so its three figures share one regime, where figures taken one code
+# after the other (this script until 2026-12-20) did not.
 #
 #   bench/compare_lammps.sh                  # 3D N = 400, 4000, 40000; 2D N = 200, 2000
 #   ROWS="3:400 2:200" bench/compare_lammps.sh
@@ -33,13 +41,16 @@ if ! command -v lmp >/dev/null 2>&1; then
 fi
 make -s build >/dev/null
 SED=build/sedonset
+pin=()
+command -v taskset >/dev/null 2>&1 && pin=(taskset -c 0)  # every stretch on the same core
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
 value() { { grep -E "^$1 = " "$2" || true; } | head -1 | sed -E 's/^[^=]+= ([^ ]+).*/\1/'; }
 median() { tr ' ' '\n' | grep -v '^$' | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
 
-printf "%-26s %7s %13s %13s %7s %13s %7s\n" "scene" "N" "sedonset" "LAMMPS" "ratio" "full model" "ratio"
+printf "%-26s %7s %13s %13s %7s %13s %7s  %s\n" "scene" "N" "sedonset" "LAMMPS" "ratio" "full model" "ratio" \
+  "each repeat's ratio, fluid off / full model"
 for row in $ROWS; do
   dim=3; n=$row; friction=""
   case $row in *:cs) friction=cs; row=${row%:cs} ;; esac
@@ -61,11 +72,6 @@ for row in $ROWS; do
   K=$(value stiffness "$work/cfg.toml"); B1=$(value B1 "$work/cfg.toml")
   ds=$(value d_small "$work/cfg.toml"); dl=$(value d_large "$work/cfg.toml")
   skin=$(value skin "$work/cfg.toml")
-
-  sed_rate=$($SED bench S-1 "${sets[@]}" --settle "$SETTLE" --seconds "$SECONDS_EACH" --repeats "$REPEATS" |
-             sed -E 's/.*"median_particle_steps_per_second":([0-9.e+]+).*/\1/')
-  full_rate=$($SED bench S-1-quick "${shape[@]}" --set system.n="$n" --settle "$SETTLE" --seconds "$SECONDS_EACH" \
-                --repeats "$REPEATS" | sed -E 's/.*"median_particle_steps_per_second":([0-9.e+]+).*/\1/')
 
   # LAMMPS: mass = (D_i/D)^d needs density 6/π (spheres) or 4/π (discs); kn δ equals
   # K(1 − r/D_ij) for mean grains. 2D runs in LAMMPS's x-y plane, gravity along −y.
@@ -127,12 +133,25 @@ timestep $dt
 thermo 100000
 run $settle_steps
 LMP
-  for _ in $(seq "$REPEATS"); do echo "run $timed_steps" >> "$work/bed.in"; done
-  lmp -in "$work/bed.in" -log none -screen "$work/lmp.out" >/dev/null 2>&1 || { tail -5 "$work/lmp.out"; exit 1; }
-  lmp_rate=$(grep -E "^Loop time of" "$work/lmp.out" | tail -n "$REPEATS" |
-             awk '{printf "%.6g ", $12 * $9 / $4}' | median)
-  ratio=$(awk -v a="$sed_rate" -v b="$lmp_rate" 'BEGIN {printf "%.2f", a / b}')
-  full_ratio=$(awk -v a="$full_rate" -v b="$lmp_rate" 'BEGIN {printf "%.2f", a / b}')
-  printf "%-26s %7d %13.4g %13.4g %7s %13.4g %7s\n" "$scene" "$n" "$sed_rate" "$lmp_rate" \
-    "$ratio" "$full_rate" "$full_ratio"
+  echo "run $timed_steps" >> "$work/bed.in"
+  rate() { sed -E 's/.*"median_particle_steps_per_second":([0-9.e+]+).*/\1/'; }
+  sed_rates=() lmp_rates=() full_rates=() ratios=() full_ratios=()
+  for _ in $(seq "$REPEATS"); do
+    s=$("${pin[@]}" $SED bench S-1 "${sets[@]}" --settle "$SETTLE" --seconds "$SECONDS_EACH" --repeats 1 | rate)
+    "${pin[@]}" lmp -in "$work/bed.in" -log none -screen "$work/lmp.out" >/dev/null 2>&1 ||
+      { tail -5 "$work/lmp.out"; exit 1; }
+    l=$(grep -E "^Loop time of" "$work/lmp.out" | tail -n 1 | awk '{printf "%.6g", $12 * $9 / $4}')
+    f=$("${pin[@]}" $SED bench S-1-quick "${shape[@]}" --set system.n="$n" --settle "$SETTLE" \
+          --seconds "$SECONDS_EACH" --repeats 1 | rate)
+    sed_rates+=("$s") lmp_rates+=("$l") full_rates+=("$f")
+    ratios+=("$(awk -v a="$s" -v b="$l" 'BEGIN {printf "%.6g", a / b}')")
+    full_ratios+=("$(awk -v a="$f" -v b="$l" 'BEGIN {printf "%.6g", a / b}')")
+  done
+  sed_rate=$(echo "${sed_rates[*]}" | median) lmp_rate=$(echo "${lmp_rates[*]}" | median)
+  full_rate=$(echo "${full_rates[*]}" | median)
+  ratio=$(printf '%.2f' "$(echo "${ratios[*]}" | median)")
+  full_ratio=$(printf '%.2f' "$(echo "${full_ratios[*]}" | median)")
+  each=$(for k in "${!ratios[@]}"; do printf '%.2f/%.2f ' "${ratios[$k]}" "${full_ratios[$k]}"; done)
+  printf "%-26s %7d %13.4g %13.4g %7s %13.4g %7s  %s\n" "$scene" "$n" "$sed_rate" "$lmp_rate" \
+    "$ratio" "$full_rate" "$full_ratio" "$each"
 done

@@ -43,15 +43,22 @@ BENCHMARK(BM_Step)
     ->Unit(benchmark::kMicrosecond)
     ->MinTime(3.0);
 
+/// Args: N, and 1 for both lists (the fluid with local φ), 0 for the contact list alone.
 void BM_NeighborBuild(benchmark::State& state) {
   Engine<3> e = s1_bed(state.range(0), 0.1, true, 20.0);
   Grains<3> g = e.grains();
-  NeighborLists<3> nl(e.params().d_large, probe_reach(e.params().d_large, false), e.params().skin);
+  const double probe_cut = state.range(1) != 0 ? probe_reach(e.params().d_large, false) : 0.0;
+  NeighborLists<3> nl(e.params().d_large, probe_cut, e.params().skin);
   for (auto _ : state) nl.build(g, e.box());
   state.counters["grains_per_s"] = benchmark::Counter(
       static_cast<double>(g.size()) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_NeighborBuild)->Arg(400)->Arg(4000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_NeighborBuild)
+    ->Args({400, 1})
+    ->Args({4000, 1})
+    ->Args({400, 0})
+    ->Args({4000, 0})
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_LocalPacking(benchmark::State& state) {
   Engine<3> e = s1_bed(state.range(0), 0.1, true, 20.0);

@@ -134,6 +134,7 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
   // The inner loop appends without branching: every candidate is written at the end of
   // both lists, and each end advances only when the candidate is within that list's
   // cut-off (the order of the pairs is that of the candidates, as with push_back).
+  // Without a probe list (probe_cut = 0) they are written to the contact list only.
   // When the contact cut-off is the shorter, the contact row is the probe row's pairs
   // within it, in the same order: it is taken from the probe row, so the candidates
   // (≈ 5 for each probe pair) are written to one list only.
@@ -154,6 +155,7 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
     const Vec<D>* const x = g.x.data();
     const double contact_r2 = cc2, probe_r2 = pc2;  // locals: the byte stores below may alias any capture
     const bool nested = contact_r2 <= probe_r2;     // every contact pair is a probe pair
+    const bool probe = probe_r2 > 0.0;              // no probe list: candidates go to one list
     const std::uint32_t* const items = cell_items_.data();
     const std::uint32_t* const cstart = cell_start_.data();
     std::size_t n_contact = 0, n_probe = 0;  // pairs so far in this share
@@ -162,7 +164,7 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
       const std::uint32_t s0 = stencil_start_[cell], s1 = stencil_start_[cell + 1];
       const std::size_t candidates = (s1 - s0) * fullest;  // at most
       room(part.contact, n_contact + candidates);
-      room(part.probe, n_probe + candidates);
+      if (probe) room(part.probe, n_probe + candidates);
       std::uint32_t* const cj = part.contact.j.data();
       std::uint8_t* const cimg = part.contact.image.data();
       std::uint32_t* const pj = part.probe.j.data();
@@ -197,6 +199,12 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
           cimg[n_contact] = pimg[k];
           n_contact += pr2[k - p0] < contact_r2 ? 1 : 0;
         }
+      } else if (!probe) {
+        scan([&](std::uint32_t j, std::uint8_t code, double r2) {
+          cj[n_contact] = j;
+          cimg[n_contact] = code;
+          n_contact += r2 < contact_r2 ? 1 : 0;
+        });
       } else {
         scan([&](std::uint32_t j, std::uint8_t code, double r2) {
           pj[n_probe] = j;

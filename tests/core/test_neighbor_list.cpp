@@ -117,6 +117,27 @@ TEST(NeighborLists, EachRowOfTheShorterListIsTheLongerRowFiltered) {
   }
 }
 
+/// Without a probe list (probe cut-off 0: no fluid, a still one, or layer φ) the
+/// candidates go to the contact list alone: it is still complete, and the probe list empty.
+template <int D>
+void expect_contact_list_alone(double L, std::size_t n, std::uint64_t seed) {
+  const Box<D> box = testkit::cube<D>(L);
+  Grains<D> g = random_grains<D>(n, box, 6.0, seed);
+  NeighborLists<D> nl(1.1, 0.0, 0.3);
+  nl.build(g, box);
+  const auto want = NeighborLists<D>::brute_force(g, box, 1.4);
+  EXPECT_GT(want.size(), n);  // a real test: most grains have partners
+  EXPECT_EQ(nl.keys(nl.contact()), want);
+  EXPECT_EQ(nl.probe().pairs(), 0u);
+  EXPECT_EQ(nl.probe().start.back(), 0u);
+}
+
+TEST(NeighborLists, ContactListAloneWithoutAProbeList) {
+  expect_contact_list_alone<3>(8.0, 400, 7);
+  expect_contact_list_alone<2>(20.0, 120, 8);
+  expect_contact_list_alone<3>(2.3, 30, 9);  // a box narrower than the cut-off: images
+}
+
 TEST(NeighborLists, Match2D) { expect_lists_match<2>(20.0, 120, 1); }
 TEST(NeighborLists, Match3D) { expect_lists_match<3>(8.0, 400, 2); }
 // Boxes narrower than the probe cut-off + skin (2.5): grains see several images of each

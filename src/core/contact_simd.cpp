@@ -45,13 +45,18 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
   const hn::ScalableTag<double> df;
   using V = hn::Vec<decltype(df)>;
   const std::size_t lanes = hn::Lanes(df);
-  // One block of touching pairs, packed in pair order (several rows, or part of one).
+  // One block of touching pairs, packed in pair order (several rows, or part of one):
+  // one object, so that the flush reaches every buffer from one pointer (a capture per
+  // buffer left its loops too few registers).
   constexpr std::size_t kBlock = 64;
-  HWY_ALIGN double d_b[Dim][kBlock], dv_b[Dim][kBlock], u_b[Dim][kBlock], f_b[Dim][kBlock];
-  HWY_ALIGN double wi_b[S][kBlock], wj_b[S][kBlock], ti_b[S][kBlock], tj_b[S][kBlock];
-  HWY_ALIGN double r2_b[kBlock], ri_b[kBlock], rj_b[kBlock], inv_b[kBlock], m_b[kBlock];
-  std::uint32_t q_b[kBlock], i_b[kBlock], j_b[kBlock];
-  std::uint32_t gone_b[kBlock];  // pairs that have just come apart
+  struct alignas(64) Block {
+    double d[Dim][kBlock], dv[Dim][kBlock], u[Dim][kBlock], f[Dim][kBlock];
+    double wi[S][kBlock], wj[S][kBlock], ti[S][kBlock], tj[S][kBlock];
+    double r2[kBlock], ri[kBlock], rj[kBlock], inv[kBlock], m[kBlock];
+    std::uint32_t q[kBlock], i[kBlock], j[kBlock];
+    std::uint32_t gone[kBlock];  // pairs that have just come apart
+  };
+  Block blk;
 
   const V zero = hn::Zero(df), one = hn::Set(df, 1.0), three = hn::Set(df, 3.0);
   const V K = hn::Set(df, r.stiffness), gamma = hn::Set(df, r.gamma), mu = hn::Set(df, r.mu);
@@ -90,6 +95,10 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
   // the sums in pair order and the slots. (m, the block's pairs, is the caller's local
   // and the flush is not inlined, as in NormalRowsImpl below.)
   auto flush = [&](const std::size_t m, const std::size_t gone) __attribute__((noinline)) {
+    auto &d_b = blk.d, &dv_b = blk.dv, &u_b = blk.u, &f_b = blk.f;
+    auto &wi_b = blk.wi, &wj_b = blk.wj, &ti_b = blk.ti, &tj_b = blk.tj;
+    auto &r2_b = blk.r2, &ri_b = blk.ri, &rj_b = blk.rj, &inv_b = blk.inv, &m_b = blk.m;
+    auto &q_b = blk.q, &i_b = blk.i, &j_b = blk.j, &gone_b = blk.gone;
     // Pairs that have just come apart: zero slots, and the history ends.
     for (std::size_t k = 0; k < gone; ++k) {
       const std::size_t q = gone_b[k];
@@ -230,12 +239,12 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
       for (std::uint32_t q = start[i], qe = start[i + 1]; q < qe; ++q) {
         const std::uint32_t jj = jl[q];
         const double r2 =
-            PairR2<Dim>(xi_pos, x + Dim * jj, shift + Dim * image[q], [&](int c, double d) { d_b[c][m] = d; });
+            PairR2<Dim>(xi_pos, x + Dim * jj, shift + Dim * image[q], [&](int c, double d) { blk.d[c][m] = d; });
         const double rj = 0.5 * diameter[jj];
         const double dij = ri + rj;
         const std::uint8_t now = r2 < dij * dij ? 1 : 0;
-        r2_b[m] = r2, q_b[m] = q, i_b[m] = static_cast<std::uint32_t>(i), j_b[m] = jj;
-        gone_b[gone] = q;
+        blk.r2[m] = r2, blk.q[m] = q, blk.i[m] = static_cast<std::uint32_t>(i), blk.j[m] = jj;
+        blk.gone[gone] = q;
         gone += touched[q] & (now ^ 1);
         touched[q] = now;
         m += now;
@@ -257,8 +266,8 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
         for (int c = 0; c < S; ++c) st[c] = 0.0;
         continue;
       }
-      for (int c = 0; c < Dim; ++c) d_b[c][m] = d[c];
-      r2_b[m] = r2, q_b[m] = q, i_b[m] = static_cast<std::uint32_t>(i), j_b[m] = jj;
+      for (int c = 0; c < Dim; ++c) blk.d[c][m] = d[c];
+      blk.r2[m] = r2, blk.q[m] = q, blk.i[m] = static_cast<std::uint32_t>(i), blk.j[m] = jj;
       if (++m == kBlock) flush(m, 0), m = 0;
     }
   }
@@ -279,9 +288,12 @@ double NormalRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
   constexpr std::size_t kBlock = 64;
   // A pair is packed at entry m before the count says whether it is kept (m < kBlock
   // then: a full block is flushed at once).
-  HWY_ALIGN double d_b[Dim][kBlock], dv_b[Dim][kBlock], f_b[Dim][kBlock];
-  HWY_ALIGN double r2_b[kBlock], inv_b[kBlock], m_b[kBlock];
-  std::uint32_t q_b[kBlock], i_b[kBlock];
+  struct alignas(64) Block {  // one object, as in FrictionRowsImpl
+    double d[Dim][kBlock], dv[Dim][kBlock], f[Dim][kBlock];
+    double r2[kBlock], inv[kBlock], m[kBlock];
+    std::uint32_t q[kBlock], i[kBlock];
+  };
+  Block blk;
 
   const V zero = hn::Zero(df), one = hn::Set(df, 1.0);
   const V K = hn::Set(df, r.stiffness), gamma = hn::Set(df, r.gamma);
@@ -307,6 +319,9 @@ double NormalRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
   // the last one (perf put a quarter of the pass there). And the flush is not inlined:
   // inlined into the pack loop, it left the loop's pointers too few registers.
   auto flush = [&](const std::size_t m) __attribute__((noinline)) {
+    auto &d_b = blk.d, &dv_b = blk.dv, &f_b = blk.f;
+    auto &r2_b = blk.r2, &inv_b = blk.inv, &m_b = blk.m;
+    auto &q_b = blk.q, &i_b = blk.i;
     for (std::size_t k = 0; k < m; ++k) {
       const std::size_t i = i_b[k], q = q_b[k], jj = jl[q];
       const double* s = shift + Dim * image[q];
@@ -363,7 +378,7 @@ double NormalRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
       const double dij = ri + rj;
       // Two stores whose address waits for the count; the touching pairs' geometry is
       // found again in the flush (as many stores per pair here cost more than that).
-      q_b[m] = q, i_b[m] = static_cast<std::uint32_t>(i);
+      blk.q[m] = q, blk.i[m] = static_cast<std::uint32_t>(i);
       m += r2 < dij * dij ? 1 : 0;
       if (m == kBlock) flush(m), m = 0;
     }

@@ -48,6 +48,7 @@ trap 'rm -rf "$work"' EXIT
 
 value() { { grep -E "^$1 = " "$2" || true; } | head -1 | sed -E 's/^[^=]+= ([^ ]+).*/\1/'; }
 median() { tr ' ' '\n' | grep -v '^$' | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
+rate() { sed -E 's/.*"median_particle_steps_per_second":([0-9.e+]+).*/\1/'; }  # of `sedonset bench`
 
 printf "%-26s %7s %13s %13s %7s %13s %7s  %s\n" "scene" "N" "sedonset" "LAMMPS" "ratio" "full model" "ratio" \
   "each repeat's ratio, fluid off / full model"
@@ -134,7 +135,6 @@ thermo 100000
 run $settle_steps
 LMP
   echo "run $timed_steps" >> "$work/bed.in"
-  rate() { sed -E 's/.*"median_particle_steps_per_second":([0-9.e+]+).*/\1/'; }
   sed_rates=() lmp_rates=() full_rates=() ratios=() full_ratios=()
   for _ in $(seq "$REPEATS"); do
     s=$("${pin[@]}" $SED bench S-1 "${sets[@]}" --settle "$SETTLE" --seconds "$SECONDS_EACH" --repeats 1 | rate)

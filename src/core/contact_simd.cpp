@@ -254,9 +254,8 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
     }
     for (std::uint32_t q = start[i], qe = start[i + 1]; q < qe; ++q) {
       const std::uint32_t jj = jl[q];
-      const double* s = shift + Dim * image[q];
-      double d[Dim], r2 = 0.0;
-      for (int c = 0; c < Dim; ++c) d[c] = xi_pos[c] - (x[Dim * jj + c] + s[c]), r2 += d[c] * d[c];
+      double d[Dim];
+      const double r2 = PairR2<Dim>(xi_pos, x + Dim * jj, shift + Dim * image[q], [&](int c, double dc) { d[c] = dc; });
       const double rj = 0.5 * diameter[jj];
       const double dij = ri + rj;
       if (r2 >= dij * dij) {  // not touching: the slots are zero and the history ends

@@ -41,7 +41,8 @@ HWY_INLINE double PairR2(const double* xi, const double* xj, const double* s, Ke
 
 template <int Dim>
 double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
-  constexpr int S = Dim == 3 ? 3 : 1;  // components of a spin
+  constexpr int S = Dim == 3 ? 3 : 1;     // components of a spin
+  constexpr std::size_t kSlot = Dim + S;  // a slot: the partner's force, then its torque
   const hn::ScalableTag<double> df;
   using V = hn::Vec<decltype(df)>;
   const std::size_t lanes = hn::Lanes(df);
@@ -102,8 +103,8 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
     // Pairs that have just come apart: zero slots, and the history ends.
     for (std::size_t k = 0; k < gone; ++k) {
       const std::size_t q = gone_b[k];
-      double* sf = slot_force + Dim * static_cast<std::size_t>(mirror[q]);
-      double* st = slot_torque + S * static_cast<std::size_t>(mirror[q]);
+      double* sf = slot_force + kSlot * static_cast<std::size_t>(mirror[q]);
+      double* st = slot_torque + kSlot * static_cast<std::size_t>(mirror[q]);
       for (int c = 0; c < Dim; ++c) sf[c] = 0.0, spring[Dim * q + c] = 0.0;
       for (int c = 0; c < S; ++c) st[c] = 0.0;
     }
@@ -213,8 +214,8 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
         lopen = i;
       }
       const std::uint32_t q = q_b[k];
-      double* sf = slot_force + Dim * static_cast<std::size_t>(mirror[q]);
-      double* st = slot_torque + S * static_cast<std::size_t>(mirror[q]);
+      double* sf = slot_force + kSlot * static_cast<std::size_t>(mirror[q]);
+      double* st = slot_torque + kSlot * static_cast<std::size_t>(mirror[q]);
       for (int c = 0; c < Dim; ++c) {
         lf[c] += f_b[c][k];
         sf[c] = -f_b[c][k];
@@ -259,8 +260,8 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
       const double rj = 0.5 * diameter[jj];
       const double dij = ri + rj;
       if (r2 >= dij * dij) {  // not touching: the slots are zero and the history ends
-        double* sf = slot_force + Dim * static_cast<std::size_t>(mirror[q]);
-        double* st = slot_torque + S * static_cast<std::size_t>(mirror[q]);
+        double* sf = slot_force + kSlot * static_cast<std::size_t>(mirror[q]);
+        double* st = slot_torque + kSlot * static_cast<std::size_t>(mirror[q]);
         for (int c = 0; c < Dim; ++c) sf[c] = 0.0, spring[Dim * static_cast<std::size_t>(q) + c] = 0.0;
         for (int c = 0; c < S; ++c) st[c] = 0.0;
         continue;

@@ -39,18 +39,21 @@ struct FrictionRows {
   const std::uint32_t* j;
   const std::uint32_t* mirror;
   const std::uint8_t* image;
-  const double* shift;            ///< dim per image code
-  const double* inv_dij;          ///< per pair: 1/D_ij
-  const double* mass;             ///< per pair: m_ij
-  double stiffness;               ///< K
-  double gamma;                   ///< γ
-  double mu;                      ///< μ
-  double dt;                      ///< the time step
-  double* spring;                 ///< dim per pair: u_t, updated (zero for a pair not touching)
-  double* own_force;              ///< dim per grain: Σ F over the grain's own pairs, in pair order
-  double* own_torque;             ///< spin per grain: the same for the torques
-  double* slot_force;             ///< dim per slot: −F (zero for a pair not touching)
-  double* slot_torque;            ///< spin per slot: the partner's torque (zero when not touching)
+  const double* shift;    ///< dim per image code
+  const double* inv_dij;  ///< per pair: 1/D_ij
+  const double* mass;     ///< per pair: m_ij
+  double stiffness;       ///< K
+  double gamma;           ///< γ
+  double mu;              ///< μ
+  double dt;              ///< the time step
+  double* spring;         ///< dim per pair: u_t, updated (zero for a pair not touching)
+  double* own_force;      ///< dim per grain: Σ F over the grain's own pairs, in pair order
+  double* own_torque;     ///< spin per grain: the same for the torques
+  /// −F per slot (zero for a pair not touching), dim doubles per slot for normal_rows.
+  /// For friction_rows a slot is dim + spin doubles, the force and then the partner's
+  /// torque (zero when not touching), and slot_torque is slot_force + dim.
+  double* slot_force;
+  double* slot_torque;
   bool relative_damping = false;  ///< normal_rows: contact.damping = "relative"
   /// friction_rows: one byte per listed pair, 1 when the pair touched at the last
   /// evaluation (or is not known to have been apart then): a pair that was apart has

@@ -235,15 +235,23 @@ class Engine {
   EngineParams p_;
   NeighborLists<D> lists_;
   PackingScratch packing_scratch_;
-  ContactHistory<D, Vec<D>> history_;              // Cundall–Strack u_t, one per contact pair
-  std::vector<Spin<D>> pair_torque_, own_torque_;  // as pair_force_, own_force_ (friction)
-  CarriedArrays<D> carried_;                       // b1, b2, …: re-sorted with the grains
+  ContactHistory<D, Vec<D>> history_;  // Cundall–Strack u_t, one per contact pair
+  std::vector<Spin<D>> own_torque_;    // as own_force_ (friction)
+  /// A slot with friction (Cundall–Strack, asperities): the partner's force and torque in
+  /// one place, so the contact pass writes one place per pair and pass 2 reads one stream.
+  struct FrictionSlot {
+    Vec<D> f;
+    Spin<D> t;
+  };
+  static_assert(sizeof(FrictionSlot) == sizeof(double) * (D + (D == 3 ? 3 : 1)), "friction_rows' slot layout");
+  std::vector<FrictionSlot> pair_ft_;  // one per contact-list slot, with friction
+  CarriedArrays<D> carried_;           // b1, b2, …: re-sorted with the grains
   bool gear_started_ = false;
   // Scratch, rewritten at every force evaluation before it is read, so re-sorts need
   // not carry it: asperity offsets (n per grain), per-grain sums over own pairs.
   std::vector<Vec<D>> asp_off_;                   // asperity offsets, n per grain (Friction::kAsperity)
   std::vector<Vec<D>> asp_unit_;                  // the ring at orientation 0: (cos 2πk/n, sin 2πk/n)
-  std::vector<Vec<D>> pair_force_;                // one per contact-list slot
+  std::vector<Vec<D>> pair_force_;                // one per contact-list slot, frictionless
   std::vector<Vec<D>> own_force_;                 // per grain: the sum over its own pairs
   std::vector<double> pair_inv_dij_, pair_mass_;  // one per contact pair: 1/D_ij, m_ij
   // Cundall–Strack's vector pass: per listed pair, whether it touched at the last

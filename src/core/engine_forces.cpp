@@ -47,15 +47,15 @@ void Engine<D>::compute_forces_with(double kick_h) {
   const double K = p_.normal.stiffness;
   const double gamma = p_.normal.gamma;
   const PairList& list = lists_.contact();
-  pair_force_.resize(list.slots());
+  if constexpr (kFriction)
+    pair_ft_.resize(list.slots());
+  else
+    pair_force_.resize(list.slots());
 
   // Normal contacts, F = [K ξ − γ m_ij (v_i − v_j)·n] n  (MODEL.md §3). Pass 1 over the
   // pairs of each grain i sums F on i and writes −F to j's slot; pass 2 adds the slots.
   own_force_.resize(n);
-  if constexpr (kFriction) {
-    pair_torque_.resize(list.slots());
-    own_torque_.resize(n);
-  }
+  if constexpr (kFriction) own_torque_.resize(n);
   std::vector<Vec<D>>& springs = history_.values();
   // Locals, not members: the pass's stores of doubles may alias any double of the engine,
   // so members read in the loop would be re-read after every store.
@@ -70,7 +70,7 @@ void Engine<D>::compute_forces_with(double kick_h) {
     Spin<D> ti{};
     for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
       const std::uint32_t j = list.j[q];
-      Vec<D>& Fj = pair_force_[list.mirror[q]];
+      Vec<D>& Fj = kFriction ? pair_ft_[list.mirror[q]].f : pair_force_[list.mirror[q]];
       const Vec<D> d = xi_pos - (g_.x[j] + lists_.shift(list.image[q]));
       const double rj = 0.5 * g_.diameter[j];
       const double dij = ri + rj;
@@ -78,7 +78,7 @@ void Engine<D>::compute_forces_with(double kick_h) {
       if (r2 >= dij * dij) {
         Fj = Vec<D>{};
         if constexpr (kFriction) {
-          pair_torque_[list.mirror[q]] = Spin<D>{};
+          pair_ft_[list.mirror[q]].t = Spin<D>{};
           springs[q] = Vec<D>{};  // the history lives as long as the contact
         }
         continue;
@@ -107,7 +107,7 @@ void Engine<D>::compute_forces_with(double kick_h) {
         // Torques (−a_i n) × F^t on i and (a_j n) × (−F^t) = −a_j n × F^t on j.
         const Spin<D> nxf = cross(nrm, Ft);
         ti += nxf * (-ai);
-        pair_torque_[list.mirror[q]] = nxf * (-aj);
+        pair_ft_[list.mirror[q]].t = nxf * (-aj);
       }
       fi += F;
       Fj = -F;
@@ -165,8 +165,8 @@ void Engine<D>::compute_forces_with(double kick_h) {
                             flat(springs),
                             flat(own_force_),
                             flat(own_torque_),
-                            flat(pair_force_),
-                            flat(pair_torque_),
+                            kFriction ? reinterpret_cast<double*>(pair_ft_.data()) : flat(pair_force_),
+                            kFriction ? reinterpret_cast<double*>(pair_ft_.data()) + D : nullptr,
                             kRelativeDamping,
                             touched};
     // The frictionless pass writes the slots of touching pairs only.
@@ -197,12 +197,13 @@ void Engine<D>::compute_forces_with(double kick_h) {
     Vec<D> f = own_force_[i];
     f[Z] -= g_.mass[i] * p_.gravity;
     if (!carried_.external.empty()) f += carried_.external[i];
-    for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) f += pair_force_[k];
     Spin<D> t{};
-    if constexpr (kFriction) {
+    if constexpr (kFriction) {  // two sums in slot order, each in its own register
       t = own_torque_[i];
-      for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) t += pair_torque_[k];
+      for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) f += pair_ft_[k].f, t += pair_ft_[k].t;
       g_.torque[i] = t;
+    } else {
+      for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) f += pair_force_[k];
     }
     if (fluid)
       add_fluid_force(f, g_.vp[i], g_.u_fluid[i], carried_.b1[i], carried_.b2[i], carried_.lift_force[i], g_.lift[i]);
@@ -238,8 +239,7 @@ void Engine<D>::compute_forces_asperity([[maybe_unused]] double kick_h) {
     const int na = p_.asperity.n;
     const double K = p_.normal.stiffness, gamma = p_.normal.gamma;
     const PairList& list = lists_.contact();
-    pair_force_.resize(list.slots());
-    pair_torque_.resize(list.slots());
+    pair_ft_.resize(list.slots());
     own_force_.resize(n);
     own_torque_.resize(n);
     asp_off_.resize(n * static_cast<std::size_t>(na));
@@ -278,8 +278,7 @@ void Engine<D>::compute_forces_asperity([[maybe_unused]] double kick_h) {
         // so the forces are bit for bit those of the full loop (zero slots, nothing added).
         const double reach = p_.asperity.a * (g_.diameter[i] + g_.diameter[j]) + dij;
         if (norm2(d) > reach * reach * (1.0 + 1e-9)) {
-          pair_force_[list.mirror[q]] = fj;
-          pair_torque_[list.mirror[q]] = tj;
+          pair_ft_[list.mirror[q]] = {fj, tj};
           continue;
         }
         for (int k = 0; k < na; ++k) {
@@ -302,8 +301,7 @@ void Engine<D>::compute_forces_asperity([[maybe_unused]] double kick_h) {
             tj -= cross(oj, F);
           }
         }
-        pair_force_[list.mirror[q]] = fj;
-        pair_torque_[list.mirror[q]] = tj;
+        pair_ft_[list.mirror[q]] = {fj, tj};
       }
       own_force_[i] = fi;
       own_torque_[i] = ti;
@@ -317,7 +315,7 @@ void Engine<D>::compute_forces_asperity([[maybe_unused]] double kick_h) {
       Spin<D> t = own_torque_[i];
       f[Z] -= g_.mass[i] * p_.gravity;
       if (!carried_.external.empty()) f += carried_.external[i];
-      for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) f += pair_force_[k], t += pair_torque_[k];
+      for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) f += pair_ft_[k].f, t += pair_ft_[k].t;
       if (fluid)  // drag and lift on the effective disk (MODEL.md §3)
         add_fluid_force(f, g_.vp[i], g_.u_fluid[i], carried_.b1[i], carried_.b2[i], carried_.lift_force[i], g_.lift[i]);
       carried_.floor_touch[i] = 0;

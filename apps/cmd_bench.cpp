@@ -110,7 +110,7 @@ int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
   Engine<D> e = build_engine<D>(p, a.threads);
   while (e.time() < a.settle) e.step();
   std::vector<double> rates;
-  const long steps0 = e.steps(), builds0 = e.lists().builds();
+  const long steps0 = e.steps(), builds0 = e.lists().builds(), takes0 = e.near_rows().takes();
   const long scheduled0 = e.phi_refreshes() + e.phi_skips(), refreshed0 = e.phi_grains_refreshed();
   const std::array<long, 2> choice0{e.contact_choice().runs(0), e.contact_choice().runs(1)};
   for (int r = 0; r < a.repeats; ++r) {
@@ -128,6 +128,10 @@ int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
   // rebuild costs about as much as tens of steps (docs/PERFORMANCE.md).
   const double steps_per_build =
       static_cast<double>(e.steps() - steps0) / static_cast<double>(std::max(1L, e.lists().builds() - builds0));
+  // How often the near rows were taken again (run.near_skin; each take costs about one
+  // contact pass over the whole list).
+  const double steps_per_take =
+      static_cast<double>(e.steps() - steps0) / static_cast<double>(std::max(1L, e.near_rows().takes() - takes0));
   // The share of the scheduled φ work done: grains refreshed over grains × scheduled
   // refreshes (1 without fluid.phi_skip; below 1 where refreshes or grains are skipped).
   const long scheduled = e.phi_refreshes() + e.phi_skips() - scheduled0;
@@ -146,6 +150,10 @@ int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
       {"contact_kernel", contact_kernel_name(e, p.engine, choice0)},
       {"steps_per_list_build", steps_per_build},
       {"contact_pairs_per_grain", static_cast<double>(e.lists().contact().pairs()) / static_cast<double>(plan.n)},
+      {"steps_per_near_take", steps_per_take},
+      {"near_pairs_per_grain",
+       static_cast<double>(e.near_rows().whole() ? e.lists().contact().pairs() : e.near_rows().list().pairs()) /
+           static_cast<double>(plan.n)},
       {"phi_work_fraction", phi_work}};
   out << j.dump() << "\n";
   return 0;

@@ -19,7 +19,7 @@ function(sedonset_test name label)
 endfunction()
 
 sedonset_test(test_unit unit
-  core/test_contact_law.cpp core/test_grains.cpp core/test_one_grain_forces.cpp core/test_neighbor_list.cpp core/test_asperity.cpp core/test_rng.cpp core/test_contact_history.cpp core/test_kernel_choice.cpp
+  core/test_contact_law.cpp core/test_grains.cpp core/test_one_grain_forces.cpp core/test_neighbor_list.cpp core/test_asperity.cpp core/test_rng.cpp core/test_contact_history.cpp core/test_kernel_choice.cpp core/test_near_rows.cpp
   fluid/test_geometry.cpp core/test_packing.cpp core/test_packing_moved.cpp fluid/test_fluid_params.cpp
   protocol/test_lattice.cpp protocol/test_observables.cpp
   io/test_config.cpp io/test_files.cpp

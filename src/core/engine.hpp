@@ -15,6 +15,7 @@
 #include "core/contact_simd.hpp"
 #include "core/grains.hpp"
 #include "core/kernel_choice.hpp"
+#include "core/near_list.hpp"
 #include "core/neighbor_list.hpp"
 #include "core/packing.hpp"
 #include "core/state_io.hpp"
@@ -61,8 +62,13 @@ struct EngineParams {
   bool floor = true;
   double skin = 0.3;      ///< neighbor-list skin, D
   int sort_interval = 8;  ///< list builds between spatial re-sorts of the grains (0: never)
-  double d_large = 1.0;   ///< largest grain diameter: sets the probe radius and cut-offs
-  int threads = 1;        ///< OpenMP threads per engine; results do not depend on it
+  /// The frictionless contact pass tests only the pairs within D_ij + a margin of at
+  /// least near_skin (at most skin), adapted to the bed's speed, taken again when a
+  /// grain has moved half the margin (core/near_list.hpp): numerics only, the same bits
+  /// for any value; 0: every listed pair at every evaluation.
+  double near_skin = 0.02;
+  double d_large = 1.0;  ///< largest grain diameter: sets the probe radius and cut-offs
+  int threads = 1;       ///< OpenMP threads per engine; results do not depend on it
   /// contact.damping = "relative": −γ m_ij (v_i − v_j), the whole relative velocity,
   /// instead of its normal part (frictionless grains only; no torque, as they do not spin).
   bool relative_damping = false;
@@ -146,6 +152,8 @@ class Engine {
   const Box<D>& box() const { return box_; }
   const EngineParams& params() const { return p_; }
   const NeighborLists<D>& lists() const { return lists_; }
+  /// The frictionless contact pass's near rows (run.near_skin; never taken with friction).
+  const NearRows<D>& near_rows() const { return near_; }
   /// Spatial re-sorts done so far (run.sort_interval).
   long sorts() const { return sorts_; }
   /// The timed choice of the frictionless contact pass (kernel 0 scalar, 1 vector; only
@@ -245,7 +253,12 @@ class Engine {
   };
   static_assert(sizeof(FrictionSlot) == sizeof(double) * (D + (D == 3 ? 3 : 1)), "friction_rows' slot layout");
   std::vector<FrictionSlot> pair_ft_;  // one per contact-list slot, with friction
-  CarriedArrays<D> carried_;           // b1, b2, …: re-sorted with the grains
+  NearRows<D> near_;                   // the pairs that the frictionless contact pass tests
+  // max_i |x_i − x_i at the near rows' take|², from step_verlet's pass over the grains,
+  // for the next force evaluation only (−1: not taken, the evaluation finds it itself).
+  double near_moved2_ = -1.0;
+  std::vector<double> near_scratch_;  // step_verlet's per-thread maxima
+  CarriedArrays<D> carried_;          // b1, b2, …: re-sorted with the grains
   bool gear_started_ = false;
   // Scratch, rewritten at every force evaluation before it is read, so re-sorts need
   // not carry it: asperity offsets (n per grain), per-grain sums over own pairs.

@@ -46,7 +46,25 @@ void Engine<D>::compute_forces_with(double kick_h) {
   const std::size_t n = g_.size();
   const double K = p_.normal.stiffness;
   const double gamma = p_.normal.gamma;
-  const PairList& list = lists_.contact();
+  const PairList& full = lists_.contact();
+  std::vector<Vec<D>>& springs = history_.values();
+  // Frictionless grains pass over the near rows (core/near_list.hpp), with their own
+  // slots and per-pair constants; Cundall–Strack over the whole list (its springs and
+  // flags are kept per list pair).
+  const bool near = !kFriction && p_.near_skin > 0.0;
+  if (near) {
+    // max_i |x_i − x_at_i|²: from step_verlet's pass when it took it, else a pass here
+    // (needed only while the rows are not the whole list, and at a take).
+    double moved2 = near_moved2_;
+    near_moved2_ = -1.0;
+    const auto measure = [&] { return parallel_max(team_, n, [&](std::size_t i) { return near_.moved2(g_, i); }); };
+    if (moved2 < 0.0 && !near_.whole()) moved2 = measure();
+    if (!near_.valid(full, n, moved2))
+      near_.take(full, lists_, g_, pair_inv_dij_, pair_mass_, p_.near_skin, p_.skin, steps_,
+                 moved2 < 0.0 ? measure() : moved2, team_);
+  }
+  const bool thin = near && !near_.whole();
+  const PairList& list = thin ? near_.list() : full;
   if constexpr (kFriction)
     pair_ft_.resize(list.slots());
   else
@@ -56,12 +74,11 @@ void Engine<D>::compute_forces_with(double kick_h) {
   // pairs of each grain i sums F on i and writes −F to j's slot; pass 2 adds the slots.
   own_force_.resize(n);
   if constexpr (kFriction) own_torque_.resize(n);
-  std::vector<Vec<D>>& springs = history_.values();
   // Locals, not members: the pass's stores of doubles may alias any double of the engine,
   // so members read in the loop would be re-read after every store.
   const NormalLaw law = p_.normal;
-  const double* const inv_dij = pair_inv_dij_.data();
-  const double* const pair_mass = pair_mass_.data();
+  const double* const inv_dij = thin ? near_.inv_dij().data() : pair_inv_dij_.data();
+  const double* const pair_mass = thin ? near_.mass().data() : pair_mass_.data();
   const auto scalar_pass = [&](std::size_t i) {
     const Vec<D> xi_pos = g_.x[i];
     const double ri = 0.5 * g_.diameter[i];
@@ -156,8 +173,8 @@ void Engine<D>::compute_forces_with(double kick_h) {
                             list.mirror.data(),
                             list.image.data(),
                             lists_.shift(0).c,
-                            pair_inv_dij_.data(),
-                            pair_mass_.data(),
+                            inv_dij,
+                            pair_mass,
                             K,
                             gamma,
                             p_.tangential.mu,

@@ -127,6 +127,10 @@ class NeighborLists {
     }
   }
 
+  /// Fills row and mirror of a freshly filled half list (this one's, or a sub-list of
+  /// it, core/near_list.hpp) and gives it a new stamp.
+  void index_rows(PairList& l);
+
   /// Every pair from a list, as sorted keys with i ≤ j (for tests).
   std::vector<PairKey> keys(const PairList& list) const;
 
@@ -149,8 +153,6 @@ class NeighborLists {
   /// Checks lists just loaded for n grains and rebuilds their slots (row, mirror: a
   /// function of start and j); returns what is wrong ("" when nothing is).
   std::string after_load(std::size_t n);
-  /// Fills row and mirror of a freshly built half list.
-  void index_rows(PairList& l);
 
   double contact_cut_, probe_cut_, skin_;
   int threads_ = 1;

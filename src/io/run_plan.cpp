@@ -192,6 +192,7 @@ PlanResult make_plan(Config cfg) {
   p.engine.gravity = cfg.real("system.gravity");
   p.engine.floor = cfg.flag("system.floor");
   p.engine.skin = cfg.real("run.skin");
+  p.engine.near_skin = cfg.real("run.near_skin");
   p.engine.sort_interval = static_cast<int>(cfg.integer("run.sort_interval"));
   p.engine.d_large = p.sizes.large;
 

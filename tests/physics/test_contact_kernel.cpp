@@ -26,30 +26,41 @@ std::size_t bits_differ(const std::vector<T>& a, const std::vector<T>& b) {
   return n;
 }
 
-/// A dense, jittered lattice of two sizes (1.0 and 1.25 D) with random velocities and
-/// spins, overlapping at the start, in a periodic box narrow enough that grains near its
-/// sides touch images of grains across it; `layers` deep.
+/// A jittered lattice (spacing 1.02 D, jitter ± jitter/2) of two sizes, small and large
+/// at random, with random velocities (± speed/2 per component) and spins (± spin/2), in
+/// a periodic box narrow enough that grains near its sides touch images of grains across
+/// it; `layers` deep.
+struct LatticeBed {
+  double small, large, jitter, speed, spin;
+};
 template <int D>
-Grains<D> spinning_bed(int side, int layers, Rng& rng) {
+Grains<D> lattice_bed(int side, int layers, Rng& rng, const LatticeBed& b) {
   Grains<D> g;
-  const double a = 1.02;  // lattice spacing: big grains overlap their neighbours
+  const double a = 1.02;
   const int ny = D == 3 ? side : 1;
   for (int iz = 0; iz < layers; ++iz)
     for (int iy = 0; iy < ny; ++iy)
       for (int ix = 0; ix < side; ++ix) {
-        const double d = rng.uniform() < 0.5 ? 1.0 : 1.25;
+        const bool large = rng.uniform() >= 0.5;
         Vec<D> p{};
-        p[0] = a * (ix + 0.5) + 0.1 * (rng.uniform() - 0.5);
-        if constexpr (D == 3) p[1] = a * (iy + 0.5) + 0.1 * (rng.uniform() - 0.5);
-        p[kZ<D>] = 0.55 + a * iz + 0.1 * (rng.uniform() - 0.5);
-        g.add(p, d, d > 1.1 ? Species::kLarge : Species::kSmall);
-        for (int k = 0; k < D; ++k) g.v.back()[k] = rng.uniform() - 0.5;
+        p[0] = a * (ix + 0.5) + b.jitter * (rng.uniform() - 0.5);
+        if constexpr (D == 3) p[1] = a * (iy + 0.5) + b.jitter * (rng.uniform() - 0.5);
+        p[kZ<D>] = 0.55 + a * iz + b.jitter * (rng.uniform() - 0.5);
+        g.add(p, large ? b.large : b.small, large ? Species::kLarge : Species::kSmall);
+        for (int k = 0; k < D; ++k) g.v.back()[k] = b.speed * (rng.uniform() - 0.5);
         if constexpr (D == 3)
-          for (int k = 0; k < 3; ++k) g.omega.back()[k] = 4.0 * (rng.uniform() - 0.5);
+          for (int k = 0; k < 3; ++k) g.omega.back()[k] = b.spin * (rng.uniform() - 0.5);
         else
-          g.omega.back() = 4.0 * (rng.uniform() - 0.5);
+          g.omega.back() = b.spin * (rng.uniform() - 0.5);
       }
   return g;
+}
+
+/// Dense and fast: sizes 1.0 and 1.25 D, so big grains overlap their neighbours at the
+/// start, velocities ± 0.5 and spins ± 2.
+template <int D>
+Grains<D> spinning_bed(int side, int layers, Rng& rng) {
+  return lattice_bed<D>(side, layers, rng, {1.0, 1.25, 0.1, 1.0, 4.0});
 }
 
 struct Case {
@@ -204,6 +215,77 @@ TEST(ContactKernelBits, CundallStrackVectorPassAfterScalarEvaluations) {
   EXPECT_EQ(bits_differ(mixed.tangential_springs(), ref.tangential_springs()), 0u);
   EXPECT_GT(norm(mixed.grains().omega[1]), 0.0);  // the spring acted on the second grain
 }
+
+/// The frictionless pass over the near rows (run.near_skin, core/near_list.hpp) against
+/// the whole list (near_skin = 0) on the scalar reference: the same bits at any floor of
+/// the margin, on either pass, while the bed settles from a fast start (wide margins,
+/// then thin ones) and its rows are taken again many times.
+/// Sizes 0.9 and 1.0 D, a few pairs touching, slow velocities: it settles under
+/// gravity, first faster, then slower.
+template <int D>
+Grains<D> creeping_bed(int side, int layers, Rng& rng) {
+  return lattice_bed<D>(side, layers, rng, {0.9, 1.0, 0.04, 0.05, 0.0});
+}
+
+template <int D>
+void compare_near_rows(const Case& c) {
+  Rng rng(23 + c.dim);
+  const int side = c.threads > 1 ? (D == 3 ? 13 : 100) : (D == 3 ? 6 : 20);
+  const Grains<D> g = creeping_bed<D>(side, D == 3 ? 8 : 12, rng);
+  const Box<D> box = testkit::cube<D>(1.02 * side);
+  EngineParams p = case_params(c);
+  p.contact_kernel = ContactKernel::kScalar;
+  p.near_skin = 0.0;
+  EngineParams pv = p, ps = p, pa = p;
+  pv.contact_kernel = ContactKernel::kVector, pv.near_skin = 0.02;
+  ps.near_skin = 0.01;
+  pa.contact_kernel = ContactKernel::kAuto, pa.near_skin = 0.1;
+  pa.contact_choice = {20, 30, 40, 60};
+  Engine<D> ref(g, box, p), vec(g, box, pv), sca(g, box, ps), aut(g, box, pa);
+  int thin = 0;  // evaluations on rows thinner than the list
+  for (int k = 0; k < 1500; ++k) {
+    ref.step(), vec.step(), sca.step(), aut.step();
+    thin += vec.near_rows().whole() ? 0 : 1;
+  }
+  for (const Engine<D>* e : {&vec, &sca, &aut}) {
+    EXPECT_EQ(bits_differ(e->grains().x, ref.grains().x), 0u);
+    EXPECT_EQ(bits_differ(e->grains().v, ref.grains().v), 0u);
+    EXPECT_EQ(bits_differ(e->grains().f, ref.grains().f), 0u);
+    EXPECT_EQ(e->max_overlap(), ref.max_overlap());
+  }
+  // Not vacuous: thin rows carried most evaluations, were taken again and again, and
+  // left out pairs of the list.
+  EXPECT_GT(thin, 1000);
+  EXPECT_GT(vec.near_rows().takes(), 10);
+  EXPECT_GT(vec.near_rows().takes(), 2 * vec.lists().builds());
+  EXPECT_GT(ref.max_overlap(), 0.0);
+  if (!vec.near_rows().whole()) {
+    EXPECT_LT(vec.near_rows().list().pairs(), vec.lists().contact().pairs());
+  }
+}
+
+class NearRowsBits : public ::testing::TestWithParam<Case> {};
+
+TEST_P(NearRowsBits, NearRowsGiveTheWholeListsBits) {
+  const Case c = GetParam();
+  if (c.dim == 2)
+    compare_near_rows<2>(c);
+  else
+    compare_near_rows<3>(c);
+}
+
+INSTANTIATE_TEST_SUITE_P(Beds, NearRowsBits,
+                         ::testing::Values(Case{3, Integrator::kVerlet, 0.0, 1, Friction::kNone},
+                                           Case{2, Integrator::kVerlet, 0.0, 1, Friction::kNone},
+                                           Case{3, Integrator::kGear6, 0.0, 1, Friction::kNone},
+                                           Case{3, Integrator::kVerlet, 0.0, 2, Friction::kNone},
+                                           Case{2, Integrator::kVerlet, 0.0, 1, Friction::kNone, true}),
+                         [](const auto& p) {
+                           const Case& c = p.param;
+                           return std::to_string(c.dim) + "D" +
+                                  (c.integrator == Integrator::kGear6 ? "Gear6" : "Verlet") +
+                                  (c.relative_damping ? "Relative" : "") + "_" + std::to_string(c.threads) + "Threads";
+                         });
 
 INSTANTIATE_TEST_SUITE_P(Beds, ContactKernelBits,
                          ::testing::Values(Case{3, Integrator::kVerlet, 0.5, 1}, Case{3, Integrator::kVerlet, 0.05, 1},

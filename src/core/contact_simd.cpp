@@ -78,6 +78,9 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
   const double* const inv_dij_p = r.inv_dij;
   const double* const mass = r.mass;
   double* const spring = r.spring;
+  const std::uint32_t* const spring_q = r.spring_q;
+  // A pair's spring: the list pair's own when the rows are a sub-list (near rows).
+  const auto spring_of = [spring_q](std::size_t q) -> std::size_t { return spring_q ? spring_q[q] : q; };
   double* const own_force = r.own_force;
   double* const own_torque = r.own_torque;
   double* const slot_force = r.slot_force;
@@ -105,7 +108,8 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
       const std::size_t q = gone_b[k];
       double* sf = slot_force + kSlot * static_cast<std::size_t>(mirror[q]);
       double* st = slot_torque + kSlot * static_cast<std::size_t>(mirror[q]);
-      for (int c = 0; c < Dim; ++c) sf[c] = 0.0, spring[Dim * q + c] = 0.0;
+      const std::size_t u = spring_of(q);
+      for (int c = 0; c < Dim; ++c) sf[c] = 0.0, spring[Dim * u + c] = 0.0;
       for (int c = 0; c < S; ++c) st[c] = 0.0;
     }
     // The rest of each touching pair's data, in a loop without branches.
@@ -113,7 +117,7 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
       const std::size_t i = i_b[k], jj = j_b[k], q = q_b[k];
       for (int c = 0; c < Dim; ++c) {
         dv_b[c][k] = vp[Dim * i + c] - vp[Dim * jj + c];
-        u_b[c][k] = spring[Dim * q + c];
+        u_b[c][k] = spring[Dim * spring_of(q) + c];
       }
       for (int c = 0; c < S; ++c) wi_b[c][k] = wp[S * i + c], wj_b[c][k] = wp[S * jj + c];
       ri_b[k] = 0.5 * diameter[i], rj_b[k] = 0.5 * diameter[jj], inv_b[k] = inv_dij_p[q], m_b[k] = mass[q];
@@ -219,7 +223,7 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
       for (int c = 0; c < Dim; ++c) {
         lf[c] += f_b[c][k];
         sf[c] = -f_b[c][k];
-        spring[Dim * static_cast<std::size_t>(q) + c] = u_b[c][k];
+        spring[Dim * spring_of(q) + c] = u_b[c][k];
       }
       for (int c = 0; c < S; ++c) lt[c] += ti_b[c][k], st[c] = tj_b[c][k];
     }
@@ -262,7 +266,8 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
       if (r2 >= dij * dij) {  // not touching: the slots are zero and the history ends
         double* sf = slot_force + kSlot * static_cast<std::size_t>(mirror[q]);
         double* st = slot_torque + kSlot * static_cast<std::size_t>(mirror[q]);
-        for (int c = 0; c < Dim; ++c) sf[c] = 0.0, spring[Dim * static_cast<std::size_t>(q) + c] = 0.0;
+        const std::size_t u = spring_of(q);
+        for (int c = 0; c < Dim; ++c) sf[c] = 0.0, spring[Dim * u + c] = 0.0;
         for (int c = 0; c < S; ++c) st[c] = 0.0;
         continue;
       }

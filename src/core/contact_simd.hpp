@@ -47,8 +47,11 @@ struct FrictionRows {
   double mu;              ///< μ
   double dt;              ///< the time step
   double* spring;         ///< dim per pair: u_t, updated (zero for a pair not touching)
-  double* own_force;      ///< dim per grain: Σ F over the grain's own pairs, in pair order
-  double* own_torque;     ///< spin per grain: the same for the torques
+  /// When the rows are a sub-list of the contact list (its near rows): per pair of the
+  /// rows, the index of its spring (its list pair). Null: the rows' own index.
+  const std::uint32_t* spring_q;
+  double* own_force;   ///< dim per grain: Σ F over the grain's own pairs, in pair order
+  double* own_torque;  ///< spin per grain: the same for the torques
   /// −F per slot (zero for a pair not touching), dim doubles per slot for normal_rows.
   /// For friction_rows a slot is dim + spin doubles, the force and then the partner's
   /// torque (zero when not touching), and slot_torque is slot_force + dim.

@@ -261,8 +261,8 @@ void Engine<D>::step_verlet() {
   // moved since the lists were built.
   const std::vector<Vec<D>>& x_build = lists_.x_build();
   const bool built = x_build.size() == n;
-  // And how far since the contact pass's near rows were taken (frictionless grains).
-  const bool near = p_.near_skin > 0.0 && p_.friction == Friction::kNone && !near_.whole();
+  // And how far since the contact pass's near rows were taken (round grains).
+  const bool near = p_.near_skin > 0.0 && p_.friction != Friction::kAsperity && !near_.whole();
   double near_moved2 = 0.0;
   const auto verlet = [&](std::size_t i) SEDONSET_INLINE {
     const Vec<D> a = g_.f[i] * (h * g_.inv_mass[i]);

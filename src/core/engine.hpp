@@ -62,7 +62,7 @@ struct EngineParams {
   bool floor = true;
   double skin = 0.3;      ///< neighbor-list skin, D
   int sort_interval = 8;  ///< list builds between spatial re-sorts of the grains (0: never)
-  /// The frictionless contact pass tests only the pairs within D_ij + a margin of at
+  /// The contact pass (round grains) tests only the pairs within D_ij + a margin of at
   /// least near_skin (at most skin), adapted to the bed's speed, taken again when a
   /// grain has moved half the margin (core/near_list.hpp): numerics only, the same bits
   /// for any value; 0: every listed pair at every evaluation.
@@ -152,7 +152,7 @@ class Engine {
   const Box<D>& box() const { return box_; }
   const EngineParams& params() const { return p_; }
   const NeighborLists<D>& lists() const { return lists_; }
-  /// The frictionless contact pass's near rows (run.near_skin; never taken with friction).
+  /// The contact pass's near rows (run.near_skin; never taken for asperity clusters).
   const NearRows<D>& near_rows() const { return near_; }
   /// Spatial re-sorts done so far (run.sort_interval).
   long sorts() const { return sorts_; }
@@ -253,7 +253,7 @@ class Engine {
   };
   static_assert(sizeof(FrictionSlot) == sizeof(double) * (D + (D == 3 ? 3 : 1)), "friction_rows' slot layout");
   std::vector<FrictionSlot> pair_ft_;  // one per contact-list slot, with friction
-  NearRows<D> near_;                   // the pairs that the frictionless contact pass tests
+  NearRows<D> near_;                   // the pairs that the contact pass tests (round grains)
   // max_i |x_i − x_i at the near rows' take|², from step_verlet's pass over the grains,
   // for the next force evaluation only (−1: not taken, the evaluation finds it itself).
   double near_moved2_ = -1.0;

@@ -48,10 +48,10 @@ void Engine<D>::compute_forces_with(double kick_h) {
   const double gamma = p_.normal.gamma;
   const PairList& full = lists_.contact();
   std::vector<Vec<D>>& springs = history_.values();
-  // Frictionless grains pass over the near rows (core/near_list.hpp), with their own
-  // slots and per-pair constants; Cundall–Strack over the whole list (its springs and
-  // flags are kept per list pair).
-  const bool near = !kFriction && p_.near_skin > 0.0;
+  // The pass goes over the near rows (core/near_list.hpp), with their own slots and
+  // per-pair constants. A Cundall–Strack spring stays with its list pair, and the spring
+  // of a pair the rows leave out is zeroed at the take, as a pass over it would (apart).
+  const bool near = p_.near_skin > 0.0;
   if (near) {
     // max_i |x_i − x_at_i|²: from step_verlet's pass when it took it, else a pass here
     // (needed only while the rows are not the whole list, and at a take).
@@ -61,7 +61,9 @@ void Engine<D>::compute_forces_with(double kick_h) {
     if (moved2 < 0.0 && !near_.whole()) moved2 = measure();
     if (!near_.valid(full, n, moved2))
       near_.take(full, lists_, g_, pair_inv_dij_, pair_mass_, p_.near_skin, p_.skin, steps_,
-                 moved2 < 0.0 ? measure() : moved2, team_);
+                 moved2 < 0.0 ? measure() : moved2, team_, [&]([[maybe_unused]] std::uint32_t q) {
+                   if constexpr (kFriction) springs[q] = Vec<D>{};
+                 });
   }
   const bool thin = near && !near_.whole();
   const PairList& list = thin ? near_.list() : full;
@@ -79,6 +81,8 @@ void Engine<D>::compute_forces_with(double kick_h) {
   const NormalLaw law = p_.normal;
   const double* const inv_dij = thin ? near_.inv_dij().data() : pair_inv_dij_.data();
   const double* const pair_mass = thin ? near_.mass().data() : pair_mass_.data();
+  const std::uint32_t* const spring_q = thin ? near_.q().data() : nullptr;
+  const auto spring_of = [spring_q](std::uint32_t q) { return spring_q ? spring_q[q] : q; };
   const auto scalar_pass = [&](std::size_t i) {
     const Vec<D> xi_pos = g_.x[i];
     const double ri = 0.5 * g_.diameter[i];
@@ -96,7 +100,7 @@ void Engine<D>::compute_forces_with(double kick_h) {
         Fj = Vec<D>{};
         if constexpr (kFriction) {
           pair_ft_[list.mirror[q]].t = Spin<D>{};
-          springs[q] = Vec<D>{};  // the history lives as long as the contact
+          springs[spring_of(q)] = Vec<D>{};  // the history lives as long as the contact
         }
         continue;
       }
@@ -119,7 +123,7 @@ void Engine<D>::compute_forces_with(double kick_h) {
         const Vec<D> vc = dv - spin_cross(carried_.wp[i] * ai + carried_.wp[j] * aj, nrm);
         const Vec<D> vt = vc - nrm * dot(vc, nrm);
         const double k_t = TangentialLaw::stiffness(K, inv_dij[q]);
-        const Vec<D> Ft = p_.tangential.update(springs[q], nrm, vt, p_.dt, k_t, K * std::max(xi, 0.0));
+        const Vec<D> Ft = p_.tangential.update(springs[spring_of(q)], nrm, vt, p_.dt, k_t, K * std::max(xi, 0.0));
         F += Ft;
         // Torques (−a_i n) × F^t on i and (a_j n) × (−F^t) = −a_j n × F^t on j.
         const Spin<D> nxf = cross(nrm, Ft);
@@ -180,6 +184,7 @@ void Engine<D>::compute_forces_with(double kick_h) {
                             p_.tangential.mu,
                             p_.dt,
                             flat(springs),
+                            spring_q,
                             flat(own_force_),
                             flat(own_torque_),
                             kFriction ? reinterpret_cast<double*>(pair_ft_.data()) : flat(pair_force_),

@@ -30,9 +30,11 @@ namespace sedonset {
 template <int D>
 class NearRows {
  public:
-  /// The near rows as a half list with slots (PairList), and per near pair the contact
-  /// list's 1/D_ij and m_ij of that pair.
+  /// The near rows as a half list with slots (PairList), and per near pair its index in
+  /// the contact list (where its Cundall–Strack spring is kept) and the list's 1/D_ij
+  /// and m_ij of that pair.
   const PairList& list() const { return rows_; }
+  const std::vector<std::uint32_t>& q() const { return q_; }
   const std::vector<double>& inv_dij() const { return inv_dij_; }
   const std::vector<double>& mass() const { return mass_; }
 
@@ -56,14 +58,17 @@ class NearRows {
   static constexpr double kStepsPerTake = 50.0;
 
   /// Takes the rows of `list` (shifts from `lists`, its per-pair constants inv_dij and
-  /// mass) at step `step`, given moved2 as for valid(). The margin adapts to the bed's
-  /// motion: the fastest grain's speed since the last take (its displacement over the
-  /// steps between) sets the margin that would last kStepsPerTake steps at that speed,
-  /// kept within [floor, ceiling]. A settled bed gets the floor, thin rows that last
-  /// long; a fast one rows close to the whole list, taken about as often as it is
-  /// rebuilt. floor = 0: the whole list, always.
+  /// mass) at step `step`, given moved2 as for valid(), and calls left_out(q) for each
+  /// pair of the list that the rows leave out. The margin adapts to the bed's motion:
+  /// the fastest grain's speed since the last take (its displacement over the steps
+  /// between) sets the margin that would last kStepsPerTake steps at that speed, kept
+  /// within [floor, ceiling]. A settled bed gets the floor, thin rows that last long; a
+  /// fast one the ceiling, the whole list, taken again only when the list is rebuilt.
+  /// floor = 0: the whole list, always.
+  template <class LeftOut>
   void take(const PairList& list, NeighborLists<D>& lists, const Grains<D>& g, const std::vector<double>& inv_dij,
-            const std::vector<double>& mass, double floor, double ceiling, long step, double moved2, int team) {
+            const std::vector<double>& mass, double floor, double ceiling, long step, double moved2, int team,
+            LeftOut&& left_out) {
     const double steps = static_cast<double>(std::max(1L, step - step_at_));
     const double wanted = takes_ == 0 ? floor : 2.0 * std::sqrt(moved2) / steps * kStepsPerTake;
     margin_ = std::clamp(wanted, floor, std::max(floor, ceiling));
@@ -88,12 +93,15 @@ class NearRows {
     });
     for (std::size_t i = 0; i < n; ++i) rows_.start[i + 1] += rows_.start[i];
     const std::size_t m = rows_.start[n];
-    rows_.j.resize(m), rows_.image.resize(m), inv_dij_.resize(m), mass_.resize(m);
+    rows_.j.resize(m), rows_.image.resize(m), q_.resize(m), inv_dij_.resize(m), mass_.resize(m);
     parallel_for(team, n, [&](std::size_t i) {
       std::uint32_t k = rows_.start[i];
       for (std::uint32_t p = list.start[i]; p < list.start[i + 1]; ++p) {
-        if (!near(i, p)) continue;
-        rows_.j[k] = list.j[p], rows_.image[k] = list.image[p];
+        if (!near(i, p)) {
+          left_out(p);
+          continue;
+        }
+        rows_.j[k] = list.j[p], rows_.image[k] = list.image[p], q_[k] = p;
         inv_dij_[k] = inv_dij[p], mass_[k] = mass[p];
         ++k;
       }
@@ -107,6 +115,7 @@ class NearRows {
 
  private:
   PairList rows_;
+  std::vector<std::uint32_t> q_;
   std::vector<double> inv_dij_, mass_;
   std::vector<Vec<D>> x_at_;
   std::uint64_t stamp_ = 0;  // the stamp of the list they were taken from (0: none)

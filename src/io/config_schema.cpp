@@ -185,7 +185,7 @@ const std::vector<KeySpec>& schema() {
       real1("run.v_init", 0.05, 0.0, 10.0, false, false, "sqrt(g'D)", "spread of the initial random velocities"),
       real1("run.skin", 0.3, 0.01, 5.0, false, false, "D", "neighbor-list skin (numerics only)"),
       real1("run.near_skin", 0.02, 0.0, 5.0, false, false, "D",
-            "frictionless grains: the contact pass tests only the listed pairs within D_ij + a margin of at least "
+            "round grains: the contact pass tests only the listed pairs within D_ij + a margin of at least "
             "this, adapted to the bed's speed (numerics only: the same bits for any value; 0 = every listed pair)"),
       integer("run.sort_interval", 8, 0, 1e6, "builds",
               "neighbor-list builds between spatial re-sorts of the grains (0: never; numerics only)"),

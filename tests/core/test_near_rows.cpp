@@ -45,7 +45,9 @@ TEST(NearRows, AreTheListedPairsWithinTheMarginInRowOrder) {
   NearRowsFixture f;
   NearRows<3> near;
   const double margin = 0.05;
-  near.take(f.lists.contact(), f.lists, f.g, f.inv_dij, f.mass, margin, 0.3, 0, 0.0, 1);
+  std::vector<int> left_out(f.lists.contact().pairs(), 0);
+  near.take(f.lists.contact(), f.lists, f.g, f.inv_dij, f.mass, margin, 0.3, 0, 0.0, 1,
+            [&](std::uint32_t q) { ++left_out[q]; });
   ASSERT_FALSE(near.whole());
   EXPECT_DOUBLE_EQ(near.margin(), margin);  // the first take: the floor
   const PairList& l = f.lists.contact();
@@ -55,11 +57,16 @@ TEST(NearRows, AreTheListedPairsWithinTheMarginInRowOrder) {
     std::uint32_t p = r.start[i];
     for (std::uint32_t q = l.start[i]; q < l.start[i + 1]; ++q) {
       const double dij = 0.5 * (f.g.diameter[i] + f.g.diameter[l.j[q]]);
-      if (f.distance(i, l.j[q], l.image[q]) >= dij + margin) continue;
+      if (f.distance(i, l.j[q], l.image[q]) >= dij + margin) {
+        EXPECT_EQ(left_out[q], 1) << "a pair left out is reported once";
+        continue;
+      }
+      EXPECT_EQ(left_out[q], 0);
       // The next near pair of the row is this one, with this pair's constants.
       ASSERT_LT(p, r.start[i + 1]);
       EXPECT_EQ(r.j[p], l.j[q]);
       EXPECT_EQ(r.image[p], l.image[q]);
+      EXPECT_EQ(near.q()[p], q);
       EXPECT_EQ(near.inv_dij()[p], f.inv_dij[q]);
       EXPECT_EQ(near.mass()[p], f.mass[q]);
       ++p, ++kept;
@@ -83,7 +90,7 @@ TEST(NearRows, HoldUntilAGrainHasMovedHalfTheMargin) {
   NearRows<3> near;
   const double margin = 0.04;
   const PairList& l = f.lists.contact();
-  near.take(l, f.lists, f.g, f.inv_dij, f.mass, margin, 0.3, 0, 0.0, 1);
+  near.take(l, f.lists, f.g, f.inv_dij, f.mass, margin, 0.3, 0, 0.0, 1, [](std::uint32_t) {});
   auto moved2 = [&] {
     double m = 0.0;
     for (std::size_t i = 0; i < f.g.size(); ++i) m = std::max(m, near.moved2(f.g, i));
@@ -107,7 +114,7 @@ TEST(NearRows, MarginFollowsTheFastestGrainsSpeed) {
   const PairList& l = f.lists.contact();
   const double floor = 0.02, ceiling = 0.3;
   auto take = [&](long step, double moved) {
-    near.take(l, f.lists, f.g, f.inv_dij, f.mass, floor, ceiling, step, moved * moved, 1);
+    near.take(l, f.lists, f.g, f.inv_dij, f.mass, floor, ceiling, step, moved * moved, 1, [](std::uint32_t) {});
   };
   take(0, 0.0);
   EXPECT_DOUBLE_EQ(near.margin(), floor);
@@ -127,7 +134,7 @@ TEST(NearRows, MarginFollowsTheFastestGrainsSpeed) {
   EXPECT_EQ(near.takes(), 4);
   // A floor of 0: always the whole list.
   NearRows<3> all;
-  all.take(l, f.lists, f.g, f.inv_dij, f.mass, 0.0, ceiling, 0, 0.0, 1);
+  all.take(l, f.lists, f.g, f.inv_dij, f.mass, 0.0, ceiling, 0, 0.0, 1, [](std::uint32_t) {});
   EXPECT_TRUE(all.whole());
 }
 

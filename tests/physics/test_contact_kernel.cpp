@@ -216,10 +216,11 @@ TEST(ContactKernelBits, CundallStrackVectorPassAfterScalarEvaluations) {
   EXPECT_GT(norm(mixed.grains().omega[1]), 0.0);  // the spring acted on the second grain
 }
 
-/// The frictionless pass over the near rows (run.near_skin, core/near_list.hpp) against
-/// the whole list (near_skin = 0) on the scalar reference: the same bits at any floor of
-/// the margin, on either pass, while the bed settles from a fast start (wide margins,
-/// then thin ones) and its rows are taken again many times.
+/// The contact pass over the near rows (run.near_skin, core/near_list.hpp) against the
+/// whole list (near_skin = 0) on the scalar reference: the same bits at any floor of the
+/// margin, on every pass (Cundall–Strack: springs too, kept with their list pairs), while
+/// the bed settles from a fast start (wide margins, then thin ones) and its rows are
+/// taken again many times.
 /// Sizes 0.9 and 1.0 D, a few pairs touching, slow velocities: it settles under
 /// gravity, first faster, then slower.
 template <int D>
@@ -251,6 +252,9 @@ void compare_near_rows(const Case& c) {
     EXPECT_EQ(bits_differ(e->grains().x, ref.grains().x), 0u);
     EXPECT_EQ(bits_differ(e->grains().v, ref.grains().v), 0u);
     EXPECT_EQ(bits_differ(e->grains().f, ref.grains().f), 0u);
+    EXPECT_EQ(bits_differ(e->grains().omega, ref.grains().omega), 0u);
+    EXPECT_EQ(bits_differ(e->grains().torque, ref.grains().torque), 0u);
+    EXPECT_EQ(bits_differ(e->tangential_springs(), ref.tangential_springs()), 0u);
     EXPECT_EQ(e->max_overlap(), ref.max_overlap());
   }
   // Not vacuous: thin rows carried most evaluations, were taken again and again, and
@@ -259,6 +263,10 @@ void compare_near_rows(const Case& c) {
   EXPECT_GT(vec.near_rows().takes(), 10);
   EXPECT_GT(vec.near_rows().takes(), 2 * vec.lists().builds());
   EXPECT_GT(ref.max_overlap(), 0.0);
+  if (c.friction == Friction::kCundallStrack) {  // springs carried through the takes
+    const auto& u = ref.tangential_springs();
+    EXPECT_GT(std::count_if(u.begin(), u.end(), [](const Vec<D>& s) { return norm2(s) > 0.0; }), 20);
+  }
   if (!vec.near_rows().whole()) {
     EXPECT_LT(vec.near_rows().list().pairs(), vec.lists().contact().pairs());
   }
@@ -278,13 +286,19 @@ INSTANTIATE_TEST_SUITE_P(Beds, NearRowsBits,
                          ::testing::Values(Case{3, Integrator::kVerlet, 0.0, 1, Friction::kNone},
                                            Case{2, Integrator::kVerlet, 0.0, 1, Friction::kNone},
                                            Case{3, Integrator::kGear6, 0.0, 1, Friction::kNone},
+                                           Case{3, Integrator::kVerlet, 0.5, 1}, Case{3, Integrator::kVerlet, 0.05, 2},
+                                           Case{2, Integrator::kGear6, 0.05, 1},
                                            Case{3, Integrator::kVerlet, 0.0, 2, Friction::kNone},
                                            Case{2, Integrator::kVerlet, 0.0, 1, Friction::kNone, true}),
                          [](const auto& p) {
                            const Case& c = p.param;
+                           const std::string law =
+                               c.friction == Friction::kCundallStrack
+                                   ? "Mu" + std::to_string(static_cast<int>(std::lround(100 * c.mu)))
+                                   : std::string(c.relative_damping ? "Relative" : "");
                            return std::to_string(c.dim) + "D" +
-                                  (c.integrator == Integrator::kGear6 ? "Gear6" : "Verlet") +
-                                  (c.relative_damping ? "Relative" : "") + "_" + std::to_string(c.threads) + "Threads";
+                                  (c.integrator == Integrator::kGear6 ? "Gear6" : "Verlet") + law + "_" +
+                                  std::to_string(c.threads) + "Threads";
                          });
 
 INSTANTIATE_TEST_SUITE_P(Beds, ContactKernelBits,

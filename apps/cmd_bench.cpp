@@ -128,8 +128,8 @@ int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
   // rebuild costs about as much as tens of steps (docs/PERFORMANCE.md).
   const double steps_per_build =
       static_cast<double>(e.steps() - steps0) / static_cast<double>(std::max(1L, e.lists().builds() - builds0));
-  // How often the near rows were taken again (run.near_skin; each take costs about one
-  // contact pass over the whole list).
+  // How often the near rows were taken again (run.near_skin; each take costs about two
+  // contact passes over the whole list).
   const double steps_per_take =
       static_cast<double>(e.steps() - steps0) / static_cast<double>(std::max(1L, e.near_rows().takes() - takes0));
   // The share of the scheduled φ work done: grains refreshed over grains × scheduled

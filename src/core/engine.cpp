@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 
 #include "core/one_grain_forces.hpp"
 #include "core/parallel.hpp"
@@ -263,7 +264,6 @@ void Engine<D>::step_verlet() {
   const bool built = x_build.size() == n;
   // And how far since the contact pass's near rows were taken (round grains).
   const bool near = p_.near_skin > 0.0 && p_.friction != Friction::kAsperity && !near_.whole();
-  double near_moved2 = 0.0;
   const auto verlet = [&](std::size_t i) SEDONSET_INLINE {
     const Vec<D> a = g_.f[i] * (h * g_.inv_mass[i]);
     g_.v[i] += a;
@@ -278,24 +278,14 @@ void Engine<D>::step_verlet() {
       if (spin) g_.orientation[i] += g_.omega[i] * dt;  // θ(t + dt) = θ + ω(t + dt/2) dt
     return built ? norm2(g_.x[i] - x_build[i]) : 0.0;
   };
-  double moved = 0.0;
-  if (near) {
-    // Two maxima in one pass over the grains (max is exact in any order).
-    const int T = team_;
-    std::vector<double>& part = near_scratch_;
-    part.assign(2 * static_cast<std::size_t>(T), 0.0);
-    parallel_for(T, static_cast<std::size_t>(T), [&](std::size_t t) {
-      double a = 0.0, b = 0.0;
-      for (std::size_t i = block_begin(n, static_cast<int>(t), T); i < block_begin(n, static_cast<int>(t) + 1, T); ++i)
-        a = std::max(a, verlet(i)), b = std::max(b, near_.moved2(g_, i));
-      part[2 * t] = a, part[2 * t + 1] = b;
+  double moved = 0.0, near_moved2 = -1.0;
+  if (near)
+    std::tie(moved, near_moved2) = parallel_max2(team_, n, [&](std::size_t i) SEDONSET_INLINE {
+      return std::pair{verlet(i), near_.moved2(g_, i)};
     });
-    for (int t = 0; t < T; ++t)
-      moved = std::max(moved, part[2 * t]), near_moved2 = std::max(near_moved2, part[2 * t + 1]);
-  } else {
+  else
     moved = parallel_max(team_, n, verlet);
-  }
-  near_moved2_ = near ? near_moved2 : -1.0;
+  near_moved2_ = near_moved2;
   if (lists_.needs_rebuild(moved, n)) rebuild();
   ++steps_;
   time_ += dt;

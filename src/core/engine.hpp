@@ -257,8 +257,7 @@ class Engine {
   // max_i |x_i − x_i at the near rows' take|², from step_verlet's pass over the grains,
   // for the next force evaluation only (−1: not taken, the evaluation finds it itself).
   double near_moved2_ = -1.0;
-  std::vector<double> near_scratch_;  // step_verlet's per-thread maxima
-  CarriedArrays<D> carried_;          // b1, b2, …: re-sorted with the grains
+  CarriedArrays<D> carried_;  // b1, b2, …: re-sorted with the grains
   bool gear_started_ = false;
   // Scratch, rewritten at every force evaluation before it is read, so re-sorts need
   // not carry it: asperity offsets (n per grain), per-grain sums over own pairs.

@@ -186,7 +186,8 @@ const std::vector<KeySpec>& schema() {
       real1("run.skin", 0.3, 0.01, 5.0, false, false, "D", "neighbor-list skin (numerics only)"),
       real1("run.near_skin", 0.02, 0.0, 5.0, false, false, "D",
             "round grains: the contact pass tests only the listed pairs within D_ij + a margin of at least "
-            "this, adapted to the bed's speed (numerics only: the same bits for any value; 0 = every listed pair)"),
+            "this, adapted to the bed's speed up to run.skin (numerics only: the same bits for any value; 0, or "
+            "a value of at least run.skin: every listed pair)"),
       integer("run.sort_interval", 8, 0, 1e6, "builds",
               "neighbor-list builds between spatial re-sorts of the grains (0: never; numerics only)"),
 

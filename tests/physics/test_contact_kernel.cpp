@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <ostream>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -79,6 +80,16 @@ void PrintTo(const Case& c, std::ostream* os) {
   else
     *os << "frictionless" << (c.relative_damping ? ", relative damping" : "");
   *os << ", " << c.threads << " thread(s)";
+}
+
+/// A case's test name, e.g. 3DVerletMu50_1Threads or 2DGear6FrictionlessRelative_2Threads.
+std::string case_name(const ::testing::TestParamInfo<Case>& p) {
+  const Case& c = p.param;
+  const std::string law = c.friction == Friction::kCundallStrack
+                              ? "Mu" + std::to_string(static_cast<int>(std::lround(100 * c.mu)))
+                              : std::string(c.relative_damping ? "FrictionlessRelative" : "Frictionless");
+  return std::to_string(c.dim) + "D" + (c.integrator == Integrator::kGear6 ? "Gear6" : "Verlet") + law + "_" +
+         std::to_string(c.threads) + "Threads";
 }
 
 class ContactKernelBits : public ::testing::TestWithParam<Case> {};
@@ -290,16 +301,7 @@ INSTANTIATE_TEST_SUITE_P(Beds, NearRowsBits,
                                            Case{2, Integrator::kGear6, 0.05, 1},
                                            Case{3, Integrator::kVerlet, 0.0, 2, Friction::kNone},
                                            Case{2, Integrator::kVerlet, 0.0, 1, Friction::kNone, true}),
-                         [](const auto& p) {
-                           const Case& c = p.param;
-                           const std::string law =
-                               c.friction == Friction::kCundallStrack
-                                   ? "Mu" + std::to_string(static_cast<int>(std::lround(100 * c.mu)))
-                                   : std::string(c.relative_damping ? "Relative" : "");
-                           return std::to_string(c.dim) + "D" +
-                                  (c.integrator == Integrator::kGear6 ? "Gear6" : "Verlet") + law + "_" +
-                                  std::to_string(c.threads) + "Threads";
-                         });
+                         case_name);
 
 INSTANTIATE_TEST_SUITE_P(Beds, ContactKernelBits,
                          ::testing::Values(Case{3, Integrator::kVerlet, 0.5, 1}, Case{3, Integrator::kVerlet, 0.05, 1},
@@ -312,15 +314,6 @@ INSTANTIATE_TEST_SUITE_P(Beds, ContactKernelBits,
                                            Case{3, Integrator::kVerlet, 0.0, 2, Friction::kNone},
                                            Case{3, Integrator::kVerlet, 0.0, 1, Friction::kNone, true},
                                            Case{2, Integrator::kVerlet, 0.0, 2, Friction::kNone, true}),
-                         [](const auto& p) {
-                           const Case& c = p.param;
-                           const std::string law =
-                               c.friction == Friction::kCundallStrack
-                                   ? "Mu" + std::to_string(static_cast<int>(std::lround(100 * c.mu)))
-                                   : std::string(c.relative_damping ? "FrictionlessRelative" : "Frictionless");
-                           return std::to_string(c.dim) + "D" +
-                                  (c.integrator == Integrator::kGear6 ? "Gear6" : "Verlet") + law + "_" +
-                                  std::to_string(c.threads) + "Threads";
-                         });
+                         case_name);
 
 }  // namespace

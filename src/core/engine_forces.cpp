@@ -18,8 +18,8 @@ namespace {
 /// Velocity Verlet's second half kick of grain i, v += F/m · h (ω += τ/I · h with spin),
 /// and the floor's hold of a grain that touches it.
 template <int D>
-inline void half_kick(Grains<D>& g, std::size_t i, const Vec<D>& f, const Spin<D>& t, double h, bool spin,
-                      bool floored) {
+SEDONSET_INLINE inline void half_kick(Grains<D>& g, std::size_t i, const Vec<D>& f, const Spin<D>& t, double h,
+                                      bool spin, bool floored) {
   g.v[i] += f * (h * g.inv_mass[i]);
   if (spin) g.omega[i] += t * (h / g.inertia[i]);
   if (floored) hold_on_floor(g.v[i], g.omega[i]);

@@ -17,7 +17,8 @@ inline void add_fluid_force(Vec<D>& f, const Vec<D>& v, double u, double b1, dou
                             double lift) {
   Vec<D> w = -v;
   w[0] += u;
-  f += w * (b1 + b2 * norm(w));
+  // Linear drag (b2 = 0) skips the root: b1 + 0 · |w| is b1, bit for bit, for any finite w.
+  f += w * (b2 != 0.0 ? b1 + b2 * norm(w) : b1);
   f[kZ<D>] += lift_force * lift;
 }
 

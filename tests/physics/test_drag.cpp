@@ -23,8 +23,8 @@ EngineParams fluid_params(double B1, double B2, double v0, double gravity) {
 }
 
 template <int D>
-void relaxes_in_uniform_flow() {
-  const double B1 = 0.5, B2 = 0.1;
+void relaxes_in_uniform_flow(double B2) {
+  const double B1 = 0.5;
   Grains<D> g;
   Vec<D> x{};
   x[kZ<D>] = 50.0;  // isolated: φ is constant, so the fluid velocity u is uniform
@@ -63,8 +63,11 @@ void settles_at_terminal_velocity(double B1, double B2) {
 
 }  // namespace
 
-TEST(Drag, RelaxationInUniformFlow3D) { relaxes_in_uniform_flow<3>(); }
-TEST(Drag, RelaxationInUniformFlow2D) { relaxes_in_uniform_flow<2>(); }
+TEST(Drag, RelaxationInUniformFlow3D) { relaxes_in_uniform_flow<3>(0.1); }
+TEST(Drag, RelaxationInUniformFlow2D) { relaxes_in_uniform_flow<2>(0.1); }
+// Linear drag (B2 = 0) takes its own branch in add_fluid_force: w = u e^(−B1 t/m).
+TEST(Drag, LinearRelaxationInUniformFlow3D) { relaxes_in_uniform_flow<3>(0.0); }
+TEST(Drag, LinearRelaxationInUniformFlow2D) { relaxes_in_uniform_flow<2>(0.0); }
 TEST(Drag, StillFluidBrakesAGrainExactly) {
   // fluid.flow = "still": u = 0, so a grain launched at V0 obeys dV/dt = −(B1 V + B2 V²),
   // V(t) = B1 V0 e^(−B1 t) / (B1 + B2 V0 (1 − e^(−B1 t))); φ is never computed.

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#include <tuple>
 
 #include "core/one_grain_forces.hpp"
 #include "core/parallel.hpp"
@@ -276,15 +275,26 @@ void Engine<D>::step_verlet() {
     g_.x[i] += g_.v[i] * dt;
     if constexpr (D == 2)
       if (spin) g_.orientation[i] += g_.omega[i] * dt;  // θ(t + dt) = θ + ω(t + dt/2) dt
-    return built ? norm2(g_.x[i] - x_build[i]) : 0.0;
   };
+  const auto moved_since_build = [&](std::size_t i)
+                                     SEDONSET_INLINE { return built ? norm2(g_.x[i] - x_build[i]) : 0.0; };
   double moved = 0.0, near_moved2 = -1.0;
-  if (near)
-    std::tie(moved, near_moved2) = parallel_max2(team_, n, [&](std::size_t i) SEDONSET_INLINE {
-      return std::pair{verlet(i), near_.moved2(g_, i)};
+  if (near) {
+    near_moved2 = parallel_max(team_, n, [&](std::size_t i) SEDONSET_INLINE {
+      verlet(i);
+      return near_.moved2(g_, i);
     });
-  else
-    moved = parallel_max(team_, n, verlet);
+    // The rebuild test's own pass over x_build only when the near rows' bound does not
+    // settle it (NearRows::within_since_build): the same answer, without the pass in a
+    // bed that creeps.
+    if (!near_.within_since_build(lists_.contact(), n, near_moved2, 0.5 * lists_.skin()))
+      moved = parallel_max(team_, n, moved_since_build);
+  } else {
+    moved = parallel_max(team_, n, [&](std::size_t i) SEDONSET_INLINE {
+      verlet(i);
+      return moved_since_build(i);
+    });
+  }
   near_moved2_ = near_moved2;
   if (lists_.needs_rebuild(moved, n)) rebuild();
   ++steps_;

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "core/grains.hpp"
@@ -53,6 +54,19 @@ class NearRows {
   /// |x_i − x_i at the take|² (0 before any take), for the caller's pass over the grains.
   double moved2(const Grains<D>& g, std::size_t i) const { return i < x_at_.size() ? norm2(g.x[i] - x_at_[i]) : 0.0; }
 
+  /// Whether, given max_i |x_i − x_at_i|² (see moved2), no grain can have moved more than
+  /// `reach` since the list's build, by the triangle inequality |x − x_build| ≤
+  /// |x − x_at| + |x_at − x_build|, the second term's maximum taken at the take. A
+  /// relative slack of 10^-9, far above the rounding of the distances, keeps the bound an
+  /// upper one. So the rebuild test (max_i |x_i − x_build_i| > skin/2) needs its own pass
+  /// over x_build only when this says false. false unless the rows were taken, thin,
+  /// from this filling of `list` for n grains.
+  bool within_since_build(const PairList& list, std::size_t n, double moved2, double reach) const {
+    if (whole_ || stamp_ != list.stamp || x_at_.size() != n) return false;
+    const double bound = (std::sqrt(moved2) + from_build_) * (1.0 + 1e-9);
+    return bound < reach * (1.0 - 1e-9);
+  }
+
   /// Steps between takes that the margin aims at: a take costs about two contact passes
   /// over the whole list, so one every 50 steps costs a few per cent of the passes.
   static constexpr double kStepsPerTake = 50.0;
@@ -80,6 +94,10 @@ class NearRows {
     if (whole_) return;
     const double margin = margin_;
     const std::size_t n = g.size();
+    const std::vector<Vec<D>>& x_build = lists.x_build();
+    from_build_ = x_build.size() != n
+                      ? std::numeric_limits<double>::infinity()
+                      : std::sqrt(parallel_max(team, n, [&](std::size_t i) { return norm2(x_at_[i] - x_build[i]); }));
     auto near = [&](std::size_t i, std::uint32_t p) {
       const std::uint32_t jj = list.j[p];
       const double reach = 0.5 * (g.diameter[i] + g.diameter[jj]) + margin;
@@ -120,6 +138,7 @@ class NearRows {
   std::vector<Vec<D>> x_at_;
   std::uint64_t stamp_ = 0;  // the stamp of the list they were taken from (0: none)
   double margin_ = 0.0;
+  double from_build_ = 0.0;  // max_i |x_at_i − x_build_i| at the last thin take
   bool whole_ = true;
   long step_at_ = 0;  // the step of the last take
   long takes_ = 0;

@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cstddef>
-#include <utility>
 
 namespace sedonset {
 
@@ -57,26 +56,6 @@ inline double parallel_max(int team, std::size_t n, F&& f) {
 #pragma omp parallel for schedule(static) num_threads(team) reduction(max : m)
   for (std::size_t i = 0; i < n; ++i) m = std::max(m, f(i));
   return m;
-}
-
-/// The two maxima of f(i) = (a_i, b_i) over i in [0, n), each from 0, in one pass, as
-/// parallel_max.
-template <class F>
-inline std::pair<double, double> parallel_max2(int team, std::size_t n, F&& f) {
-  double a = 0.0, b = 0.0;
-  if (team <= 1) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::pair<double, double> v = f(i);
-      a = std::max(a, v.first), b = std::max(b, v.second);
-    }
-    return {a, b};
-  }
-#pragma omp parallel for schedule(static) num_threads(team) reduction(max : a, b)
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::pair<double, double> v = f(i);
-    a = std::max(a, v.first), b = std::max(b, v.second);
-  }
-  return {a, b};
 }
 
 }  // namespace sedonset

@@ -138,4 +138,53 @@ TEST(NearRows, MarginFollowsTheFastestGrainsSpeed) {
   EXPECT_TRUE(all.whole());
 }
 
+TEST(NearRows, BoundTheMotionSinceTheListsBuild) {
+  // The rebuild test's pass over x_build is skipped only when no grain can have moved
+  // skin/2 since the build: the bound is |x − x_at| + max |x_at − x_build|.
+  NearRowsFixture f;
+  NearRows<3> near;
+  const PairList& l = f.lists.contact();
+  const double reach = 0.15, margin = 0.04;  // skin/2, and the rows' floor
+  auto moved2 = [&] {
+    double m = 0.0;
+    for (std::size_t i = 0; i < f.g.size(); ++i) m = std::max(m, near.moved2(f.g, i));
+    return m;
+  };
+  auto since_build = [&] {
+    double m = 0.0;
+    for (std::size_t i = 0; i < f.g.size(); ++i) m = std::max(m, norm(f.g.x[i] - f.lists.x_build()[i]));
+    return m;
+  };
+  // Grain 3 drifts 0.1 before the take, so the take's offset is 0.1; no other grain moves.
+  f.g.x[3][1] += 0.1;
+  near.take(l, f.lists, f.g, f.inv_dij, f.mass, margin, 0.3, 0, 0.0, 1, [](std::uint32_t) {});
+  ASSERT_FALSE(near.whole());
+  EXPECT_TRUE(near.within_since_build(l, f.g.size(), moved2(), reach));
+  // Grain 9 moves 0.049 after the take: 0.1 + 0.049 < 0.15 bounds everything.
+  f.g.x[9][0] += 0.049;
+  EXPECT_TRUE(near.within_since_build(l, f.g.size(), moved2(), reach));
+  EXPECT_LT(since_build(), reach);
+  // Grain 3 moves on by 0.049: |x − x_build| = 0.149, within; the bound says so too.
+  f.g.x[3][1] += 0.049;
+  EXPECT_TRUE(near.within_since_build(l, f.g.size(), moved2(), reach));
+  // And by 0.002 more: 0.151 > skin/2, so the bound must not settle it (the exact pass
+  // then finds the rebuild).
+  f.g.x[3][1] += 0.002;
+  EXPECT_GT(since_build(), reach);
+  EXPECT_FALSE(near.within_since_build(l, f.g.size(), moved2(), reach));
+  // The bound is not tight: grain 9 alone at 0.051 from its take (0.051 since the build)
+  // fails it, as 0.1 + 0.051 > 0.15, and the exact pass decides.
+  f.g.x[3][1] -= 0.051;
+  f.g.x[9][0] += 0.002;
+  EXPECT_LT(since_build(), reach);
+  EXPECT_FALSE(near.within_since_build(l, f.g.size(), moved2(), reach));
+  // Rows of another list filling, other grains, or the whole list never settle it.
+  EXPECT_FALSE(near.within_since_build(l, f.g.size() + 1, 0.0, reach));
+  f.lists.build(f.g, f.box);
+  EXPECT_FALSE(near.within_since_build(f.lists.contact(), f.g.size(), 0.0, reach));
+  NearRows<3> all;
+  all.take(f.lists.contact(), f.lists, f.g, f.inv_dij, f.mass, 0.0, 0.3, 0, 0.0, 1, [](std::uint32_t) {});
+  EXPECT_FALSE(all.within_since_build(f.lists.contact(), f.g.size(), 0.0, reach));
+}
+
 }  // namespace

@@ -42,15 +42,6 @@ seconds() {
   awk '{print $1 + $2}' <<< "$t"
 }
 
-ratios=()
-for ((k = 1; k <= pairs; ++k)); do
-  a=$(seconds "$old" "$@")
-  b=$(seconds "$new" "$@")
-  r=$(awk -v a="$a" -v b="$b" 'BEGIN {printf "%.3f", a / b}')
-  ratios+=("$r")
-  printf 'pair %d: old %s s, new %s s, speed-up %s\n' "$k" "$a" "$b" "$r"
-done
-"$py" -c "import statistics, sys
-v = [float(x) for x in sys.argv[1:]]
-print('median speed-up %.3f (min %.3f, max %.3f, %d pairs)' % (statistics.median(v), min(v), max(v), len(v)))" \
-  "${ratios[@]}"
+# shellcheck source=bench/pairs.sh
+. "$here/bench/pairs.sh"
+alternate_pairs "$old" "$new" "$pairs" old/new s seconds "$@"

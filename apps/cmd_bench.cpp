@@ -29,18 +29,27 @@ struct BenchArgs {
   bool scalar_phi = false;       // the scalar probe pass instead of the vector one (A/B)
   bool scalar_contacts = false;  // the scalar contact pass, never the vector one (A/B)
   bool vector_contacts = false;  // the vector contact pass, never the scalar one (A/B)
-  std::string ab;                // "phi" or "contacts": vector against scalar, interleaved
+  bool slot_sums = false;        // the partner sums through the slots on one thread too (A/B)
+  std::string ab;                // "phi", "contacts" or "sums": two forms, interleaved
 };
 
 /// `--ab KERNEL`: the vector and the scalar form of one kernel on the same bed, timed in
 /// alternated stretches of 100 steps inside one process, so that the drift of a shared
 /// machine between minutes falls on both alike. Both engines run the same bits (the
-/// kernels are tested bit for bit), so they stay on the same trajectory.
+/// kernels are tested bit for bit), so they stay on the same trajectory. For `sums` the
+/// "vector" engine adds the partner sums straight on and the "scalar" one goes through
+/// the slots (PartnerSums::kSlots).
 template <int D>
 int bench_ab(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
   RunPlan pv = plan, ps = plan;
+  for (RunPlan* p : {&pv, &ps}) {  // a pinned contact pass, for both (not with --ab contacts)
+    if (a.scalar_contacts) p->engine.contact_kernel = ContactKernel::kScalar;
+    if (a.vector_contacts) p->engine.contact_kernel = ContactKernel::kVector;
+  }
   if (a.ab == "phi") {
     ps.engine.fluid.phi_kernel = PhiKernel::kScalar;
+  } else if (a.ab == "sums") {
+    ps.engine.partner_sums = PartnerSums::kSlots;
   } else {
     pv.engine.contact_kernel = ContactKernel::kVector;
     ps.engine.contact_kernel = ContactKernel::kScalar;
@@ -107,6 +116,7 @@ int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
   if (a.scalar_phi) p.engine.fluid.phi_kernel = PhiKernel::kScalar;
   if (a.scalar_contacts) p.engine.contact_kernel = ContactKernel::kScalar;
   if (a.vector_contacts) p.engine.contact_kernel = ContactKernel::kVector;
+  if (a.slot_sums) p.engine.partner_sums = PartnerSums::kSlots;
   Engine<D> e = build_engine<D>(p, a.threads);
   while (e.time() < a.settle) e.step();
   std::vector<double> rates;
@@ -148,6 +158,10 @@ int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
       {"settle", a.settle},
       {"phi_kernel", a.scalar_phi ? std::string("scalar") : fmt::format("vector ({})", probe_simd_target())},
       {"contact_kernel", contact_kernel_name(e, p.engine, choice0)},
+      {"partner_sums", p.engine.friction != Friction::kAsperity && e.threads_in_use() == 1 &&
+                               p.engine.partner_sums == PartnerSums::kAuto
+                           ? "added on"
+                           : "slots"},
       {"steps_per_list_build", steps_per_build},
       {"contact_pairs_per_grain", static_cast<double>(e.lists().contact().pairs()) / static_cast<double>(plan.n)},
       {"steps_per_near_take", steps_per_take},
@@ -179,13 +193,16 @@ Command bench_command() {
                        "run the vector contact pass, never the scalar one (Cundall-Strack: its branch-free form; "
                        "same bits; for A/B timing)")
                 ->excludes(scalar);
+            c.add_flag("--slot-sums", ba->slot_sums,
+                       "form the contact pass's partner sums through the slots on one thread too, as on several "
+                       "(same bits; for A/B timing)");
             c.add_option("--ab", ba->ab,
-                         "time the vector against the scalar form of one kernel, alternated every 100 steps in one "
-                         "process (speed-up = scalar time / vector time)")
-                ->check(CLI::IsMember({"phi", "contacts"}))
+                         "time two forms of one kernel, alternated every 100 steps in one process: phi and contacts "
+                         "vector against scalar, sums added straight on against through the slots (speed-up = "
+                         "scalar or slot time / vector or straight time; phi and sums keep a pinned contact pass)")
+                ->check(CLI::IsMember({"phi", "contacts", "sums"}))
                 ->excludes("--scalar-phi")
-                ->excludes("--scalar-contacts")
-                ->excludes("--vector-contacts");
+                ->excludes("--slot-sums");
           },
           [ba](std::ostream& out, std::ostream& err) {
             const std::optional<RunPlan> plan = load_plan(ba->config, ba->set, err);
@@ -193,9 +210,22 @@ Command bench_command() {
             if (!ba->ab.empty()) {
               // Both engines would run the same code: the A/B would time nothing.
               const EngineParams& e = plan->engine;
+              if (ba->ab == "contacts" && (ba->scalar_contacts || ba->vector_contacts)) {
+                err << "error: --ab contacts runs both contact passes itself: "
+                    << (ba->scalar_contacts ? "--scalar-contacts" : "--vector-contacts") << " excludes it\n";
+                return 2;
+              }
               if (ba->ab == "contacts" && e.friction == Friction::kAsperity) {
                 err << "error: --ab contacts: the vector contact pass serves round grains only, and this config "
                        "has contact.friction = \"asperity\"\n";
+                return 2;
+              }
+              if (ba->ab == "sums" && (e.friction == Friction::kAsperity || ba->threads != 1)) {
+                err << "error: --ab sums: the partner sums are added straight on only by the contact pass of round "
+                       "grains on one thread, and this run has "
+                    << (ba->threads != 1 ? fmt::format("--threads {}", ba->threads)
+                                         : std::string("contact.friction = \"asperity\""))
+                    << "\n";
                 return 2;
               }
               if (ba->ab == "phi" && (!e.fluid.enabled || e.fluid.still || e.fluid.lambda != 0.0 ||

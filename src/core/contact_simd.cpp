@@ -85,6 +85,7 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
   double* const own_torque = r.own_torque;
   double* const slot_force = r.slot_force;
   double* const slot_torque = r.slot_torque;
+  double* const partner = r.partner;
 
   // The grain whose sums are open, and the sums (they span blocks when a row does).
   std::size_t open = e;
@@ -103,13 +104,16 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
     auto &wi_b = blk.wi, &wj_b = blk.wj, &ti_b = blk.ti, &tj_b = blk.tj;
     auto &r2_b = blk.r2, &ri_b = blk.ri, &rj_b = blk.rj, &inv_b = blk.inv, &m_b = blk.m;
     auto &q_b = blk.q, &i_b = blk.i, &j_b = blk.j, &gone_b = blk.gone;
-    // Pairs that have just come apart: zero slots, and the history ends.
+    // Pairs that have just come apart: the history ends, and their slots are zero (with
+    // partner sums there are no slots).
     for (std::size_t k = 0; k < gone; ++k) {
       const std::size_t q = gone_b[k];
+      const std::size_t u = spring_of(q);
+      for (int c = 0; c < Dim; ++c) spring[Dim * u + c] = 0.0;
+      if (partner) continue;
       double* sf = slot_force + kSlot * static_cast<std::size_t>(mirror[q]);
       double* st = slot_torque + kSlot * static_cast<std::size_t>(mirror[q]);
-      const std::size_t u = spring_of(q);
-      for (int c = 0; c < Dim; ++c) sf[c] = 0.0, spring[Dim * u + c] = 0.0;
+      for (int c = 0; c < Dim; ++c) sf[c] = 0.0;
       for (int c = 0; c < S; ++c) st[c] = 0.0;
     }
     // The rest of each touching pair's data, in a loop without branches.
@@ -218,14 +222,18 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
         lopen = i;
       }
       const std::uint32_t q = q_b[k];
-      double* sf = slot_force + kSlot * static_cast<std::size_t>(mirror[q]);
-      double* st = slot_torque + kSlot * static_cast<std::size_t>(mirror[q]);
-      for (int c = 0; c < Dim; ++c) {
-        lf[c] += f_b[c][k];
-        sf[c] = -f_b[c][k];
-        spring[Dim * spring_of(q) + c] = u_b[c][k];
+      for (int c = 0; c < Dim; ++c) lf[c] += f_b[c][k], spring[Dim * spring_of(q) + c] = u_b[c][k];
+      for (int c = 0; c < S; ++c) lt[c] += ti_b[c][k];
+      if (partner) {  // the partner's sums: Σ (−F) and Σ τ_j, in pair order
+        double* pf = partner + kSlot * static_cast<std::size_t>(j_b[k]);
+        for (int c = 0; c < Dim; ++c) pf[c] -= f_b[c][k];
+        for (int c = 0; c < S; ++c) pf[Dim + c] += tj_b[c][k];
+      } else {
+        double* sf = slot_force + kSlot * static_cast<std::size_t>(mirror[q]);
+        double* st = slot_torque + kSlot * static_cast<std::size_t>(mirror[q]);
+        for (int c = 0; c < Dim; ++c) sf[c] = -f_b[c][k];
+        for (int c = 0; c < S; ++c) st[c] = tj_b[c][k];
       }
-      for (int c = 0; c < S; ++c) lt[c] += ti_b[c][k], st[c] = tj_b[c][k];
     }
     for (int c = 0; c < Dim; ++c) fi[c] = lf[c];
     for (int c = 0; c < S; ++c) ti[c] = lt[c];
@@ -263,11 +271,13 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
       const double r2 = PairR2<Dim>(xi_pos, x + Dim * jj, shift + Dim * image[q], [&](int c, double dc) { d[c] = dc; });
       const double rj = 0.5 * diameter[jj];
       const double dij = ri + rj;
-      if (r2 >= dij * dij) {  // not touching: the slots are zero and the history ends
+      if (r2 >= dij * dij) {  // not touching: the history ends and the slots are zero
+        const std::size_t u = spring_of(q);
+        for (int c = 0; c < Dim; ++c) spring[Dim * u + c] = 0.0;
+        if (partner) continue;
         double* sf = slot_force + kSlot * static_cast<std::size_t>(mirror[q]);
         double* st = slot_torque + kSlot * static_cast<std::size_t>(mirror[q]);
-        const std::size_t u = spring_of(q);
-        for (int c = 0; c < Dim; ++c) sf[c] = 0.0, spring[Dim * u + c] = 0.0;
+        for (int c = 0; c < Dim; ++c) sf[c] = 0.0;
         for (int c = 0; c < S; ++c) st[c] = 0.0;
         continue;
       }
@@ -318,6 +328,7 @@ double NormalRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
   const double* const mass = r.mass;
   double* const own_force = r.own_force;
   double* const slot_force = r.slot_force;
+  double* const partner = r.partner;
 
   // The block's m pairs. m is the caller's local, not captured: a count that the lambda
   // shares by reference was kept in memory, so each pair's count waited for the store of
@@ -363,7 +374,16 @@ double NormalRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
         hn::Store(F, df, f_b[c] + k);
       }
     }
-    // The sums in pair order, in memory (a grain's row may span blocks), and the slots.
+    // The sums in pair order, in memory (a grain's row may span blocks), and the slots
+    // or the partners' sums.
+    if (partner) {
+      for (std::size_t k = 0; k < m; ++k) {
+        double* fi = own_force + Dim * static_cast<std::size_t>(i_b[k]);
+        double* pj = partner + Dim * static_cast<std::size_t>(jl[q_b[k]]);
+        for (int c = 0; c < Dim; ++c) fi[c] += f_b[c][k], pj[c] -= f_b[c][k];
+      }
+      return;
+    }
     for (std::size_t k = 0; k < m; ++k) {
       double* fi = own_force + Dim * static_cast<std::size_t>(i_b[k]);
       double* sf = slot_force + Dim * static_cast<std::size_t>(mirror[q_b[k]]);

@@ -63,6 +63,11 @@ struct FrictionRows {
   /// zero slots and spring already, so an apart pair's zeros are written only when it
   /// has just come apart. Null: every apart pair's zeros are written.
   std::uint8_t* touched = nullptr;
+  /// Non-null (one thread only): instead of writing the slots, each touching pair's −F
+  /// (and the partner's torque) is added to grain j's entry here, in pair order, with
+  /// the stride of a slot (dim doubles, or dim + spin with friction); slot_force and
+  /// slot_torque are then not used. The entries start at zero.
+  double* partner = nullptr;
 };
 
 /// For grains [b, e): the forces, torques, slots and springs of every pair of theirs,

@@ -47,6 +47,15 @@ struct FluidModel {
   PhiKernel phi_kernel = PhiKernel::kVector;
 };
 
+/// How the contact pass forms each grain's partner sum, the −F (and torques) of the pairs
+/// listed under its partners (core/neighbor_list.hpp): kAuto adds them straight onto the
+/// partner's sum when the pass runs on one thread, in pair order, and writes them to the
+/// slots for pass 2 to add, in slot order (the same order), when it runs on several;
+/// kSlots always writes the slots (for tests and `sedonset bench --ab sums`). Either
+/// way the partner sum starts at +0 and is added to the grain's own once, so every form
+/// gives the same bits.
+enum class PartnerSums { kAuto, kSlots };
+
 /// Velocity Verlet with a predicted velocity (default), or Gear's sixth-order
 /// predictor–corrector (MODEL.md §5: the paper's choice for 2D Cundall–Strack runs).
 enum class Integrator { kVerlet, kGear6 };
@@ -76,6 +85,7 @@ struct EngineParams {
   /// reference, or (kAuto) whichever is faster; the same bits in every case.
   ContactKernel contact_kernel = ContactKernel::kAuto;
   KernelChoice::Schedule contact_choice;  ///< kAuto's trial schedule (core/kernel_choice.hpp)
+  PartnerSums partner_sums = PartnerSums::kAuto;
   FluidModel fluid;
 };
 
@@ -162,6 +172,8 @@ class Engine {
   /// Switches the contact pass from the next evaluation on; safe mid-run, as every pass
   /// gives the same bits (bench/settling.cpp times one after the other).
   void set_contact_kernel(ContactKernel k) { p_.contact_kernel = k; }
+  /// The same for the partner sums (PartnerSums; the same bits either way).
+  void set_partner_sums(PartnerSums s) { p_.partner_sums = s; }
   /// Threads the per-grain loops actually use (params().threads, fewer for small beds).
   int threads_in_use() const { return team_; }
 
@@ -261,10 +273,18 @@ class Engine {
   bool gear_started_ = false;
   // Scratch, rewritten at every force evaluation before it is read, so re-sorts need
   // not carry it: asperity offsets (n per grain), per-grain sums over own pairs.
-  std::vector<Vec<D>> asp_off_;                   // asperity offsets, n per grain (Friction::kAsperity)
-  std::vector<Vec<D>> asp_unit_;                  // the ring at orientation 0: (cos 2πk/n, sin 2πk/n)
-  std::vector<Vec<D>> pair_force_;                // one per contact-list slot, frictionless
-  std::vector<Vec<D>> own_force_;                 // per grain: the sum over its own pairs
+  std::vector<Vec<D>> asp_off_;     // asperity offsets, n per grain (Friction::kAsperity)
+  std::vector<Vec<D>> asp_unit_;    // the ring at orientation 0: (cos 2πk/n, sin 2πk/n)
+  std::vector<Vec<D>> pair_force_;  // one per contact-list slot, frictionless
+  std::vector<Vec<D>> own_force_;   // per grain: the sum over its own pairs
+  // Per grain, the partner sum added straight on by a one-thread pass (PartnerSums):
+  // zero between evaluations (pass 2 reads each and zeroes it), so re-sorts need not
+  // carry them. The frictionless pass uses partner_force_, Cundall–Strack partner_ft_.
+  std::vector<Vec<D>> partner_force_;
+  std::vector<FrictionSlot> partner_ft_;
+  // Whether an evaluation has added onto the partners since Cundall–Strack's vector pass
+  // last wrote the slots: its flags (touched_) then no longer say which slots hold zeros.
+  bool scattered_ = false;
   std::vector<double> pair_inv_dij_, pair_mass_;  // one per contact pair: 1/D_ij, m_ij
   // Cundall–Strack's vector pass: per listed pair, whether it touched at the last
   // evaluation, valid for the list whose stamp is touched_stamp_ (0: for none). While

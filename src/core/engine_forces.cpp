@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <type_traits>
 
 #include "core/contact_simd.hpp"
 #include "core/engine.hpp"
@@ -67,13 +68,24 @@ void Engine<D>::compute_forces_with(double kick_h) {
   }
   const bool thin = near && !near_.whole();
   const PairList& list = thin ? near_.list() : full;
-  if constexpr (kFriction)
+  // On one thread the pass adds −F straight onto the partner's sum, in pair order; on
+  // several it writes −F to the partner's slot and pass 2 adds the slots in slot order,
+  // the same order (PartnerSums). The partner sums are zero here: pass 2 zeroes them.
+  const bool scatter = team_ == 1 && p_.partner_sums == PartnerSums::kAuto;
+  if (scatter) {
+    if constexpr (kFriction) {
+      if (partner_ft_.size() != n) partner_ft_.assign(n, FrictionSlot{});
+    } else {
+      if (partner_force_.size() != n) partner_force_.assign(n, Vec<D>{});
+    }
+  } else if constexpr (kFriction) {
     pair_ft_.resize(list.slots());
-  else
+  } else {
     pair_force_.resize(list.slots());
+  }
 
   // Normal contacts, F = [K ξ − γ m_ij (v_i − v_j)·n] n  (MODEL.md §3). Pass 1 over the
-  // pairs of each grain i sums F on i and writes −F to j's slot; pass 2 adds the slots.
+  // pairs of each grain i sums F on i, and −F on j (its partner sum, or its slot).
   own_force_.resize(n);
   if constexpr (kFriction) own_torque_.resize(n);
   // Locals, not members: the pass's stores of doubles may alias any double of the engine,
@@ -83,59 +95,76 @@ void Engine<D>::compute_forces_with(double kick_h) {
   const double* const pair_mass = thin ? near_.mass().data() : pair_mass_.data();
   const std::uint32_t* const spring_q = thin ? near_.q().data() : nullptr;
   const auto spring_of = [spring_q](std::uint32_t q) { return spring_q ? spring_q[q] : q; };
-  const auto scalar_pass = [&](std::size_t i) {
-    const Vec<D> xi_pos = g_.x[i];
-    const double ri = 0.5 * g_.diameter[i];
-    double max_xi = 0.0;
-    Vec<D> fi{};
-    Spin<D> ti{};
-    for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
-      const std::uint32_t j = list.j[q];
-      Vec<D>& Fj = kFriction ? pair_ft_[list.mirror[q]].f : pair_force_[list.mirror[q]];
-      const Vec<D> d = xi_pos - (g_.x[j] + lists_.shift(list.image[q]));
-      const double rj = 0.5 * g_.diameter[j];
-      const double dij = ri + rj;
-      const double r2 = norm2(d);
-      if (r2 >= dij * dij) {
-        Fj = Vec<D>{};
-        if constexpr (kFriction) {
-          pair_ft_[list.mirror[q]].t = Spin<D>{};
-          springs[spring_of(q)] = Vec<D>{};  // the history lives as long as the contact
+  // The partner sums through local pointers: through the members, the one-thread
+  // scalar pass ran 3–5 % slower than with slots in beds of 400–1000 grains (measured
+  // with `sedonset bench --ab sums --scalar-contacts`), 3 % faster this way.
+  Vec<D>* const partner_f = partner_force_.data();
+  FrictionSlot* const partner_t = partner_ft_.data();
+  const auto scalar_pass = [&](auto scatter_form) {
+    constexpr bool kScatter = decltype(scatter_form)::value;
+    return [&](std::size_t i) {
+      const Vec<D> xi_pos = g_.x[i];
+      const double ri = 0.5 * g_.diameter[i];
+      double max_xi = 0.0;
+      Vec<D> fi{};
+      Spin<D> ti{};
+      for (std::uint32_t q = list.start[i]; q < list.start[i + 1]; ++q) {
+        const std::uint32_t j = list.j[q];
+        const Vec<D> d = xi_pos - (g_.x[j] + lists_.shift(list.image[q]));
+        const double rj = 0.5 * g_.diameter[j];
+        const double dij = ri + rj;
+        const double r2 = norm2(d);
+        if (r2 >= dij * dij) {
+          if constexpr (kFriction) {
+            springs[spring_of(q)] = Vec<D>{};  // the history lives as long as the contact
+            if constexpr (!kScatter) pair_ft_[list.mirror[q]] = FrictionSlot{};
+          } else {
+            if constexpr (!kScatter) pair_force_[list.mirror[q]] = Vec<D>{};
+          }
+          continue;
         }
-        continue;
+        const double r = std::sqrt(r2);
+        const Vec<D> nrm = d * (1.0 / r);
+        const double xi = 1.0 - r * inv_dij[q];
+        max_xi = std::max(max_xi, xi);
+        const Vec<D> dv = g_.vp[i] - g_.vp[j];
+        const double vn = dot(dv, nrm);
+        Vec<D> F = nrm * law.force(xi, pair_mass[q], vn);
+        // The whole-velocity reading of the study's −γ m_ij (v_i − v_j)·r̂_ij: its
+        // tangential part damps sliding too, −γ m_ij (Δv − v_n n).
+        if constexpr (kRelativeDamping) F -= (dv - nrm * vn) * (gamma * pair_mass[q]);
+        if constexpr (kFriction) {
+          // Contact point at arms a_i = R_i (1 − ξ), a_j = R_j (1 − ξ) from the centres
+          // (the study's R_i to first order in ξ; a_i + a_j = r exactly, so the pair's torques
+          // conserve angular momentum to round-off). Its relative velocity is
+          // v_c = v_i − v_j − (a_i ω_i + a_j ω_j) × n, and v_t its tangential part.
+          const double ai = ri * (1.0 - xi), aj = rj * (1.0 - xi);
+          const Vec<D> vc = dv - spin_cross(carried_.wp[i] * ai + carried_.wp[j] * aj, nrm);
+          const Vec<D> vt = vc - nrm * dot(vc, nrm);
+          const double k_t = TangentialLaw::stiffness(K, inv_dij[q]);
+          const Vec<D> Ft = p_.tangential.update(springs[spring_of(q)], nrm, vt, p_.dt, k_t, K * std::max(xi, 0.0));
+          F += Ft;
+          // Torques (−a_i n) × F^t on i and (a_j n) × (−F^t) = −a_j n × F^t on j.
+          const Spin<D> nxf = cross(nrm, Ft);
+          ti += nxf * (-ai);
+          if constexpr (kScatter) {
+            partner_t[j].f -= F;
+            partner_t[j].t += nxf * (-aj);
+          } else {
+            pair_ft_[list.mirror[q]] = FrictionSlot{-F, nxf * (-aj)};
+          }
+        } else {
+          if constexpr (kScatter)
+            partner_f[j] -= F;
+          else
+            pair_force_[list.mirror[q]] = -F;
+        }
+        fi += F;
       }
-      const double r = std::sqrt(r2);
-      const Vec<D> nrm = d * (1.0 / r);
-      const double xi = 1.0 - r * inv_dij[q];
-      max_xi = std::max(max_xi, xi);
-      const Vec<D> dv = g_.vp[i] - g_.vp[j];
-      const double vn = dot(dv, nrm);
-      Vec<D> F = nrm * law.force(xi, pair_mass[q], vn);
-      // The whole-velocity reading of the study's −γ m_ij (v_i − v_j)·r̂_ij: its
-      // tangential part damps sliding too, −γ m_ij (Δv − v_n n).
-      if constexpr (kRelativeDamping) F -= (dv - nrm * vn) * (gamma * pair_mass[q]);
-      if constexpr (kFriction) {
-        // Contact point at arms a_i = R_i (1 − ξ), a_j = R_j (1 − ξ) from the centres
-        // (the study's R_i to first order in ξ; a_i + a_j = r exactly, so the pair's torques
-        // conserve angular momentum to round-off). Its relative velocity is
-        // v_c = v_i − v_j − (a_i ω_i + a_j ω_j) × n, and v_t its tangential part.
-        const double ai = ri * (1.0 - xi), aj = rj * (1.0 - xi);
-        const Vec<D> vc = dv - spin_cross(carried_.wp[i] * ai + carried_.wp[j] * aj, nrm);
-        const Vec<D> vt = vc - nrm * dot(vc, nrm);
-        const double k_t = TangentialLaw::stiffness(K, inv_dij[q]);
-        const Vec<D> Ft = p_.tangential.update(springs[spring_of(q)], nrm, vt, p_.dt, k_t, K * std::max(xi, 0.0));
-        F += Ft;
-        // Torques (−a_i n) × F^t on i and (a_j n) × (−F^t) = −a_j n × F^t on j.
-        const Spin<D> nxf = cross(nrm, Ft);
-        ti += nxf * (-ai);
-        pair_ft_[list.mirror[q]].t = nxf * (-aj);
-      }
-      fi += F;
-      Fj = -F;
-    }
-    own_force_[i] = fi;
-    if constexpr (kFriction) own_torque_[i] = ti;
-    return max_xi;
+      own_force_[i] = fi;
+      if constexpr (kFriction) own_torque_[i] = ti;
+      return max_xi;
+    };
   };
   // Which pass runs (the same bits either way). With kAuto, the faster of two as timed on
   // this bed: for the frictionless law, the scalar loop (0) or the vector pass (1); for
@@ -154,6 +183,9 @@ void Engine<D>::compute_forces_with(double kick_h) {
   // has written the slots since.
   std::uint8_t* touched = nullptr;
   if constexpr (kFriction) {
+    // After partner sums the slots of pairs that came apart meanwhile hold old forces.
+    if (!scatter && scattered_) touched_stamp_ = 0;
+    scattered_ = scatter;
     if (vector_pass && picked == 1) {
       if (touched_stamp_ != list.stamp || touched_.size() != list.pairs()) {
         touched_.assign(list.pairs(), 1);  // unknown: as if every pair had touched
@@ -190,9 +222,13 @@ void Engine<D>::compute_forces_with(double kick_h) {
                             kFriction ? reinterpret_cast<double*>(pair_ft_.data()) : flat(pair_force_),
                             kFriction ? reinterpret_cast<double*>(pair_ft_.data()) + D : nullptr,
                             kRelativeDamping,
-                            touched};
+                            touched,
+                            !scatter    ? nullptr
+                            : kFriction ? reinterpret_cast<double*>(partner_ft_.data())
+                                        : flat(partner_force_)};
     // The frictionless pass writes the slots of touching pairs only.
-    if constexpr (!kFriction) std::fill(pair_force_.begin(), pair_force_.end(), Vec<D>{});
+    if constexpr (!kFriction)
+      if (!scatter) std::fill(pair_force_.begin(), pair_force_.end(), Vec<D>{});
     // One call per thread on its block of grains, the blocks of parallel_for.
     const int T = team_;
     max_pair = parallel_max(T, static_cast<std::size_t>(T), [&](std::size_t t) {
@@ -201,7 +237,8 @@ void Engine<D>::compute_forces_with(double kick_h) {
       return D == 2 ? normal_rows_2d(rows, b, e) : normal_rows_3d(rows, b, e);
     });
   } else {
-    max_pair = parallel_max(team_, n, scalar_pass);
+    max_pair = scatter ? parallel_max(team_, n, scalar_pass(std::true_type{}))
+                       : parallel_max(team_, n, scalar_pass(std::false_type{}));
   }
   if (choose)
     contact_choice_.record(timed ? std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count()
@@ -214,37 +251,57 @@ void Engine<D>::compute_forces_with(double kick_h) {
   // infinite friction.
   const bool fluid = p_.fluid.enabled;
   const bool kick = kick_h > 0.0;
-  const double max_floor = parallel_max(team_, n, [&](std::size_t i) SEDONSET_INLINE {
-    double max_xi = 0.0;
-    Vec<D> f = own_force_[i];
-    f[Z] -= g_.mass[i] * p_.gravity;
-    if (!carried_.external.empty()) f += carried_.external[i];
-    Spin<D> t{};
-    if constexpr (kFriction) {  // two sums in slot order, each in its own register
-      t = own_torque_[i];
-      for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) f += pair_ft_[k].f, t += pair_ft_[k].t;
-      g_.torque[i] = t;
-    } else {
-      for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) f += pair_force_[k];
-    }
-    if (fluid)
-      add_fluid_force(f, g_.vp[i], g_.u_fluid[i], carried_.b1[i], carried_.b2[i], carried_.lift_force[i], g_.lift[i]);
-    bool floored = false;
-    if (p_.floor) {
-      const double z = g_.x[i][Z];
-      const double ri = 0.5 * g_.diameter[i];
-      if (z < ri) {
-        const double xi = floor_overlap(z, ri);
-        max_xi = std::max(max_xi, xi);
-        f[Z] += floor_normal_force(xi, g_.vp[i][Z], K, gamma, g_.mass[i]);
-        hold_force_on_floor(f);
-        floored = true;
+  // One loop per form of the partner sums (a constant in each), so neither carries the
+  // other's branch.
+  const auto pass2 = [&](auto scatter_form) {
+    constexpr bool kScatter = decltype(scatter_form)::value;
+    return parallel_max(team_, n, [&](std::size_t i) SEDONSET_INLINE {
+      double max_xi = 0.0;
+      Vec<D> f = own_force_[i];
+      f[Z] -= g_.mass[i] * p_.gravity;
+      if (!carried_.external.empty()) f += carried_.external[i];
+      Spin<D> t{};
+      // The partner sums, from +0 in slot order (two in their own registers with friction),
+      // added once.
+      if constexpr (kFriction) {
+        FrictionSlot s{};
+        if constexpr (kScatter) {
+          s = partner_ft_[i], partner_ft_[i] = FrictionSlot{};
+        } else {
+          for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) s.f += pair_ft_[k].f, s.t += pair_ft_[k].t;
+        }
+        f += s.f;
+        t = own_torque_[i] + s.t;
+        g_.torque[i] = t;
+      } else {
+        Vec<D> s{};
+        if constexpr (kScatter) {
+          s = partner_force_[i], partner_force_[i] = Vec<D>{};
+        } else {
+          for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) s += pair_force_[k];
+        }
+        f += s;
       }
-    }
-    g_.f[i] = f;
-    if (kick) half_kick(g_, i, f, t, kick_h, kFriction, floored);
-    return max_xi;
-  });
+      if (fluid)
+        add_fluid_force(f, g_.vp[i], g_.u_fluid[i], carried_.b1[i], carried_.b2[i], carried_.lift_force[i], g_.lift[i]);
+      bool floored = false;
+      if (p_.floor) {
+        const double z = g_.x[i][Z];
+        const double ri = 0.5 * g_.diameter[i];
+        if (z < ri) {
+          const double xi = floor_overlap(z, ri);
+          max_xi = std::max(max_xi, xi);
+          f[Z] += floor_normal_force(xi, g_.vp[i][Z], K, gamma, g_.mass[i]);
+          hold_force_on_floor(f);
+          floored = true;
+        }
+      }
+      g_.f[i] = f;
+      if (kick) half_kick(g_, i, f, t, kick_h, kFriction, floored);
+      return max_xi;
+    });
+  };
+  const double max_floor = scatter ? pass2(std::true_type{}) : pass2(std::false_type{});
   max_overlap_ = std::max(max_pair, max_floor);
 }
 

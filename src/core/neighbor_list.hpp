@@ -8,7 +8,9 @@
 // and each carries a slot index: a pass over grain i's pairs adds their effect on i in
 // a register and writes their effect on each partner j to a slot of j's (no two pairs
 // share a slot, so threads never collide); each grain then adds its slots in slot order.
-// Every sum thus has one fixed order, whatever the number of threads.
+// Every sum thus has one fixed order, whatever the number of threads. (A one-thread pass
+// over the pairs in list order may add each partner's effect to it directly: it arrives
+// in slot order, the same sum; see PartnerSums in core/engine.hpp.)
 //
 // Periodic images are explicit: a pair is (i, j, image) with r_ij = x_i − (x_j + shift),
 // so boxes shorter than two cut-offs (S-7 has L_x = 2.5 D) are handled exactly, including

@@ -83,11 +83,16 @@ TEST(Beds, WeakFlowStopsAtRandomClosePacking2D) {
 }
 
 TEST(Beds, StrongFlowKeepsMoving) {
-  const RunOutcome o3 = run(kBed3, {"fluid.theta=0.5", "run.t_max=60"}, testkit::temp_dir("bed3_move"));
+  // At Θ = 0.5 grains meet at about 20 sqrt(g'D), faster than K = 5000 holds to a fifth
+  // of a diameter's overlap (the 2D bed blew up so in one of twelve seeds): the stiffness
+  // is set for the flow's speed ("auto", README "Blow-ups").
+  const RunOutcome o3 =
+      run(kBed3, {"fluid.theta=0.5", "run.t_max=60", "contact.stiffness=auto"}, testkit::temp_dir("bed3_move"));
   EXPECT_EQ(o3.result.status, RunStatus::kMoving);
   EXPECT_GT(o3.result.q_star, 0.1);
   EXPECT_GT(o3.result.mobile, 50);
-  const RunOutcome o2 = run(kBed2, {"fluid.theta=0.5", "run.t_max=60"}, testkit::temp_dir("bed2_move"));
+  const RunOutcome o2 =
+      run(kBed2, {"fluid.theta=0.5", "run.t_max=60", "contact.stiffness=auto"}, testkit::temp_dir("bed2_move"));
   EXPECT_EQ(o2.result.status, RunStatus::kMoving);
   EXPECT_GT(o2.result.q_star, 0.1);
 }

@@ -293,6 +293,99 @@ TEST_P(NearRowsBits, NearRowsGiveTheWholeListsBits) {
     compare_near_rows<3>(c);
 }
 
+/// The partner sums (PartnerSums): added straight onto the partners by a one-thread pass
+/// (kAuto), or written to the slots and added by pass 2 (kSlots, and every pass on two
+/// threads), the same bits on every pass: forces, torques, springs and trajectories.
+/// A third engine switches between the two forms every few steps, so Cundall–Strack's
+/// branch-free pass meets slots that partner-sum evaluations left unwritten.
+struct SumsCase {
+  int dim;
+  Friction friction;
+  ContactKernel kernel;
+  int side;               ///< lattice sites per axis: 1 puts a grain's own images in its row
+  bool creeping = false;  ///< the slow bed, on thin near rows (else the fast one, whole rows)
+  bool relative = false;  ///< contact.damping = "relative"
+};
+
+void PrintTo(const SumsCase& c, std::ostream* os) {
+  *os << c.dim << "D, " << (c.friction == Friction::kCundallStrack ? "Cundall-Strack" : "frictionless")
+      << (c.relative ? " relative" : "") << ", kernel " << static_cast<int>(c.kernel) << ", side " << c.side
+      << (c.creeping ? ", creeping" : "");
+}
+
+template <int D>
+void compare_partner_sums(const SumsCase& c) {
+  Rng rng(31 + c.dim);
+  const int layers = D == 3 ? 12 : 20;
+  const Grains<D> g = c.creeping ? creeping_bed<D>(c.side, D == 3 ? 8 : 12, rng) : spinning_bed<D>(c.side, layers, rng);
+  const Box<D> box = testkit::cube<D>(1.02 * c.side);
+  EngineParams p = case_params(Case{c.dim, Integrator::kVerlet, 0.05, 1, c.friction, c.relative});
+  p.contact_kernel = c.kernel;
+  p.contact_choice = {20, 30, 40, 60};  // kAuto: both passes, by turns
+  EngineParams ps = p, p2 = p;
+  ps.partner_sums = PartnerSums::kSlots;
+  p2.threads = 2;
+  Engine<D> on(g, box, p), slots(g, box, ps), mixed(g, box, p), two(g, box, p2);
+  const bool team = g.size() >= 2000;  // two threads share the loops from 2000 grains on
+  EXPECT_EQ(two.threads_in_use(), team ? 2 : 1);
+  EXPECT_EQ(bits_differ(on.grains().f, slots.grains().f), 0u) << "forces of the first evaluation";
+  const int steps = c.creeping ? 1500 : 300;
+  int thin = 0;
+  for (int k = 0; k < steps; ++k) {
+    mixed.set_partner_sums(k % 10 < 5 ? PartnerSums::kAuto : PartnerSums::kSlots);
+    on.step(), slots.step(), mixed.step();
+    if (team) two.step();
+    thin += on.near_rows().whole() ? 0 : 1;
+  }
+  std::vector<const Engine<D>*> others{&slots, &mixed};
+  if (team) others.push_back(&two);
+  for (const Engine<D>* e : others) {
+    EXPECT_EQ(bits_differ(e->grains().x, on.grains().x), 0u);
+    EXPECT_EQ(bits_differ(e->grains().v, on.grains().v), 0u);
+    EXPECT_EQ(bits_differ(e->grains().omega, on.grains().omega), 0u);
+    EXPECT_EQ(bits_differ(e->grains().f, on.grains().f), 0u);
+    EXPECT_EQ(bits_differ(e->grains().torque, on.grains().torque), 0u);
+    EXPECT_EQ(bits_differ(e->tangential_springs(), on.tangential_springs()), 0u);
+    EXPECT_EQ(e->max_overlap(), on.max_overlap());
+  }
+  // Not vacuous: contacts made and broken across list builds, on thin rows for the
+  // creeping bed, and with a grain's own images for side 1.
+  EXPECT_GT(on.lists().builds(), 1);
+  EXPECT_GT(on.max_overlap(), 0.0);
+  if (c.creeping) {
+    EXPECT_GT(thin, steps / 2);
+  }
+  if (c.side == 1) {
+    const PairList& l = on.lists().contact();
+    int own_images = 0;
+    for (std::size_t i = 0; i + 1 < l.start.size(); ++i)
+      for (std::uint32_t q = l.start[i]; q < l.start[i + 1]; ++q) own_images += l.j[q] == i;
+    EXPECT_GT(own_images, 0);
+  }
+}
+
+class PartnerSumsBits : public ::testing::TestWithParam<SumsCase> {};
+
+TEST_P(PartnerSumsBits, AddedOnGivesTheSlotsBits) {
+  const SumsCase c = GetParam();
+  if (c.dim == 2)
+    compare_partner_sums<2>(c);
+  else
+    compare_partner_sums<3>(c);
+}
+
+INSTANTIATE_TEST_SUITE_P(Beds, PartnerSumsBits,
+                         ::testing::Values(SumsCase{3, Friction::kCundallStrack, ContactKernel::kVector, 6},
+                                           SumsCase{3, Friction::kCundallStrack, ContactKernel::kAuto, 13},
+                                           SumsCase{3, Friction::kCundallStrack, ContactKernel::kScalar, 1},
+                                           SumsCase{2, Friction::kCundallStrack, ContactKernel::kVector, 100},
+                                           SumsCase{2, Friction::kCundallStrack, ContactKernel::kScalar, 20, true},
+                                           SumsCase{3, Friction::kNone, ContactKernel::kVector, 13},
+                                           SumsCase{3, Friction::kNone, ContactKernel::kAuto, 1},
+                                           SumsCase{3, Friction::kNone, ContactKernel::kScalar, 6, true},
+                                           SumsCase{2, Friction::kNone, ContactKernel::kVector, 20, false, true},
+                                           SumsCase{2, Friction::kNone, ContactKernel::kAuto, 100, true}));
+
 INSTANTIATE_TEST_SUITE_P(Beds, NearRowsBits,
                          ::testing::Values(Case{3, Integrator::kVerlet, 0.0, 1, Friction::kNone},
                                            Case{2, Integrator::kVerlet, 0.0, 1, Friction::kNone},

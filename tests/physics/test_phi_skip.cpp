@@ -57,15 +57,24 @@ double worst_phi_error(Engine<3>& e, const RunPlan& exact_plan, int steps, int e
 
 }  // namespace
 
-/// kBed settled by the exact model.
+/// A bed settled by the exact model: kBed, or kWideBed.
+Engine<3> settle(const char* text) {
+  const RunPlan plan = plan_with(text, 0.0);
+  Engine<3> e = build_engine<3>(plan, 1);
+  const CessationResult settled = run_cessation(e, plan.cessation, {});
+  if (settled.status != RunStatus::kStopped) throw std::runtime_error("the bed must be at rest to start with");
+  return e;
+}
 const Engine<3>& settled_bed() {
-  static const RunPlan plan = plan_with(kBed, 0.0);
-  static const Engine<3> bed = [] {
-    Engine<3> e = build_engine<3>(plan, 1);
-    const CessationResult settled = run_cessation(e, plan.cessation, {});
-    if (settled.status != RunStatus::kStopped) throw std::runtime_error("the bed must be at rest to start with");
-    return e;
-  }();
+  static const Engine<3> bed = settle(kBed);
+  return bed;
+}
+/// kBed four times as wide (400 grains, the same depth): a grain's probe neighbourhood
+/// is a small part of it.
+const char* kWideBed =
+    "[system]\nn = 400\nfill_height = 3.0\n[fluid]\ntheta = 0.02\nre_star = 190.0\n[run]\nt_max = 200.0\n";
+const Engine<3>& settled_wide_bed() {
+  static const Engine<3> bed = settle(kWideBed);
   return bed;
 }
 
@@ -111,14 +120,15 @@ TEST_P(PhiSkipScope, PhiIsNeverStalerThanTheMotionAllows) {
 }
 
 TEST(PhiSkip, WithAFewGrainsMovingTheGrainScopeRefreshesOnlyTheirNeighbourhood) {
-  // The settled bed with its top grain pushed stream-wise (2 m g'): it slides over the
-  // surface and jostles its neighbours, the rest stays at rest. The bed scope refreshes
-  // the whole bed whenever it moves; the grain scope only the grains within probe reach
-  // of a moved grain, far fewer; both keep φ within the bound of the test above.
+  // The settled wide bed with its top grain pushed stream-wise (2 m g'): it slides over
+  // the surface and jostles its neighbours, the rest stays at rest. The bed scope
+  // refreshes the whole bed whenever it moves; the grain scope only the grains within
+  // probe reach of a moved grain, far fewer; both keep φ within the bound of the test
+  // above.
   const double skip = 0.01;
   auto run = [&](const char* scope) {
-    const RunPlan plan = plan_with(kBed, skip, scope), exact_plan = plan_with(kBed, 0.0);
-    Engine<3> e = copy_into(plan, settled_bed());
+    const RunPlan plan = plan_with(kWideBed, skip, scope), exact_plan = plan_with(kWideBed, 0.0);
+    Engine<3> e = copy_into(plan, settled_wide_bed());
     const auto& g = e.grains();
     std::size_t top = 0;
     for (std::size_t i = 1; i < g.size(); ++i)
@@ -132,8 +142,15 @@ TEST(PhiSkip, WithAFewGrainsMovingTheGrainScopeRefreshesOnlyTheirNeighbourhood) 
     return static_cast<double>(e.phi_grains_refreshed()) / static_cast<double>(e.phi_refreshes() * g.size());
   };
   const double bed = run("bed"), grain = run("grain");
+  // One grain's neighbourhood: itself and its probe partners, (1 + 2 P/N)/N of the bed
+  // for P probe pairs; a refresh recomputes at least one flagged grain's.
+  const Engine<3>& w = settled_wide_bed();
+  const double n = static_cast<double>(w.grains().size());
+  const double one = (1.0 + 2.0 * static_cast<double>(w.lists().probe().pairs()) / n) / n;
   RecordProperty("refreshed_fraction_grain_scope", std::to_string(grain));
-  std::cout << "grains refreshed per refresh: bed scope " << bed << " of the bed, grain scope " << grain << "\n";
+  std::cout << "grains refreshed per refresh: bed scope " << bed << " of the bed, grain scope " << grain
+            << "; one grain's neighbourhood " << one << "\n";
   EXPECT_EQ(bed, 1.0);
-  EXPECT_LT(grain, 0.5);
+  EXPECT_GT(grain, 0.5 * one);
+  EXPECT_LT(grain, 4.0 * one);
 }

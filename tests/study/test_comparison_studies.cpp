@@ -104,6 +104,9 @@ TEST(HysteresisStudy, OnsetAboveCessationForBothConfigs) {
   std::string quad = kTinyComparison;
   quad.replace(quad.find("\"linear\""), 8, "\"quadratic\"");
   quad.replace(quad.find("restitution = 0.5"), 17, "restitution = 0.9");
+  // Bouncier grains settle more slowly: at Θ_prep a 24-grain bed with e_n = 0.9 can still
+  // move at t = 40 in each of five preparations (a member then fails, seen for seed 3).
+  quad.replace(quad.find("t_max = 40.0"), 12, "t_max = 80.0");
   const auto ref = write_config(dir, "quad.toml", quad).string();
   const auto r = cli({"hysteresis", cfg, "--re-star", "10", "--restitution", "0.5", "--reference", ref,
                       "--onset-members", "3", "--out", (dir / "h").string(), "--quiet", "--no-plot", "--jobs", "2"});

@@ -109,9 +109,10 @@ void pass1_scalar(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool
 /// Pass 2, over grains: own sum, then the slots in slot order.
 /// `only` (per grain, or null for every grain): the grains to finish; the others keep
 /// their φ and lift.
+/// `partner` (or null: the slots): the partner sums of pass 1, zeroed once read.
 template <int D, PhiMode M>
 void finish_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bool lift, PackingScratch& scratch, int T,
-                    const unsigned char* only = nullptr) {
+                    const unsigned char* only = nullptr, double* partner = nullptr) {
   // The part of the probe below the floor counts as covered; grain i itself lies inside
   // its probe. A self-image pair (j == i) counts once in the own sum and once in a slot:
   // both images ±shift.
@@ -126,7 +127,12 @@ void finish_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bo
     const double z = g.x[i][kZ<D>];
     const std::uint32_t b = list.row[i], e = list.row[i + 1];
     const double self = M == PhiMode::kOthers ? 0.0 : g.volume[i];
-    g.phi[i] = std::min(1.0, (self + below_plane<D>(p, z) + g.phi[i] + slot_sum(cov, b, e)) * inv);
+    double others = 0.0;
+    if (partner)
+      others = partner[i], partner[i] = 0.0;
+    else
+      others = slot_sum(cov, b, e);
+    g.phi[i] = std::min(1.0, (self + below_plane<D>(p, z) + g.phi[i] + others) * inv);
     if (lift) {
       const double l = below_plane<D>(p, z - r) + g.lift[i] + slot_sum(lo, b, e);
       const double h = below_plane<D>(p, z + r) + scratch.own_above[i] + slot_sum(hi, b, e);
@@ -189,12 +195,19 @@ void probe_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, boo
   }
   const int T = team_size(threads, n);
   bool done = false;
+  double* partner = nullptr;
   if constexpr (M != PhiMode::kCentres) {
     if (!lift && kernel == PhiKernel::kVector) {
       ProbeRows rows{g.x.data()->c, g.diameter.data(),  g.volume.data(),   list.start.data(),
                      list.j.data(), list.mirror.data(), list.image.data(), nl.shift(0).c,
                      d_large,       g.phi.data(),       scratch.phi.data()};
       rows.own_pair = keep ? scratch.own_pair.data() : nullptr;
+      // One thread, no terms kept per pair: the partner sums straight on (the same bits:
+      // a grain's slots are its partners' pairs in pair order, and both sums start at 0).
+      if (T == 1 && !keep) {
+        if (scratch.partner_phi.size() != n) scratch.partner_phi.assign(n, 0.0);
+        partner = rows.partner = scratch.partner_phi.data();
+      }
       partner_data(g, list, scratch, T);
       rows.pair_rj = scratch.pair_rj.data(), rows.pair_vj = scratch.pair_vj.data();
       parallel_for(T, static_cast<std::size_t>(T), [&](std::size_t t) {
@@ -204,7 +217,7 @@ void probe_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, boo
     }
   }
   if (!done) pass1_scalar<D, M>(g, nl, d_large, lift, scratch, T, keep);
-  finish_packing<D, M>(g, nl, d_large, lift, scratch, T);
+  finish_packing<D, M>(g, nl, d_large, lift, scratch, T, nullptr, partner);
 }
 
 /// The probe pass over the pairs with a moved end (every pair when `moved` is null: the

@@ -37,6 +37,10 @@ struct PackingScratch {
   std::vector<double> pair_rj, pair_vj;
   std::uint64_t pair_stamp = 0;
   const double* pair_of = nullptr;
+  // A one-thread vector pass over every pair adds each partner's term straight onto its
+  // sum here, per grain, instead of the slots: zero between passes (pass 2 reads each
+  // and zeroes it).
+  std::vector<double> partner_phi;
 };
 
 /// Sum of slot values b .. e in slot order (the fixed order every per-grain sum uses).

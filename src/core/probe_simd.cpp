@@ -157,9 +157,13 @@ HWY_INLINE void ProbeRowsOf(const ProbeRows& r, std::size_t b, std::size_t e) {
       }
       // The sums in pair order, as the scalar pass adds them (a pair out of reach adds
       // +0, which leaves a sum of non-negative terms unchanged).
-      for (std::size_t k = 0; k < m; ++k) {
-        own += own_b[k];
-        r.cov[r.mirror[every ? q0 + k : q_b[k]]] = cov_b[k];
+      if (r.partner) {  // every pair, in pair order: straight onto the partners' sums
+        for (std::size_t k = 0; k < m; ++k) own += own_b[k], r.partner[r.j[q0 + k]] += cov_b[k];
+      } else {
+        for (std::size_t k = 0; k < m; ++k) {
+          own += own_b[k];
+          r.cov[r.mirror[every ? q0 + k : q_b[k]]] = cov_b[k];
+        }
       }
       if (r.own_pair)
         for (std::size_t k = 0; k < m; ++k) r.own_pair[every ? q0 + k : q_b[k]] = own_b[k];

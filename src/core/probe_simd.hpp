@@ -34,6 +34,10 @@ struct ProbeRows {
   /// entries of padding past the last pair: the pass loads them in place of packing them.
   const double* pair_rj = nullptr;
   const double* pair_vj = nullptr;
+  /// Non-null (one thread over every pair, `moved` null): instead of writing the slots,
+  /// each pair's |P_j ∩ grain_i| is added to partner[j], in pair order (the slot order:
+  /// the same sum; the entries start at zero).
+  double* partner = nullptr;
 };
 
 /// For grains [b, e): own[i] and the slots of every pair of theirs (of every selected

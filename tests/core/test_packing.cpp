@@ -8,6 +8,7 @@
 
 #include "analysis/phi_layers.hpp"
 #include "core/packing.hpp"
+#include "core/parallel.hpp"
 #include "core/probe_simd.hpp"
 #include "core/rng.hpp"
 #include "fluid/geometry.hpp"
@@ -374,9 +375,11 @@ void expect_vector_kernel_gives_scalar_bits(int grains, double height) {
         PackingScratch ss, sv;
         local_packing(scalar, nl, dl, false, ss, 1, mode, PhiKernel::kScalar);
         local_packing(vector, nl, dl, false, sv, threads, mode, PhiKernel::kVector);
-        ASSERT_EQ(ss.phi.size(), sv.phi.size());
+        // On one thread (60 grains never get two) the vector pass adds the partner sums
+        // straight on, and leaves them zero; PartnerSumsGiveTheSlotsBits has the slots.
+        ASSERT_EQ(sv.partner_phi.size(), g.size());
+        EXPECT_EQ(std::count(sv.partner_phi.begin(), sv.partner_phi.end(), 0.0), static_cast<long>(g.size()));
         std::size_t differ = 0;
-        for (std::size_t q = 0; q < ss.phi.size(); ++q) differ += ss.phi[q] != sv.phi[q];
         for (std::size_t i = 0; i < g.size(); ++i) differ += scalar.phi[i] != vector.phi[i];
         EXPECT_EQ(differ, 0u) << D << "D, D_l " << dl << ", " << probe_simd_target() << ", threads " << threads;
         // Not a vacuous comparison: the bed is dense and covers the clamp's both sides.
@@ -390,6 +393,50 @@ void expect_vector_kernel_gives_scalar_bits(int grains, double height) {
 }  // namespace
 
 TEST(Packing, VectorKernelGivesTheScalarBits) { expect_vector_kernel_gives_scalar_bits<3>(60, 8.0); }
+
+/// The vector pass's two forms of the partner sums: added straight on (one thread) or
+/// through the slots (two threads, from 2000 grains on), against the scalar slots, in
+/// 3D and 2D, each pass twice in a row (the second starts from the partner sums the
+/// first left).
+template <int D>
+void expect_partner_sums_give_the_slots_bits(int grains, double side, double height) {
+  Rng rng(17);
+  Grains<D> g;
+  const Box<D> box = testkit::cube<D>(side);
+  for (int k = 0; k < grains; ++k) {
+    const double d = rng.uniform() < 0.5 ? 1.0 : 1.2;
+    Vec<D> x{};
+    for (int a = 0; a + 1 < D; ++a) x[a] = side * rng.uniform();
+    x[kZ<D>] = 0.3 + height * rng.uniform();
+    g.add(x, d, d > 1.1 ? Species::kLarge : Species::kSmall);
+  }
+  const double dl = 1.2;
+  NeighborLists<D> nl(dl, probe_reach(dl, false), 0.3);
+  nl.build(g, box);
+  ASSERT_EQ(team_size(2, g.size()), 2);
+  Grains<D> scalar = g, one = g, two = g;
+  PackingScratch ss, s1, s2;
+  for (int pass = 0; pass < 2; ++pass) {
+    local_packing(scalar, nl, dl, false, ss, 1, PhiMode::kLocal, PhiKernel::kScalar);
+    local_packing(one, nl, dl, false, s1, 1, PhiMode::kLocal, PhiKernel::kVector);
+    local_packing(two, nl, dl, false, s2, 2, PhiMode::kLocal, PhiKernel::kVector);
+    std::size_t differ = 0, slots = 0;
+    for (std::size_t i = 0; i < g.size(); ++i) differ += (one.phi[i] != scalar.phi[i]) + (two.phi[i] != scalar.phi[i]);
+    for (std::size_t q = 0; q < ss.phi.size(); ++q) slots += s2.phi[q] != ss.phi[q];
+    EXPECT_EQ(differ, 0u) << D << "D, pass " << pass;
+    EXPECT_EQ(slots, 0u) << D << "D, pass " << pass;
+  }
+  EXPECT_EQ(s1.partner_phi.size(), g.size());  // one thread: straight on
+  EXPECT_TRUE(s2.partner_phi.empty());         // two: the slots
+  const auto [lo, hi] = std::minmax_element(one.phi.begin(), one.phi.end());
+  EXPECT_LT(*lo, 0.9);  // not vacuous: many partners, both sides of the clamp
+  EXPECT_GT(*hi, 0.3);
+}
+
+TEST(Packing, PartnerSumsGiveTheSlotsBits) {
+  expect_partner_sums_give_the_slots_bits<3>(2400, 12.0, 30.0);
+  expect_partner_sums_give_the_slots_bits<2>(2400, 100.0, 30.0);
+}
 
 TEST(Packing, VectorKernelGivesTheScalarBitsIn2D) {
   // Disks: the lens takes four acos per pair (geometry::acos_poly, the same polynomial in

@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "cli.hpp"
 #include "command.hpp"
@@ -173,6 +175,39 @@ TEST(Cli, BenchTimesASettledBed) {
            "--set", "fluid.phi_skip_scope=grain", "--settle", "100", "--seconds", "0.05", "--repeats", "1"});
   ASSERT_EQ(rest.code, 0) << rest.err;
   EXPECT_LT(nlohmann::json::parse(rest.out).at("phi_work_fraction").get<double>(), 0.01) << rest.out;
+}
+
+TEST(Cli, BenchAbTimesThePartnerSumsAddedOnAgainstTheSlots) {
+  // Both forms on one pinned contact pass, alternated in one process.
+  const Result r = cli({"bench", "S-1-quick", "--set", "system.n=60", "--settle", "1", "--seconds", "0.05", "--repeats",
+                        "1", "--ab", "sums", "--scalar-contacts"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("ab").get<std::string>(), "sums");
+  EXPECT_GT(j.at("median_speedup").get<double>(), 0.0);
+  // The plain bench says which form ran: added on by a one-thread pass, unless
+  // --slot-sums, and always the slots for asperity clusters.
+  const auto form = [](const std::vector<std::string>& extra) {
+    std::vector<std::string> args{"bench", "--settle", "0", "--seconds", "0.02", "--repeats", "1"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const Result b = cli(args);
+    EXPECT_EQ(b.code, 0) << b.err;
+    return b.code == 0 ? nlohmann::json::parse(b.out).at("partner_sums").get<std::string>() : std::string();
+  };
+  EXPECT_EQ(form({"S-1-quick", "--set", "system.n=60"}), "added on");
+  EXPECT_EQ(form({"S-1-quick", "--set", "system.n=60", "--slot-sums"}), "slots");
+  EXPECT_EQ(form({"S-6-quick", "--set", "system.n=60"}), "slots");
+  // Where both engines would run the same form the A/B is refused, with the reason.
+  const Result two = cli({"bench", "S-1-quick", "--set", "system.n=60", "--ab", "sums", "--threads", "2"});
+  EXPECT_EQ(two.code, 2);
+  EXPECT_NE(two.err.find("--ab sums: the partner sums are added straight on only"), std::string::npos) << two.err;
+  EXPECT_NE(two.err.find("--threads 2"), std::string::npos) << two.err;
+  const Result asp = cli({"bench", "S-6-quick", "--set", "system.n=60", "--ab", "sums"});
+  EXPECT_EQ(asp.code, 2);
+  EXPECT_NE(asp.err.find("contact.friction = \"asperity\""), std::string::npos) << asp.err;
+  const Result pinned = cli({"bench", "S-5", "--ab", "contacts", "--vector-contacts"});
+  EXPECT_EQ(pinned.code, 2);
+  EXPECT_NE(pinned.err.find("--vector-contacts excludes it"), std::string::npos) << pinned.err;
 }
 
 TEST(Cli, BenchAbTimesTheVectorAgainstTheScalarKernel) {

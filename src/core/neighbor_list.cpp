@@ -162,7 +162,7 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
     for (std::size_t i = block_begin(n, t, T); i < block_begin(n, t + 1, T); ++i) {
       const std::uint32_t cell = cell_of_[i];
       const std::uint32_t s0 = stencil_start_[cell], s1 = stencil_start_[cell + 1];
-      const std::size_t candidates = (s1 - s0) * fullest;  // at most
+      const std::size_t candidates = stencil_cells_[cell] * fullest;  // at most
       room(part.contact, n_contact + candidates);
       if (probe) room(part.probe, n_probe + candidates);
       std::uint32_t* const cj = part.contact.j.data();
@@ -177,7 +177,7 @@ void NeighborLists<D>::build(Grains<D>& g, const Box<D>& box) {
           const StencilEntry& st = stencil_[s];
           const Vec<D> xs = xi - shift_[st.code];
           const std::uint8_t code = st.code;
-          for (std::uint32_t q = cstart[st.cell]; q < cstart[st.cell + 1]; ++q) {
+          for (std::uint32_t q = cstart[st.cell], qe = cstart[st.cell_end]; q < qe; ++q) {
             const std::uint32_t j = items[q];
             // Half list: each (pair, image) once; a grain's own images once, positive shift.
             if (st.filter && (j < i || (j == i && !st.positive_shift))) continue;
@@ -285,6 +285,7 @@ void NeighborLists<D>::build_stencil(const int* nc, const int* reach, bool half_
   const int ry = D == 3 ? reach[1] : 0;
   auto gap = [&](int d) { return std::max(0, std::abs(d) - 1) * min_cell; };
   stencil_start_.assign(n_cells + 1, 0);
+  stencil_cells_.assign(n_cells, 0);
   stencil_.clear();
   for (std::size_t cell = 0; cell < n_cells; ++cell) {
     int ci[D];
@@ -292,37 +293,56 @@ void NeighborLists<D>::build_stencil(const int* nc, const int* reach, bool half_
     ci[0] = static_cast<int>(col % static_cast<std::uint32_t>(nc[0]));
     if constexpr (D == 3) ci[1] = static_cast<int>(col / static_cast<std::uint32_t>(nc[0]));
     ci[kZ<D>] = static_cast<int>(cell % static_cast<std::size_t>(nc[kZ<D>]));
-    for (int dz = -reach[kZ<D>]; dz <= reach[kZ<D>]; ++dz) {
-      const int cz = ci[kZ<D>] + dz;
-      if (cz < 0 || cz >= nc[kZ<D>]) continue;
-      for (int dy = -ry; dy <= ry; ++dy) {
-        int ky = 0, cy = 0;
-        if constexpr (D == 3) {
-          const int u = ci[1] + dy;
-          ky = (u >= 0 ? u : u - nc[1] + 1) / nc[1];  // floor division
-          cy = u - ky * nc[1];
-        }
-        for (int dx = -reach[0]; dx <= reach[0]; ++dx) {
+    // Column by column (z innermost): the cells of one column that a grain reaches are
+    // consecutive cell numbers, so their grains are one range of cell_items_, and one
+    // entry covers them (cells that filter differently get entries of their own).
+    for (int dy = -ry; dy <= ry; ++dy) {
+      int ky = 0, cy = 0;
+      if constexpr (D == 3) {
+        const int u = ci[1] + dy;
+        ky = (u >= 0 ? u : u - nc[1] + 1) / nc[1];  // floor division
+        cy = u - ky * nc[1];
+      }
+      for (int dx = -reach[0]; dx <= reach[0]; ++dx) {
+        const int u = ci[0] + dx;
+        const int kx = (u >= 0 ? u : u - nc[0] + 1) / nc[0];
+        bool open = false;  // whether the last entry is this column's, open for the next cell
+        for (int dz = -reach[kZ<D>]; dz <= reach[kZ<D>]; ++dz) {
+          const int cz = ci[kZ<D>] + dz;
+          if (cz < 0 || cz >= nc[kZ<D>]) continue;
           double g2 = gap(dx) * gap(dx) + gap(dz) * gap(dz);
           if constexpr (D == 3) g2 += gap(dy) * gap(dy);
-          if (g2 >= list_cut * list_cut) continue;
+          if (g2 >= list_cut * list_cut) {
+            open = false;
+            continue;
+          }
           const bool own = dx == 0 && dy == 0 && dz == 0;
           const bool forward = dz > 0 || (dz == 0 && (dy > 0 || (dy == 0 && dx > 0)));
-          if (half_stencil && !own && !forward) continue;
-          const int u = ci[0] + dx;
-          const int kx = (u >= 0 ? u : u - nc[0] + 1) / nc[0];
+          if (half_stencil && !own && !forward) {
+            open = false;
+            continue;
+          }
           int c[D];
           c[0] = u - kx * nc[0];
           if constexpr (D == 3) c[1] = cy;
           c[kZ<D>] = cz;
+          const auto at = static_cast<std::uint32_t>(cell_index(c));
           // In the full stencil every visit filters by index; in the half one only the own cell.
           const bool filter = !half_stencil || own;
-          stencil_.push_back(
-              {static_cast<std::uint32_t>(cell_index(c)), encode(kx, ky), filter, kx > 0 || (kx == 0 && ky > 0)});
+          if (open && !own && stencil_.back().filter == filter && stencil_.back().cell_end == at) {
+            ++stencil_.back().cell_end;
+          } else {
+            stencil_.push_back({at, at + 1, encode(kx, ky), filter, kx > 0 || (kx == 0 && ky > 0)});
+          }
+          open = !own;  // the own cell's entry stays alone (it alone tests j > i in the half stencil)
         }
       }
     }
     stencil_start_[cell + 1] = static_cast<std::uint32_t>(stencil_.size());
+    std::uint32_t cells = 0;
+    for (std::uint32_t s = stencil_start_[cell]; s < stencil_start_[cell + 1]; ++s)
+      cells += stencil_[s].cell_end - stencil_[s].cell;
+    stencil_cells_[cell] = cells;
   }
 }
 

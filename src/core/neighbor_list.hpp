@@ -171,7 +171,7 @@ class NeighborLists {
   // Cell scratch, kept to avoid allocation on rebuild.
   std::vector<std::uint32_t> cell_of_, cell_start_, cell_items_, cell_fill_;
   struct StencilEntry {
-    std::uint32_t cell;
+    std::uint32_t cell, cell_end;  ///< cells cell .. cell_end − 1 of one column (consecutive numbers)
     std::uint8_t code;
     bool filter;          ///< apply the j > i rule (own cell, or any cell of the full stencil)
     bool positive_shift;  ///< the image keeps a grain's pair with itself (j == i)
@@ -180,6 +180,7 @@ class NeighborLists {
   int nc_[D]{};
   std::vector<std::uint32_t> column_rank_, column_at_rank_;
   std::vector<std::uint32_t> stencil_start_;
+  std::vector<std::uint32_t> stencil_cells_;  // per cell: the cells its stencil covers
   std::vector<StencilEntry> stencil_;
 };
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <string>
 #include <tuple>
 
 #include "helpers.hpp"
@@ -65,13 +66,20 @@ std::string summary_without_timing(const std::filesystem::path& dir) {
 }  // namespace
 
 TEST(Beds, WeakFlowStopsAtRandomClosePacking3D) {
-  const RunOutcome o = run(kBed3, {}, testkit::temp_dir("bed3_stop"));
-  ASSERT_EQ(o.result.status, RunStatus::kStopped);
-  EXPECT_GT(o.result.t_stop, 5.0);  // it had to settle first
-  // Issue #2: bulk packing of a stopped frictionless bidisperse sphere bed in [0.55, 0.66].
-  EXPECT_GE(o.result.bed.phi_bulk, 0.55);
-  EXPECT_LE(o.result.bed.phi_bulk, 0.66);
-  EXPECT_LT(std::abs(o.result.q_star), 1e-3);
+  // Issue #2: bulk packing of a stopped frictionless bidisperse sphere bed in [0.55, 0.66],
+  // as the mean of three seeds: one 100-grain bed scatters by about ±0.01 (0.623–0.660
+  // over seeds 1–8), so a single bed can touch the bound by chance.
+  double sum = 0.0;
+  for (int seed = 1; seed <= 3; ++seed) {
+    const RunOutcome o =
+        run(kBed3, {"run.seed=" + std::to_string(seed)}, testkit::temp_dir("bed3_stop_" + std::to_string(seed)));
+    ASSERT_EQ(o.result.status, RunStatus::kStopped) << "seed " << seed;
+    EXPECT_GT(o.result.t_stop, 5.0);  // it had to settle first
+    EXPECT_LT(std::abs(o.result.q_star), 1e-3);
+    sum += o.result.bed.phi_bulk;
+  }
+  EXPECT_GE(sum / 3.0, 0.55);
+  EXPECT_LE(sum / 3.0, 0.66);
 }
 
 TEST(Beds, WeakFlowStopsAtRandomClosePacking2D) {

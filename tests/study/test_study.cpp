@@ -325,11 +325,16 @@ TEST(Study, EarlyVerdictGivesTheSameBracketWithFewerRunsForAnyJobs) {
 
 TEST(Study, ALocalExecutorWithdrawsQueuedRunsAndCancelsARunningOne) {
   // One worker: run 0 (20 000 t0 of a mobile bed, minutes) starts, run 1 waits behind it.
+  // (The stiffness is set for Θ = 0.5's impacts: at K = 5000 the bed may blow up first.)
   const auto dir = testkit::temp_dir("executor_cancel");
   std::atomic<bool> stop{false};
   LocalExecutor ex(1, &stop);
   for (std::size_t id = 0; id < 2; ++id)
-    ex.submit({id, kTiny, "tiny", {"run.t_max=20000", "fluid.theta=0.5"}, (dir / fmt::format("r{}", id)).string()});
+    ex.submit({id,
+               kTiny,
+               "tiny",
+               {"run.t_max=20000", "fluid.theta=0.5", "contact.stiffness=auto"},
+               (dir / fmt::format("r{}", id)).string()});
   EXPECT_EQ(ex.withdraw({1, 7}), std::vector<std::size_t>{1});  // queued: taken back; 7 is no run
   EXPECT_EQ(ex.in_flight(), 1u);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // run 0 is under way

@@ -158,10 +158,7 @@ int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
       {"settle", a.settle},
       {"phi_kernel", a.scalar_phi ? std::string("scalar") : fmt::format("vector ({})", probe_simd_target())},
       {"contact_kernel", contact_kernel_name(e, p.engine, choice0)},
-      {"partner_sums", p.engine.friction != Friction::kAsperity && e.threads_in_use() == 1 &&
-                               p.engine.partner_sums == PartnerSums::kAuto
-                           ? "added on"
-                           : "slots"},
+      {"partner_sums", e.partner_sums_added_on() ? "added on" : "slots"},
       {"steps_per_list_build", steps_per_build},
       {"contact_pairs_per_grain", static_cast<double>(e.lists().contact().pairs()) / static_cast<double>(plan.n)},
       {"steps_per_near_take", steps_per_take},

@@ -27,7 +27,10 @@
 # `fix enforce2d`, disc masses): size ratio 1.4, 10 D deep.
 #
 # Each row also gives sedonset's full model on the same bed (S-1-quick conditions: fluid
-# on, local φ, quadratic drag) against the same LAMMPS fluid-off figure.
+# on, local φ, quadratic drag) against the same LAMMPS fluid-off figure. It runs with
+# fluid.phi_skip = 0 (every scheduled φ refresh made; the default skips them in a bed
+# at rest since 2026-12-22), so that the figure is the per-step model's whatever the bed
+# settled to, and compares with the rows of earlier runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROWS=${ROWS:-"3:400 3:4000 3:40000 2:200 2:2000"}
@@ -141,7 +144,7 @@ LMP
     "${pin[@]}" lmp -in "$work/bed.in" -log none -screen "$work/lmp.out" >/dev/null 2>&1 ||
       { tail -5 "$work/lmp.out"; exit 1; }
     l=$(grep -E "^Loop time of" "$work/lmp.out" | tail -n 1 | awk '{printf "%.6g", $12 * $9 / $4}')
-    f=$("${pin[@]}" $SED bench S-1-quick "${shape[@]}" --set system.n="$n" --settle "$SETTLE" \
+    f=$("${pin[@]}" $SED bench S-1-quick "${shape[@]}" --set system.n="$n" --set fluid.phi_skip=0 --settle "$SETTLE" \
           --seconds "$SECONDS_EACH" --repeats 1 | rate)
     sed_rates+=("$s") lmp_rates+=("$l") full_rates+=("$f")
     ratios+=("$(awk -v a="$s" -v b="$l" 'BEGIN {printf "%.6g", a / b}')")

@@ -141,9 +141,10 @@ const std::vector<KeySpec>& schema() {
       integer("fluid.phi_interval", 2, 1, 1000, "steps",
               "steps between refreshes of φ (φ changes on the rearrangement time scale; docs/PERFORMANCE.md: interval "
               "study)"),
-      real1("fluid.phi_skip", 0.0, 0.0, 0.5, false, false, "D",
-            "a scheduled φ refresh is skipped while no grain has moved this far since the last refresh (a bed at "
-            "rest keeps its φ; docs/PERFORMANCE.md \"Skipping φ in a bed at rest\"); 0 = every refresh is made"),
+      real1("fluid.phi_skip", 0.01, 0.0, 0.5, false, false, "D",
+            "a scheduled φ refresh is skipped while no grain has moved this far since the last refresh, so φ is "
+            "never staler than that motion (a bed at rest keeps its φ; docs/MODEL.md §4, docs/VALIDATION.md "
+            "\"fluid.phi_skip\"); 0 = every scheduled refresh is made (the exact model of before 2026-12-22)"),
       choice("fluid.phi_skip_scope", "bed", {"bed", "grain"},
              "with fluid.phi_skip = δ: skip a refresh of the whole bed while no grain has moved δ (bed), or "
              "recompute only the probe pairs of the grains moved δ/2 since their own last refresh (grain; the same "

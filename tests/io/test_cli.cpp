@@ -156,8 +156,8 @@ TEST(Cli, ConfigPrintsTheResolvedConfigWithoutRunning) {
 }
 
 TEST(Cli, BenchTimesASettledBed) {
-  const Result r =
-      cli({"bench", "S-1-quick", "--set", "system.n=60", "--settle", "1", "--seconds", "0.05", "--repeats", "3"});
+  const Result r = cli({"bench", "S-1-quick", "--set", "system.n=60", "--set", "fluid.phi_skip=0", "--settle", "1",
+                        "--seconds", "0.05", "--repeats", "3"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("\"median_particle_steps_per_second\""), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"n\":60"), std::string::npos) << r.out;
@@ -166,7 +166,7 @@ TEST(Cli, BenchTimesASettledBed) {
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_GE(j.at("steps_per_list_build").get<double>(), 1.0);
   EXPECT_LT(j.at("steps_per_list_build").get<double>(), 1000.0) << r.out;
-  // Without fluid.phi_skip every scheduled refresh recomputes every grain.
+  // With fluid.phi_skip = 0 every scheduled refresh recomputes every grain.
   EXPECT_EQ(j.at("phi_work_fraction").get<double>(), 1.0) << r.out;
   // A bed at rest with the skip: hardly any of it (the settled bed of tests/physics
   // test_phi_skip.cpp keeps 9999 refreshes in 10 000).

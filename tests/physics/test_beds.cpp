@@ -202,7 +202,10 @@ TEST(Beds, ThreadCountDoesNotChangeABit) {
     SCOPED_TRACE(*scope ? "phi_skip_scope = grain" : "exact φ");
     auto state = [&](int threads) {
       std::vector<std::string> set = {"system.n=2400", "fluid.theta=0.3"};
-      if (*scope) set.insert(set.end(), {"fluid.phi_skip=0.01", std::string("fluid.phi_skip_scope=") + scope});
+      if (*scope)
+        set.insert(set.end(), {"fluid.phi_skip=0.01", std::string("fluid.phi_skip_scope=") + scope});
+      else
+        set.push_back("fluid.phi_skip=0");
       PlanResult p = plan_from_text(kBed3, "bed.toml", set);
       Engine<3> e = build_engine<3>(*p.plan, threads);
       while (e.time() < 1.5) e.step();

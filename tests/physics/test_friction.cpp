@@ -199,7 +199,10 @@ TEST(Friction, HistorySurvivesRebuildsAndResorts) {
   // and re-sorts; had any lost its u_t, the trajectories would part at O(μ F dt/m), far
   // above the round-off of the reordered sums.
   auto run = [](const std::string& skin, const std::string& sort) {
-    PlanResult p = plan_from_text(kFrictionBed, "bed.toml", {"run.skin=" + skin, "run.sort_interval=" + sort});
+    // φ at every scheduled refresh: with fluid.phi_skip the two runs' round-off could cross
+    // the skip's threshold at different steps, a difference of O(δ) in φ, not of history.
+    PlanResult p =
+        plan_from_text(kFrictionBed, "bed.toml", {"run.skin=" + skin, "run.sort_interval=" + sort, "fluid.phi_skip=0"});
     Engine<3> e = build_engine<3>(*p.plan);
     while (e.time() < 3.0) e.step();
     return std::make_tuple(testkit::unwrapped_by_id(e), e.lists().builds(), e.sorts());

@@ -30,8 +30,9 @@ RunPlan plan_with(const std::string& toml, double skip, const std::string& scope
 }
 
 /// A copy of `from`'s whole state in an engine of `plan` (the checkpoint path).
-Engine<3> copy_into(const RunPlan& plan, const Engine<3>& from) {
-  Engine<3> e = build_engine<3>(plan, 1);
+template <int D>
+Engine<D> copy_into(const RunPlan& plan, const Engine<D>& from) {
+  Engine<D> e = build_engine<D>(plan, 1);
   StateWriter w;
   from.save(w);
   StateReader r(w.bytes(), "copy");
@@ -42,12 +43,13 @@ Engine<3> copy_into(const RunPlan& plan, const Engine<3>& from) {
 
 /// Steps `e` `steps` times; every `every` steps compares its φ with a fresh refresh of
 /// the same state under `exact_plan`. Returns the largest |Δφ| seen.
-double worst_phi_error(Engine<3>& e, const RunPlan& exact_plan, int steps, int every) {
+template <int D>
+double worst_phi_error(Engine<D>& e, const RunPlan& exact_plan, int steps, int every) {
   double worst = 0.0;
   for (int k = 1; k <= steps; ++k) {
     e.step();
     if (k % every != 0) continue;
-    Engine<3> fresh = copy_into(exact_plan, e);
+    Engine<D> fresh = copy_into(exact_plan, e);
     fresh.refresh_fluid();
     for (std::size_t i = 0; i < e.grains().size(); ++i)
       worst = std::max(worst, std::abs(e.grains().phi[i] - fresh.grains().phi[i]));
@@ -100,23 +102,39 @@ TEST_P(PhiSkipScope, ABedAtRestKeepsItsPhiAndStaysOnTheExactTrajectory) {
             << skipping.phi_refreshes() << "\n";
 }
 
-TEST_P(PhiSkipScope, PhiIsNeverStalerThanTheMotionAllows) {
-  // A moving bed: refreshes are skipped between motions of δ. Every 100 steps the
-  // skipped φ is compared with a fresh one of the same state.
-  const char* moving = "[system]\nn = 100\nfill_height = 3.0\n[fluid]\ntheta = 0.3\nre_star = 190.0\n";
+/// A moving bed: refreshes are skipped between motions of δ = 0.02. Every 100 steps the
+/// skipped φ is compared with a fresh one of the same state; the worst |Δφ| must be
+/// below `bound` δ.
+template <int D>
+void expect_phi_never_staler(const char* moving, const char* scope, double bound) {
   const double skip = 0.02;
-  const RunPlan exact_plan = plan_with(moving, 0.0), skip_plan = plan_with(moving, skip, GetParam());
-  Engine<3> e = build_engine<3>(skip_plan, 1);
+  const RunPlan exact_plan = plan_with(moving, 0.0), skip_plan = plan_with(moving, skip, scope);
+  Engine<D> e = build_engine<D>(skip_plan, 1);
   const double worst = worst_phi_error(e, exact_plan, 3000, 100);
   EXPECT_GT(e.phi_skips(), 0);
   EXPECT_GT(e.phi_refreshes(), 0);
-  RecordProperty("worst_phi_error", std::to_string(worst));
+  testing::Test::RecordProperty("worst_phi_error", std::to_string(worst));
   std::cout << "worst |Δφ| = " << worst << " with δ = " << skip << ", skips " << e.phi_skips() << ", refreshes "
             << e.phi_refreshes() << "\n";
+  EXPECT_LT(worst, bound * skip);
+}
+
+TEST_P(PhiSkipScope, PhiIsNeverStalerThanTheMotionAllows) {
   // Bound: a grain moved by s changes the solid volume in a probe by at most its
   // cross-section times s (π/4 D² s), i.e. φ by 0.056 s for the 3D probe of radius
   // 1.5 D; each of the ≈ 20 grains a probe reaches moved less than δ: |Δφ| < 1.1 δ.
-  EXPECT_LT(worst, 1.1 * skip);
+  expect_phi_never_staler<3>("[system]\nn = 100\nfill_height = 3.0\n[fluid]\ntheta = 0.3\nre_star = 190.0\n",
+                             GetParam(), 1.1);
+}
+
+TEST_P(PhiSkipScope, PhiIsNeverStalerThanTheMotionAllowsIn2D) {
+  // The same in 2D (the default fluid.phi_skip applies there too). Bound: a disk moved
+  // by s changes its area in a probe by at most its diameter times s (≤ D_l s, D_l = 1.17
+  // at size ratio 1.4); the smallest probe, of radius D_s/2 + D_l = 1.58 D, has area
+  // 7.9 D², so φ changes by ≤ 0.148 s per disk; each of the ≈ 14 disks a probe reaches
+  // moved less than δ: |Δφ| < 2.1 δ.
+  expect_phi_never_staler<2>("[system]\ndim = 2\nn = 100\nfill_height = 5.0\n[fluid]\ntheta = 0.3\nre_star = 190.0\n",
+                             GetParam(), 2.1);
 }
 
 TEST(PhiSkip, WithAFewGrainsMovingTheGrainScopeRefreshesOnlyTheirNeighbourhood) {

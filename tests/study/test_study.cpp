@@ -457,10 +457,11 @@ TEST(Study, BlownUpRunsCountAsMovingAndTheBracketSaysSo) {
   // K = 100 m g': the tiny bed's grains at Θ = 0.3 overlap past 0.2 D (every member blows
   // up), and one member at Θ = 0.134 does (measured). By default they vote "moving" and
   // the search goes on below; threshold.csv counts them at the final bracket's levels.
+  // (Measured with every scheduled φ refresh made, fluid.phi_skip = 0.)
   const auto dir = testkit::temp_dir("study_blowup");
   const auto cfg = tiny_config(dir);
-  const auto r = cli({"threshold", cfg.string(), "--re-star", "10", "--set", "contact.stiffness=100", "--out",
-                      (dir / "mobile").string(), "--no-plot", "--quiet"});
+  const auto r = cli({"threshold", cfg.string(), "--re-star", "10", "--set", "contact.stiffness=100", "--set",
+                      "fluid.phi_skip=0", "--out", (dir / "mobile").string(), "--no-plot", "--quiet"});
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string levels = read_file(dir / "mobile" / "levels.csv");
   // re_star,theta,members,moving,stopped,failed,fraction_moving,mobile: Θ = 0.3 all blew up, mobile.

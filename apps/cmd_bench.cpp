@@ -158,7 +158,13 @@ int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
       {"settle", a.settle},
       {"phi_kernel", a.scalar_phi ? std::string("scalar") : fmt::format("vector ({})", probe_simd_target())},
       {"contact_kernel", contact_kernel_name(e, p.engine, choice0)},
-      {"partner_sums", e.partner_sums_added_on() ? "added on" : "slots"},
+      // The engine's rule (engine_forces.cpp), restated: as an Engine member function
+      // (e7489eb) it made GCC lay out compute_forces_with otherwise, and the fluid-off
+      // step ran 6 % slower at 3D N = 400 and 12.5 % in 2D (PERFORMANCE.md, last section).
+      {"partner_sums", p.engine.friction != Friction::kAsperity && e.threads_in_use() == 1 &&
+                               p.engine.partner_sums == PartnerSums::kAuto
+                           ? "added on"
+                           : "slots"},
       {"steps_per_list_build", steps_per_build},
       {"contact_pairs_per_grain", static_cast<double>(e.lists().contact().pairs()) / static_cast<double>(plan.n)},
       {"steps_per_near_take", steps_per_take},

@@ -174,11 +174,6 @@ class Engine {
   void set_contact_kernel(ContactKernel k) { p_.contact_kernel = k; }
   /// The same for the partner sums (PartnerSums; the same bits either way).
   void set_partner_sums(PartnerSums s) { p_.partner_sums = s; }
-  /// Whether the contact pass of round grains adds the partner sums straight on (one
-  /// thread and PartnerSums::kAuto), rather than through the slots.
-  bool partner_sums_added_on() const {
-    return p_.friction != Friction::kAsperity && team_ == 1 && p_.partner_sums == PartnerSums::kAuto;
-  }
   /// Threads the per-grain loops actually use (params().threads, fewer for small beds).
   int threads_in_use() const { return team_; }
 

@@ -71,7 +71,7 @@ void Engine<D>::compute_forces_with(double kick_h) {
   // On one thread the pass adds −F straight onto the partner's sum, in pair order; on
   // several it writes −F to the partner's slot and pass 2 adds the slots in slot order,
   // the same order (PartnerSums). The partner sums are zero here: pass 2 zeroes them.
-  const bool scatter = partner_sums_added_on();
+  const bool scatter = team_ == 1 && p_.partner_sums == PartnerSums::kAuto;
   if (scatter) {
     if constexpr (kFriction) {
       if (partner_ft_.size() != n) partner_ft_.assign(n, FrictionSlot{});
@@ -96,7 +96,7 @@ void Engine<D>::compute_forces_with(double kick_h) {
   const std::uint32_t* const spring_q = thin ? near_.q().data() : nullptr;
   const auto spring_of = [spring_q](std::uint32_t q) { return spring_q ? spring_q[q] : q; };
   // The partner sums through local pointers: through the members, the one-thread
-  // scalar pass ran 2–5 % slower than with slots in beds of 400–1000 grains (measured
+  // scalar pass ran 3–5 % slower than with slots in beds of 400–1000 grains (measured
   // with `sedonset bench --ab sums --scalar-contacts`), 3 % faster this way.
   Vec<D>* const partner_f = partner_force_.data();
   FrictionSlot* const partner_t = partner_ft_.data();

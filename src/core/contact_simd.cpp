@@ -291,6 +291,34 @@ double FrictionRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
   return hn::GetLane(hn::MaxOfLanes(df, max_xi));
 }
 
+/// The normal law, F = [K ξ − γ m_ij (Δv·n)] n (NormalLaw::force; kRelative: minus
+/// γ m_ij times Δv's tangential part), on the lanes at k of a block holding d, Δv, r²,
+/// 1/D_ij and m_ij per pair: F into the block's f, +0 in the lanes off `keep`, and the
+/// largest ξ of the kept lanes folded into max_xi (returned).
+template <int Dim, bool kRelative, class DF, class Blk, class M>
+HWY_INLINE hn::Vec<DF> NormalLawLanes(DF df, Blk& blk, std::size_t k, M keep, hn::Vec<DF> K, hn::Vec<DF> gamma,
+                                      hn::Vec<DF> max_xi) {
+  using V = hn::Vec<DF>;
+  const V zero = hn::Zero(df), one = hn::Set(df, 1.0);
+  V nrm[Dim], dv[Dim];
+  const V dist = hn::Sqrt(hn::Load(df, blk.r2 + k));
+  const V inv = hn::Div(one, dist);
+  for (int c = 0; c < Dim; ++c) {
+    nrm[c] = hn::Mul(hn::Load(df, blk.d[c] + k), inv);
+    dv[c] = hn::Load(df, blk.dv[c] + k);
+  }
+  const V xi = hn::Sub(one, hn::Mul(dist, hn::Load(df, blk.inv + k)));
+  const V vn = Dot<Dim>(dv, nrm, zero);
+  const V gm = hn::Mul(gamma, hn::Load(df, blk.m + k));
+  const V fn = hn::Sub(hn::Mul(K, xi), hn::Mul(gm, vn));  // NormalLaw::force
+  for (int c = 0; c < Dim; ++c) {
+    V F = hn::Mul(nrm[c], fn);
+    if constexpr (kRelative) F = hn::Sub(F, hn::Mul(hn::Sub(dv[c], hn::Mul(nrm[c], vn)), gm));
+    hn::Store(hn::IfThenElseZero(keep, F), df, blk.f[c] + k);
+  }
+  return hn::Max(max_xi, hn::IfThenElseZero(keep, xi));
+}
+
 /// The frictionless pass (and its whole-velocity damping, kRelative), branch-free: a
 /// scalar loop packs every listed pair and keeps it by advancing the block's count only
 /// when it touches, so no branch depends on which pairs touch (a coin toss for the
@@ -310,9 +338,8 @@ double NormalRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
   };
   Block blk;
 
-  const V zero = hn::Zero(df), one = hn::Set(df, 1.0);
+  V max_xi = hn::Zero(df);
   const V K = hn::Set(df, r.stiffness), gamma = hn::Set(df, r.gamma);
-  V max_xi = zero;
 
   // Local copies of the arrays (stores through one pointer would otherwise make the
   // compiler reload the others from `r`).
@@ -355,25 +382,8 @@ double NormalRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
       for (int c = 0; c < Dim; ++c) d_b[c][k] = c == 0 ? 1.0 : 0.0, dv_b[c][k] = 0.0;
       r2_b[k] = 1.0, inv_b[k] = 1.0, m_b[k] = 0.5;
     }
-    for (std::size_t k = 0; k < padded; k += lanes) {
-      V nrm[Dim], dv[Dim];
-      const V dist = hn::Sqrt(hn::Load(df, r2_b + k));
-      const V inv = hn::Div(one, dist);
-      for (int c = 0; c < Dim; ++c) {
-        nrm[c] = hn::Mul(hn::Load(df, d_b[c] + k), inv);
-        dv[c] = hn::Load(df, dv_b[c] + k);
-      }
-      const V xi = hn::Sub(one, hn::Mul(dist, hn::Load(df, inv_b + k)));
-      max_xi = hn::Max(max_xi, hn::IfThenElseZero(hn::FirstN(df, m - k), xi));
-      const V vn = Dot<Dim>(dv, nrm, zero);
-      const V gm = hn::Mul(gamma, hn::Load(df, m_b + k));
-      const V fn = hn::Sub(hn::Mul(K, xi), hn::Mul(gm, vn));  // NormalLaw::force
-      for (int c = 0; c < Dim; ++c) {
-        V F = hn::Mul(nrm[c], fn);
-        if constexpr (kRelative) F = hn::Sub(F, hn::Mul(hn::Sub(dv[c], hn::Mul(nrm[c], vn)), gm));
-        hn::Store(F, df, f_b[c] + k);
-      }
-    }
+    for (std::size_t k = 0; k < padded; k += lanes)
+      max_xi = NormalLawLanes<Dim, kRelative>(df, blk, k, hn::FirstN(df, m - k), K, gamma, max_xi);
     // The sums in pair order, in memory (a grain's row may span blocks), and the slots
     // or the partners' sums.
     if (partner) {
@@ -412,10 +422,86 @@ double NormalRowsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
   return hn::GetLane(hn::MaxOfLanes(df, max_xi));
 }
 
+/// The frictionless pass over rows in which most pairs touch (r.row_of set: the near
+/// rows), without a packing loop: the pairs of rows [b, e) in blocks of consecutive
+/// pairs, each block gathered in one loop, the law on whole vectors with the touching
+/// test r² < D_ij² as a mask (an apart pair's force +0), then the sums and the partners'
+/// sums or slots in pair order. No branch depends on which pairs touch or on where a
+/// row ends. The touching pairs' forces are NormalRowsImpl's, added in the same order;
+/// an apart pair adds +0, which changes no bit of a sum that starts at +0 (contact_simd.hpp).
+template <int Dim, bool kRelative>
+double NormalPairsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
+  const hn::ScalableTag<double> df;
+  using V = hn::Vec<decltype(df)>;
+  const std::size_t lanes = hn::Lanes(df);
+  constexpr std::size_t kBlock = 64;
+  struct alignas(64) Block {  // one object, as in FrictionRowsImpl
+    double d[Dim][kBlock], dv[Dim][kBlock], f[Dim][kBlock];
+    double r2[kBlock], ri[kBlock], rj[kBlock], inv[kBlock], m[kBlock];
+  };
+  Block blk;
+
+  V max_xi = hn::Zero(df);
+  const V K = hn::Set(df, r.stiffness), gamma = hn::Set(df, r.gamma);
+
+  // A local copy: no store through its pointers can change it, so its fields stay in
+  // registers (through `r`, the compiler would reload them after every store).
+  const FrictionRows a = r;
+  const std::uint32_t* const jl = a.j;
+
+  for (std::size_t k = Dim * b; k < Dim * e; ++k) a.own_force[k] = 0.0;
+  const std::size_t q_end = a.start[e];
+  for (std::size_t q0 = a.start[b]; q0 < q_end; q0 += kBlock) {
+    const std::size_t m = q_end - q0 < kBlock ? q_end - q0 : kBlock;
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::size_t q = q0 + k, i = a.row_of[q], jj = jl[q];
+      // An empty statement that GCC cannot vectorize: vectorized, this loop became
+      // AVX-512 gathers, slower than the scalar loads.
+      asm("" : : "r"(jj));
+      const double* s = a.shift + Dim * a.image[q];
+      double r2 = 0.0;  // PairR2's operations
+      for (int c = 0; c < Dim; ++c) {
+        const double d = a.x[Dim * i + c] - (a.x[Dim * jj + c] + s[c]);
+        blk.d[c][k] = d, r2 += d * d;
+        blk.dv[c][k] = a.vp[Dim * i + c] - a.vp[Dim * jj + c];
+      }
+      blk.r2[k] = r2;
+      blk.ri[k] = 0.5 * a.diameter[i], blk.rj[k] = 0.5 * a.diameter[jj];
+      blk.inv[k] = a.inv_dij[q], blk.m[k] = a.mass[q];
+    }
+    const std::size_t padded = (m + lanes - 1) / lanes * lanes;
+    for (std::size_t k = m; k < padded; ++k) {  // apart, never read back
+      for (int c = 0; c < Dim; ++c) blk.d[c][k] = c == 0 ? 1.0 : 0.0, blk.dv[c][k] = 0.0;
+      blk.r2[k] = 1.0, blk.ri[k] = 0.0, blk.rj[k] = 0.0, blk.inv[k] = 1.0, blk.m[k] = 0.5;
+    }
+    for (std::size_t k = 0; k < padded; k += lanes) {
+      const V dij = hn::Add(hn::Load(df, blk.ri + k), hn::Load(df, blk.rj + k));
+      const auto touch = hn::Lt(hn::Load(df, blk.r2 + k), hn::Mul(dij, dij));  // the scalar loop's r² < D_ij²
+      max_xi = NormalLawLanes<Dim, kRelative>(df, blk, k, touch, K, gamma, max_xi);
+    }
+    if (a.partner) {
+      for (std::size_t k = 0; k < m; ++k) {
+        double* fi = a.own_force + Dim * static_cast<std::size_t>(a.row_of[q0 + k]);
+        double* pj = a.partner + Dim * static_cast<std::size_t>(jl[q0 + k]);
+        for (int c = 0; c < Dim; ++c) fi[c] += blk.f[c][k], pj[c] -= blk.f[c][k];
+      }
+      continue;
+    }
+    for (std::size_t k = 0; k < m; ++k) {
+      double* fi = a.own_force + Dim * static_cast<std::size_t>(a.row_of[q0 + k]);
+      double* sf = a.slot_force + Dim * static_cast<std::size_t>(a.mirror[q0 + k]);
+      for (int c = 0; c < Dim; ++c) fi[c] += blk.f[c][k], sf[c] = -blk.f[c][k];
+    }
+  }
+  return hn::GetLane(hn::MaxOfLanes(df, max_xi));
+}
+
 double NormalRows2(const FrictionRows& r, std::size_t b, std::size_t e) {
+  if (r.row_of) return r.relative_damping ? NormalPairsImpl<2, true>(r, b, e) : NormalPairsImpl<2, false>(r, b, e);
   return r.relative_damping ? NormalRowsImpl<2, true>(r, b, e) : NormalRowsImpl<2, false>(r, b, e);
 }
 double NormalRows3(const FrictionRows& r, std::size_t b, std::size_t e) {
+  if (r.row_of) return r.relative_damping ? NormalPairsImpl<3, true>(r, b, e) : NormalPairsImpl<3, false>(r, b, e);
   return r.relative_damping ? NormalRowsImpl<3, true>(r, b, e) : NormalRowsImpl<3, false>(r, b, e);
 }
 

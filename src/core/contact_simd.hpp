@@ -8,9 +8,12 @@
 // its scalar loop: the normal law has little arithmetic per pair, and in a small settled
 // bed the predictor learns which pairs touch, so the scalar loop's branch costs nothing
 // there; in a large or moving bed it does (docs/PERFORMANCE.md). ContactKernel::kAuto
-// times the two as the run goes. The tangential spring (its turn into the tangent
-// plane, the restored length, the cap, two cross products) has five times as much per
-// touching pair, so the Cundall–Strack vector pass wins in every bed measured.
+// times the two as the run goes, on the whole list. On the near rows, where most pairs
+// touch, the vector pass goes over the pairs flat, with no packing loop (row_of), and was
+// faster than the scalar loop in every bed measured, so kAuto takes it there untimed.
+// The tangential spring (its turn into the tangent plane, the restored length, the cap,
+// two cross products) has five times as much per touching pair, so the Cundall–Strack
+// vector pass wins in every bed measured.
 #pragma once
 
 #include <cstddef>
@@ -21,8 +24,9 @@ namespace sedonset {
 /// The contact pass's code, the same bits whichever runs (`sedonset bench
 /// --scalar-contacts`, `--vector-contacts` and `--ab contacts` time them). kAuto: whichever
 /// of two measures faster on the bed as it runs (core/kernel_choice.hpp): for
-/// frictionless grains the scalar loop or the vector pass, for Cundall–Strack the vector
-/// pass with its touching test as a branch or without (FrictionRows::touched); kVector:
+/// frictionless grains the scalar loop or the vector pass (on thin near rows the flat
+/// vector pass, untimed), for Cundall–Strack the vector pass with its touching test as a
+/// branch or without (FrictionRows::touched); kVector:
 /// the vector pass for both (Cundall–Strack's branch-free); kScalar: the scalar reference
 /// for both.
 enum class ContactKernel { kAuto, kVector, kScalar };
@@ -68,6 +72,10 @@ struct FrictionRows {
   /// the stride of a slot (dim doubles, or dim + spin with friction); slot_force and
   /// slot_torque are then not used. The entries start at zero.
   double* partner = nullptr;
+  /// normal_rows: per pair of the rows, the grain whose row holds it (NearRows::row_of).
+  /// Non-null: the pass goes over the pairs in one flat loop, every pair on whole vectors
+  /// and an apart one's force masked to +0 (see normal_rows_3d). Null: row by row.
+  const std::uint32_t* row_of = nullptr;
 };
 
 /// For grains [b, e): the forces, torques, slots and springs of every pair of theirs,
@@ -84,7 +92,12 @@ double friction_rows_3d(const FrictionRows& r, std::size_t b, std::size_t e);
 
 /// The frictionless pass over grains [b, e) (wp, spring and the torques unused, may be
 /// null): the forces and slots exactly as the scalar loop computes them, and the largest
-/// overlap. Every listed pair is packed without a branch and kept when it touches.
+/// overlap. Every listed pair is packed without a branch and kept when it touches. With
+/// `row_of`, for rows in which most pairs touch (the near rows), there is no packing
+/// loop: blocks of consecutive pairs go through the law whole, the touching test a mask,
+/// and an apart pair's force is +0. It is added to the sums like any other, and changes
+/// no bit: a sum that starts at +0 is never −0, so adding +0 leaves it as it is (and a
+/// slot of −0 is added to such a sum too).
 double normal_rows_2d(const FrictionRows& r, std::size_t b, std::size_t e);
 double normal_rows_3d(const FrictionRows& r, std::size_t b, std::size_t e);
 

@@ -173,9 +173,13 @@ void Engine<D>::compute_forces_with(double kick_h) {
   // evaluation, and writes an apart pair's zeros only when it has just come apart: it wins
   // in large beds, where the branch mispredicts, and loses a few per cent in small
   // settled ones, where the predictor learns it (docs/PERFORMANCE.md).
-  const bool choose = p_.contact_kernel == ContactKernel::kAuto;
+  // On thin near rows the frictionless vector pass goes over the pairs flat (FrictionRows::
+  // row_of), and it was faster than the scalar loop in every bed measured, the small
+  // settled ones where the scalar loop's branches are learnt included (docs/PERFORMANCE.md):
+  // there kAuto takes it without trials, which cost most in large beds.
+  const bool choose = p_.contact_kernel == ContactKernel::kAuto && (kFriction || !thin);
   const bool timed = choose && contact_choice_.timing();
-  const int picked = choose ? contact_choice_.pick() : (p_.contact_kernel == ContactKernel::kVector ? 1 : 0);
+  const int picked = choose ? contact_choice_.pick() : (p_.contact_kernel == ContactKernel::kScalar ? 0 : 1);
   const bool vector_pass = kFriction ? p_.contact_kernel != ContactKernel::kScalar : picked == 1;
   const auto t_start = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   double max_pair = 0.0;
@@ -225,7 +229,8 @@ void Engine<D>::compute_forces_with(double kick_h) {
                             touched,
                             !scatter    ? nullptr
                             : kFriction ? reinterpret_cast<double*>(partner_ft_.data())
-                                        : flat(partner_force_)};
+                                        : flat(partner_force_),
+                            thin ? near_.row_of().data() : nullptr};
     // The frictionless pass writes the slots of touching pairs only.
     if constexpr (!kFriction)
       if (!scatter) std::fill(pair_force_.begin(), pair_force_.end(), Vec<D>{});

@@ -36,6 +36,9 @@ class NearRows {
   /// and m_ij of that pair.
   const PairList& list() const { return rows_; }
   const std::vector<std::uint32_t>& q() const { return q_; }
+  /// Per pair of the rows, the grain whose row holds it (its i), so that a pass can go
+  /// over the pairs in one flat loop.
+  const std::vector<std::uint32_t>& row_of() const { return row_of_; }
   const std::vector<double>& inv_dij() const { return inv_dij_; }
   const std::vector<double>& mass() const { return mass_; }
 
@@ -111,7 +114,7 @@ class NearRows {
     });
     for (std::size_t i = 0; i < n; ++i) rows_.start[i + 1] += rows_.start[i];
     const std::size_t m = rows_.start[n];
-    rows_.j.resize(m), rows_.image.resize(m), q_.resize(m), inv_dij_.resize(m), mass_.resize(m);
+    rows_.j.resize(m), rows_.image.resize(m), q_.resize(m), row_of_.resize(m), inv_dij_.resize(m), mass_.resize(m);
     parallel_for(team, n, [&](std::size_t i) {
       std::uint32_t k = rows_.start[i];
       for (std::uint32_t p = list.start[i]; p < list.start[i + 1]; ++p) {
@@ -119,7 +122,7 @@ class NearRows {
           left_out(p);
           continue;
         }
-        rows_.j[k] = list.j[p], rows_.image[k] = list.image[p], q_[k] = p;
+        rows_.j[k] = list.j[p], rows_.image[k] = list.image[p], q_[k] = p, row_of_[k] = static_cast<std::uint32_t>(i);
         inv_dij_[k] = inv_dij[p], mass_[k] = mass[p];
         ++k;
       }
@@ -133,7 +136,7 @@ class NearRows {
 
  private:
   PairList rows_;
-  std::vector<std::uint32_t> q_;
+  std::vector<std::uint32_t> q_, row_of_;
   std::vector<double> inv_dij_, mass_;
   std::vector<Vec<D>> x_at_;
   std::uint64_t stamp_ = 0;  // the stamp of the list they were taken from (0: none)

@@ -254,10 +254,18 @@ void compare_near_rows(const Case& c) {
   pa.contact_kernel = ContactKernel::kAuto, pa.near_skin = 0.1;
   pa.contact_choice = {20, 30, 40, 60};
   Engine<D> ref(g, box, p), vec(g, box, pv), sca(g, box, ps), aut(g, box, pa);
-  int thin = 0;  // evaluations on rows thinner than the list
+  int thin = 0;                                      // evaluations on rows thinner than the list
+  long aut_whole = aut.near_rows().whole() ? 1 : 0;  // the choice's evaluations (frictionless)
   for (int k = 0; k < 1500; ++k) {
     ref.step(), vec.step(), sca.step(), aut.step();
     thin += vec.near_rows().whole() ? 0 : 1;
+    aut_whole += aut.near_rows().whole() ? 1 : 0;
+  }
+  // Frictionless, the timed choice runs on whole rows only: on thin ones kAuto takes the
+  // flat vector pass, with no trial.
+  if (c.friction == Friction::kNone) {
+    EXPECT_EQ(aut.contact_choice().runs(0) + aut.contact_choice().runs(1), aut_whole);
+    EXPECT_LT(aut_whole, 1501 - 1000);
   }
   for (const Engine<D>* e : {&vec, &sca, &aut}) {
     EXPECT_EQ(bits_differ(e->grains().x, ref.grains().x), 0u);

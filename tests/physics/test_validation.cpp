@@ -52,6 +52,8 @@ TEST(Validation, MeanFluxDoesNotDependOnThePhiRefreshInterval) {
   EXPECT_LT(se / a.mean, 0.05);  // the comparison has teeth: errors of a few per cent
 }
 
+namespace {
+
 /// docs/VALIDATION.md §a, the row "base" at `re_star` (S-1-quick, 5 members, tol 0.1,
 /// every scheduled φ refresh made): the threshold study is re-run with `extra` settings
 /// and its Θc must lie inside the bracket the document records (the same seeds give the
@@ -82,6 +84,8 @@ void expect_inside_the_recorded_base_row(const std::string& re_star, const std::
   EXPECT_GE(got, lo) << "recorded " << tc;
   EXPECT_LE(got, hi) << "recorded " << tc;
 }
+
+}  // namespace
 
 TEST(Validation, HighReStarPlateauRowOfValidationMd) {
   // Re-run as recorded, with fluid.phi_skip = 0: at Re* = 190 the runs near Θc keep

@@ -231,9 +231,10 @@ void Engine<D>::compute_forces_with(double kick_h) {
                             : kFriction ? reinterpret_cast<double*>(partner_ft_.data())
                                         : flat(partner_force_),
                             thin ? near_.row_of().data() : nullptr};
-    // The frictionless pass writes the slots of touching pairs only.
+    // The frictionless pass writes the slots of touching pairs only, except on thin rows,
+    // where its flat form writes every slot (an apart pair's −0 changes no slot sum).
     if constexpr (!kFriction)
-      if (!scatter) std::fill(pair_force_.begin(), pair_force_.end(), Vec<D>{});
+      if (!scatter && !thin) std::fill(pair_force_.begin(), pair_force_.end(), Vec<D>{});
     // One call per thread on its block of grains, the blocks of parallel_for.
     const int T = team_;
     max_pair = parallel_max(T, static_cast<std::size_t>(T), [&](std::size_t t) {

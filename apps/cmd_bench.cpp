@@ -158,9 +158,9 @@ int bench_dim(const RunPlan& plan, const BenchArgs& a, std::ostream& out) {
       {"settle", a.settle},
       {"phi_kernel", a.scalar_phi ? std::string("scalar") : fmt::format("vector ({})", probe_simd_target())},
       {"contact_kernel", contact_kernel_name(e, p.engine, choice0)},
-      // The engine's rule (engine_forces.cpp), restated: as an Engine member function
-      // (e7489eb) it made GCC lay out compute_forces_with otherwise, and the fluid-off
-      // step ran 6 % slower at 3D N = 400 and 12.5 % in 2D (PERFORMANCE.md, last section).
+      // The engine's rule (Engine::prepare_partner_sums), restated here rather than
+      // asked of the engine: an accessor for it changed how GCC laid out the force pass
+      // (docs/PERFORMANCE.md, "Tried and not kept").
       {"partner_sums", p.engine.friction != Friction::kAsperity && e.threads_in_use() == 1 &&
                                p.engine.partner_sums == PartnerSums::kAuto
                            ? "added on"

@@ -1,4 +1,4 @@
-// Per-contact state (the Cundall–Strack tangential displacement, issue #5) kept parallel
+// Per-contact state (the Cundall–Strack tangential displacement) kept parallel
 // to the contact list and carried across list rebuilds and grain re-ordering.
 //
 // A physical contact is named by its two stable grain ids and its image shift corrected

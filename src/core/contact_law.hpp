@@ -11,6 +11,8 @@
 
 #include <cmath>
 
+#include "core/contact_kernels.hpp"
+#include "core/vec.hpp"
 #include "fluid/geometry.hpp"  // kPi
 
 namespace sedonset {
@@ -44,8 +46,10 @@ struct NormalLaw {
 
   /// Magnitude along n (positive = repulsive) for overlap fraction ξ = 1 − r/D_ij,
   /// reduced mass m_ij and normal relative velocity v_n = (v_i − v_j)·n:
-  /// F = K ξ − γ m_ij v_n  (MODEL.md §3, F^r + F^d).
-  double force(double xi, double m_ij, double v_n) const { return stiffness * xi - gamma * m_ij * v_n; }
+  /// F = K ξ − γ m_ij v_n  (MODEL.md §3, F^r + F^d; kernel::normal_force).
+  double force(double xi, double m_ij, double v_n) const {
+    return kernel::normal_force(stiffness, xi, gamma * m_ij, v_n);
+  }
 
   /// Largest overlap fraction of a head-on impact at normal speed v of two grains of
   /// reduced mass m_ij whose contact has diameter d_c (D_ij for round grains, the asperity
@@ -109,29 +113,19 @@ struct TangentialLaw {
   double mu = 0.5;  ///< Coulomb friction coefficient μ
 
   /// k_t = K/(3 D_ij).
-  static double stiffness(double normal_stiffness, double inv_dij) { return normal_stiffness * inv_dij / 3.0; }
+  static double stiffness(double normal_stiffness, double inv_dij) {
+    return kernel::tangential_stiffness(normal_stiffness, inv_dij, 3.0);
+  }
 
-  /// One step of the spring: u_t is first turned into the current tangent plane
-  /// (projected, then rescaled to keep its length, so a rotating contact does not lose
-  /// stored displacement), advanced by the tangential velocity of the contact point,
-  /// v_t dt, and capped. Returns F^t on grain i; updates u_t. `n` is the unit normal
-  /// from j to i, `f_elastic` = K ξ ≥ 0.
-  template <class V>
-  V update(V& u_t, const V& n, const V& v_t, double dt, double k_t, double f_elastic) const {
-    const double un = dot(u_t, n);
-    if (un != 0.0) {
-      const double len2 = norm2(u_t), t2 = len2 - un * un;
-      u_t -= n * un;
-      // Restore the length; when the contact turned by less than 10^-6 rad since the last
-      // step (a resting bed) the length changed by under 10^-12 relative and the root and
-      // division are skipped.
-      if (un * un > 1e-12 * len2) u_t *= t2 > 0.0 ? std::sqrt(len2 / t2) : 0.0;
-    }
-    u_t += v_t * dt;
-    const double cap = mu * f_elastic;
-    const double f2 = k_t * k_t * norm2(u_t);
-    if (f2 > cap * cap) u_t *= cap / std::sqrt(f2);  // sliding: |F^t| = μ F^r exactly
-    return u_t * (-k_t);
+  /// One step of the spring (kernel::tangential_spring): u_t turned into the current
+  /// tangent plane, advanced by the tangential velocity of the contact point, v_t dt, and
+  /// capped. Returns F^t on grain i; updates u_t. `n` is the unit normal from j to i,
+  /// `f_elastic` = K ξ ≥ 0.
+  template <int D>
+  Vec<D> update(Vec<D>& u_t, const Vec<D>& n, const Vec<D>& v_t, double dt, double k_t, double f_elastic) const {
+    Vec<D> ft;
+    kernel::tangential_spring<D>(u_t.c, n.c, v_t.c, k_t, f_elastic, kernel::scalar_params(0.0, 0.0, mu, dt), ft.c);
+    return ft;
   }
 };
 

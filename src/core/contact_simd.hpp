@@ -1,19 +1,17 @@
 // Pass 1 of the contact pass (MODEL.md §3), Cundall–Strack and frictionless, in portable
 // vector code: Highway with runtime dispatch, like the probe pass (probe_simd.hpp). The
-// scalar loop of engine_forces.cpp (compute_forces_with) stays the reference, and both
-// give the same bits: the same operations in the same order, every branch of the scalar
-// law a mask, no fused multiply-adds (tested in ContactKernelBits.VectorGivesTheScalarBits).
+// scalar loop (Engine::scalar_contact_pass) stays the reference. Both call the same laws
+// (core/contact_kernels.hpp) and add in the same order, so they give the same bits
+// (ContactKernelBits.VectorGivesTheScalarBits confirms it).
 //
-// The frictionless pass has a vector form too, branch-free. It is not always faster than
-// its scalar loop: the normal law has little arithmetic per pair, and in a small settled
-// bed the predictor learns which pairs touch, so the scalar loop's branch costs nothing
-// there; in a large or moving bed it does (docs/PERFORMANCE.md). ContactKernel::kAuto
-// times the two as the run goes, on the whole list. On the near rows, where most pairs
-// touch, the vector pass goes over the pairs flat, with no packing loop (row_of), and was
-// faster than the scalar loop in every bed measured, so kAuto takes it there untimed.
-// The tangential spring (its turn into the tangent plane, the restored length, the cap,
-// two cross products) has five times as much per touching pair, so the Cundall–Strack
-// vector pass wins in every bed measured.
+// Neither frictionless pass wins everywhere: the normal law has little arithmetic per
+// pair, and in a small settled bed the predictor learns which pairs touch, so the scalar
+// loop's branch costs nothing there, while in a large or moving bed it does.
+// ContactKernel::kAuto times the two as the run goes, on the whole list. On the near
+// rows, where most pairs touch, the vector pass goes over the pairs flat, with no
+// packing loop (row_of), and kAuto takes it untimed. The Cundall–Strack law has several
+// times the arithmetic per touching pair, and its vector pass is the one kAuto runs.
+// docs/PERFORMANCE.md gives the measurements behind these rules.
 #pragma once
 
 #include <cstddef>

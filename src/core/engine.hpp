@@ -240,7 +240,40 @@ class Engine {
   void step_gear6();
   template <bool kFriction, bool kRelativeDamping = false>
   void compute_forces_with(double kick_h);
+  // compute_forces_with's stages, in their order (core/engine_forces.cpp).
+  /// The rows one evaluation's contact pass goes over: the near rows while they are thin,
+  /// else the whole contact list, with their per-pair constants.
+  struct ContactRows {
+    const PairList* list;
+    const double* inv_dij;          ///< per pair: 1/D_ij
+    const double* mass;             ///< per pair: m_ij
+    const std::uint32_t* spring_q;  ///< near rows: each pair's list pair (its spring); null: the same
+    const std::uint32_t* row_of;    ///< near rows: each pair's grain i; null for the whole list
+    bool thin;                      ///< the near rows, not the whole list
+  };
+  /// Which code runs the contact pass, and whether the timed choice (kAuto) takes part.
+  struct ContactPass {
+    bool choose = false, timed = false;  ///< KernelChoice picks it / times this evaluation
+    bool vector = false;                 ///< the vector pass (else the scalar loop)
+    bool branch_free = false;            ///< Cundall–Strack's vector pass without its branch
+  };
+  template <bool kFriction>
+  ContactRows contact_rows();
+  template <bool kFriction>
+  bool prepare_partner_sums(const PairList& list);
+  ContactPass choose_contact_pass(bool friction, bool thin) const;
+  std::uint8_t* friction_flags(const PairList& list, bool scatter, const ContactPass& pass);
+  template <bool kFriction, bool kRelativeDamping, bool kScatter>
+  double scalar_contact_pass(const ContactRows& rows);
+  template <bool kFriction, bool kRelativeDamping>
+  double vector_contact_pass(const ContactRows& rows, bool scatter, std::uint8_t* touched);
+  template <bool kFriction, bool kScatter>
+  double finish_forces(const PairList& list, double kick_h);
+  // The asperity clusters' evaluation and its stages (core/engine_asperity.cpp).
   void compute_forces_asperity(double kick_h);
+  void asperity_offsets();
+  double asperity_pairs();
+  double asperity_finish(double kick_h);
   /// Rebuilds the lists, first re-sorting the grains into the last build's cell order
   /// when it is due.
   void rebuild();

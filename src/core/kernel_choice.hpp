@@ -1,10 +1,8 @@
 // A choice between two kernels that give the same bits, by their measured time on this
-// machine and this bed (docs/PERFORMANCE.md, "How settled the bed is sets the scalar
-// contact pass's rate"). Neither wins everywhere: the scalar frictionless pass branches
-// on whether each pair touches, which the predictor learns in a small settled bed and
-// cannot in a large or moving one, where the branch-free vector pass wins. As both give
-// the same bits, the choice changes only the speed: results stay reproducible whatever
-// it picks.
+// machine and this bed (docs/PERFORMANCE.md, "Where the time goes"). Neither wins everywhere: the scalar frictionless
+// pass branches on whether each pair touches, which the predictor learns in a small settled bed and cannot in a large
+// or moving one, where the branch-free vector pass wins. As both give the same bits, the choice changes only the speed:
+// results stay reproducible whatever it picks.
 #pragma once
 
 #include <algorithm>
@@ -30,11 +28,11 @@ struct KernelSchedule {
 /// as it is pays for few trials, and one that changes is tried again soon.
 ///
 /// The warm-up is long because the scalar frictionless pass is fast in a settled bed only
-/// once the branch predictor has learnt it: after even 24 evaluations of the vector pass,
-/// its next 500 ran 1.2–1.35× slower, and it took 1000–3000 to recover (docs/PERFORMANCE.md).
-/// Alternating the two every evaluation therefore picked the vector pass in a settled
-/// N = 4000 bed where the learnt scalar pass is 1.2× faster. The caller asks which kernel
-/// to run (`pick`), and, when `timing()`, reports how long it took.
+/// once the branch predictor has learnt it: a few dozen evaluations of the vector pass
+/// are enough to unlearn it for the next thousands (docs/PERFORMANCE.md), so alternating
+/// the two every evaluation would judge the scalar pass by its unlearnt speed. The
+/// caller asks which kernel to run (`pick`), and, when `timing()`, reports how long it
+/// took.
 class KernelChoice {
  public:
   using Schedule = KernelSchedule;

@@ -1,4 +1,4 @@
-// The contact list's near rows (issue #14: no work on what does not change). The contact
+// The contact list's near rows: no work on what does not change. The contact
 // list holds every pair within D_l + skin, in a dense bed about twice the pairs that
 // touch, and the contact pass would test each one at every step. The near rows keep, of
 // each row, the pairs closer than D_ij + margin (D_ij = (d_i + d_j)/2), in the row's

@@ -4,6 +4,9 @@
 // Each adds to an accumulator in a fixed order, so that every caller gets the same bits.
 #pragma once
 
+#include "core/contact_kernels.hpp"
+#include "core/grains.hpp"
+#include "core/parallel.hpp"
 #include "core/vec.hpp"
 
 namespace sedonset {
@@ -29,7 +32,7 @@ inline double floor_overlap(double z, double r) { return 1.0 - z / r; }
 /// Normal force of the floor on a touching grain (mirror image, MODEL.md §2): K ξ − γ m v_z,
 /// with the grain's own mass as the reduced mass of the pair with its image.
 inline double floor_normal_force(double xi, double vz, double stiffness, double gamma, double mass) {
-  return stiffness * xi - gamma * mass * vz;
+  return kernel::normal_force(stiffness, xi, gamma * mass, vz);
 }
 
 /// The floor's infinite friction on the force: the horizontal part on a touching grain
@@ -44,6 +47,16 @@ template <int D>
 inline void hold_on_floor(Vec<D>& v, Spin<D>& omega) {
   for (int k = 0; k < kZ<D>; ++k) v[k] = 0.0;
   omega = Spin<D>{};
+}
+
+/// Velocity Verlet's second half kick of grain i, v += F/m · h (ω += τ/I · h with spin),
+/// and the floor's hold of a grain that touches it.
+template <int D>
+SEDONSET_INLINE inline void half_kick(Grains<D>& g, std::size_t i, const Vec<D>& f, const Spin<D>& t, double h,
+                                      bool spin, bool floored) {
+  g.v[i] += f * (h * g.inv_mass[i]);
+  if (spin) g.omega[i] += t * (h / g.inertia[i]);
+  if (floored) hold_on_floor(g.v[i], g.omega[i]);
 }
 
 }  // namespace sedonset

@@ -35,9 +35,9 @@ inline OwnTerms pair_terms(const Grains<D>& g, const NeighborLists<D>& nl, doubl
   double& cov = scratch.phi[sj];
   // Probe i ∩ grain j and probe j ∩ grain i; both probes reach the other grain out to
   // the same distance, pi + rj = pj + ri. Every test is on d², known before the root,
-  // and a neighbour inside the other's probe needs no root at all. (A branch-free form
-  // was measured slower: a third of the listed pairs are out of reach, and skipping
-  // their root and division wins over the mispredictions.)
+  // and a neighbour inside the other's probe needs no root at all. (A third of the
+  // listed pairs are out of reach, so skipping their root and division wins over the
+  // mispredictions of the branch: docs/PERFORMANCE.md, "Tried and not kept".)
   const double in_i = (pi - rj) * (pi - rj), in_j = (pj - ri) * (pj - ri);
   if constexpr (M == PhiMode::kCentres) {
     t.phi = d2 < pi * pi ? g.volume[j] : 0.0;

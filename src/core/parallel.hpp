@@ -17,8 +17,7 @@ inline constexpr std::size_t kMinGrainsPerThread = 1000;
 /// For a large per-grain lambda of a hot pass, after its parameter list: GCC stops
 /// inlining a lambda into parallel_for's (or parallel_max's) two loops (one thread, a
 /// team) once it is large, and a call per grain then costs more than the work it saves
-/// elsewhere (the force evaluation's pass 2 with velocity Verlet's half kick in it: a
-/// median of 0.95× in a bed of 4000 grains until this was set).
+/// elsewhere (docs/PERFORMANCE.md, "Tried and not kept").
 #define SEDONSET_INLINE __attribute__((always_inline))
 
 /// Threads to use for a loop over n items with `threads` configured.

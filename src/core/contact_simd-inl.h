@@ -13,7 +13,6 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "core/contact_kernels.hpp"
 #include "core/contact_simd.hpp"
 
 HWY_BEFORE_NAMESPACE();
@@ -21,6 +20,15 @@ namespace sedonset {
 namespace HWY_NAMESPACE {
 
 namespace hn = hwy::HWY_NAMESPACE;
+
+// The contact laws for this target's vectors: argument-dependent lookup finds hn's
+// operations for them.
+namespace kernel {
+#ifndef SEDONSET_KERNEL
+#define SEDONSET_KERNEL HWY_INLINE
+#endif
+#include "core/contact_kernels-inl.h"
+}  // namespace kernel
 
 /// Pairs per block: the block's buffers stay in L1.
 constexpr std::size_t kBlock = 64;

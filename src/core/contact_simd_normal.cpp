@@ -151,8 +151,16 @@ double NormalPairsImpl(const FrictionRows& r, std::size_t b, std::size_t e) {
       // An empty statement that GCC cannot vectorize: vectorized, this loop became
       // AVX-512 gathers, slower than the scalar loads.
       asm("" : : "r"(jj));
-      GatherNormal<Dim>(a, blk, k, i, q);
+      const double* s = a.shift + Dim * a.image[q];
+      double r2 = 0.0;  // PairR2's operations
+      for (int c = 0; c < Dim; ++c) {
+        const double d = a.x[Dim * i + c] - (a.x[Dim * jj + c] + s[c]);
+        blk.d[c][k] = d, r2 += d * d;
+        blk.dv[c][k] = a.vp[Dim * i + c] - a.vp[Dim * jj + c];
+      }
+      blk.r2[k] = r2;
       blk.ri[k] = 0.5 * a.diameter[i], blk.rj[k] = 0.5 * a.diameter[jj];
+      blk.inv[k] = a.inv_dij[q], blk.m[k] = a.mass[q];
     }
     const std::size_t padded = Padded(m, lanes);
     for (std::size_t k = m; k < padded; ++k) {  // apart, never read back

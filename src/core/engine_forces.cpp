@@ -152,19 +152,20 @@ std::uint8_t* Engine<D>::friction_flags(const PairList& list, bool scatter, cons
 template <int D>
 template <bool kFriction, bool kRelativeDamping, bool kScatter>
 double Engine<D>::scalar_contact_pass(const ContactRows& rows) {
-  // Locals, not members: the pass's stores of doubles may alias any double of the engine,
-  // so members read in the loop would be re-read after every store.
   const PairList& list = *rows.list;
-  const kernel::Params<double> law =
-      kernel::scalar_params(p_.normal.stiffness, p_.normal.gamma, p_.tangential.mu, p_.dt);
-  const double* const inv_dij = rows.inv_dij;
-  const double* const pair_mass = rows.mass;
+  const double K = p_.normal.stiffness, gamma = p_.normal.gamma, mu = p_.tangential.mu, dt = p_.dt;
   const std::uint32_t* const spring_q = rows.spring_q;
   const auto spring_of = [spring_q](std::uint32_t q) { return spring_q ? spring_q[q] : q; };
-  std::vector<Vec<D>>& springs = history_.values();
-  Vec<D>* const partner_f = partner_force_.data();
-  FrictionSlot* const partner_t = partner_ft_.data();
-  return parallel_max(team_, g_.size(), [&](std::size_t i) {
+  return parallel_max(team_, g_.size(), [&](std::size_t i) SEDONSET_INLINE {
+    // Locals per grain, not members or captures, so that the pair loop keeps them in
+    // registers (the pass's stores of doubles may alias any double reached through the
+    // engine or the closure) and the law's constants are known.
+    const kernel::Params<double> law = kernel::scalar_params(K, gamma, mu, dt);
+    const double* const inv_dij = rows.inv_dij;
+    const double* const pair_mass = rows.mass;
+    Vec<D>* const springs = history_.values().data();
+    Vec<D>* const partner_f = partner_force_.data();
+    FrictionSlot* const partner_t = partner_ft_.data();
     const Vec<D> xi_pos = g_.x[i];
     const double ri = 0.5 * g_.diameter[i];
     double max_xi = 0.0;
@@ -298,7 +299,7 @@ double Engine<D>::finish_forces(const PairList& list, double kick_h) {
       }
       f += s;
     }
-    if (fluid)
+    if (fluid) [[likely]]  // the model fluid, or still fluid's drag: off only in verification beds
       add_fluid_force(f, g_.vp[i], g_.u_fluid[i], carried_.b1[i], carried_.b2[i], carried_.lift_force[i], g_.lift[i]);
     bool floored = false;
     if (p_.floor) {

@@ -58,23 +58,28 @@ if(TARGET sedonset_python)
                        "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SEDONSET_BINARY=$<TARGET_FILE:sedonset>")
 endif()
 
-# bench/validation_caps.py (VALIDATION.md §a: Θc at shorter caps from a long study's
+# bench/validation/validation_caps.py (VALIDATION.md §a: Θc at shorter caps from a long study's
 # runs) on a synthetic study derived by hand; the standard library only.
 if(SEDONSET_PYTHON)
   add_test(NAME Bench.ValidationCapsRederivesShorterCaps
            COMMAND ${SEDONSET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_validation_caps.py
-                   ${PROJECT_SOURCE_DIR}/bench)
+                   ${PROJECT_SOURCE_DIR}/bench/validation)
   set_tests_properties(Bench.ValidationCapsRederivesShorterCaps PROPERTIES LABELS unit)
-  # bench/arrest_rates.py (VALIDATION.md §a: λ(Θ) fitted across studies of one bed).
+  # bench/validation/arrest_rates.py (VALIDATION.md §a: λ(Θ) fitted across studies of one bed).
   add_test(NAME Bench.ArrestRatesFitAndMergeStudies
            COMMAND ${SEDONSET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_arrest_rates.py
-                   ${PROJECT_SOURCE_DIR}/bench)
+                   ${PROJECT_SOURCE_DIR}/bench/validation)
   set_tests_properties(Bench.ArrestRatesFitAndMergeStudies PROPERTIES LABELS unit)
-  # bench/schedule_replay.py (PERFORMANCE.md: how many cores one threshold search keeps busy).
+  # bench/validation/schedule_replay.py (PERFORMANCE.md: how many cores one threshold search keeps busy).
   add_test(NAME Bench.ScheduleReplayOfASearch
            COMMAND ${SEDONSET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_schedule_replay.py
-                   ${PROJECT_SOURCE_DIR}/bench)
+                   ${PROJECT_SOURCE_DIR}/bench/validation)
   set_tests_properties(Bench.ScheduleReplayOfASearch PROPERTIES LABELS unit)
+  # bench/validation/validation_claims.py (VALIDATION.md §b: claims at ten members, two seed sets).
+  add_test(NAME Bench.ValidationClaimsVerdicts
+           COMMAND ${SEDONSET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_validation_claims.py
+                   ${PROJECT_SOURCE_DIR}/bench/validation)
+  set_tests_properties(Bench.ValidationClaimsVerdicts PROPERTIES LABELS unit)
 endif()
 
 # SIGTERM mid-run, then --resume: the files of the run that never stopped.

@@ -170,7 +170,7 @@ class Engine {
   /// with ContactKernel::kAuto and round frictionless grains).
   const KernelChoice& contact_choice() const { return contact_choice_; }
   /// Switches the contact pass from the next evaluation on; safe mid-run, as every pass
-  /// gives the same bits (bench/settling.cpp times one after the other).
+  /// gives the same bits (bench/perf/settling.cpp times one after the other).
   void set_contact_kernel(ContactKernel k) { p_.contact_kernel = k; }
   /// The same for the partner sums (PartnerSums; the same bits either way).
   void set_partner_sums(PartnerSums s) { p_.partner_sums = s; }

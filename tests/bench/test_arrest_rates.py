@@ -1,4 +1,4 @@
-"""bench/arrest_rates.py on synthetic studies whose fit is known by hand: three levels
+"""bench/validation/arrest_rates.py on synthetic studies whose fit is known by hand: three levels
 whose rates k/E lie exactly on λ = exp(A + b Θ), so the maximum-likelihood fit must pass
 through them, and short-cap copies of the same members that must merge into the same
 records (or be refused when they contradict them).
@@ -13,7 +13,7 @@ import sys
 import tempfile
 import unittest
 
-BENCH = sys.argv.pop(1) if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "..", "bench")
+BENCH = sys.argv.pop(1) if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "..", "bench", "validation")
 sys.path.insert(0, os.path.dirname(__file__))
 from test_validation_caps import make_study  # noqa: E402  (the synthetic study writer)
 

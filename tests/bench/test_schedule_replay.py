@@ -1,4 +1,4 @@
-"""bench/schedule_replay.py on synthetic studies whose schedules are worked out by hand
+"""bench/validation/schedule_replay.py on synthetic studies whose schedules are worked out by hand
 (PERFORMANCE.md's table of how many cores one threshold search keeps busy).
 
     python3 tests/bench/test_schedule_replay.py BENCH_DIR
@@ -10,7 +10,7 @@ import sys
 import tempfile
 import unittest
 
-BENCH = sys.argv.pop(1) if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "..", "bench")
+BENCH = sys.argv.pop(1) if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "..", "bench", "validation")
 SCRIPT = os.path.join(BENCH, "schedule_replay.py")
 
 

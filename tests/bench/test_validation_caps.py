@@ -1,4 +1,4 @@
-"""bench/validation_caps.py (and bench/early_verdict_savings.py) on a synthetic study
+"""bench/validation/validation_caps.py (and bench/validation/early_verdict_savings.py) on a synthetic study
 whose verdicts at shorter caps are known by hand: the exact re-derivation that
 VALIDATION.md §a's cap table rests on.
 
@@ -11,7 +11,7 @@ import sys
 import tempfile
 import unittest
 
-BENCH = sys.argv.pop(1) if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "..", "bench")
+BENCH = sys.argv.pop(1) if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "..", "bench", "validation")
 SCRIPT = os.path.join(BENCH, "validation_caps.py")
 
 # Three levels of five members, each level with its own cap T (t_run_max). Stopping

@@ -1,6 +1,6 @@
 // How a fluid-off bed's step rate follows its settling, and how the scalar contact pass
-// recovers after the vector one ran (docs/PERFORMANCE.md, "How settled the bed is sets
-// the scalar contact pass's rate"). The bed is `sedonset bench S-1 --set fluid.flow=still
+// recovers after the vector one ran (the measurements behind core/kernel_choice.hpp's
+// warm-up; docs/PERFORMANCE.md). The bed is `sedonset bench S-1 --set fluid.flow=still
 // --set fluid.drag=linear --set fluid.theta=0.1 --set fluid.re_star=10 --set system.n=N`.
 //
 //   build/sedonset_settling settle N UNTIL EVERY   # every EVERY t0 up to UNTIL: rate,

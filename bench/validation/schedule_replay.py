@@ -1,15 +1,15 @@
 #!/usr/bin/env python3
 """How many cores a threshold search keeps busy: a stored study's search replayed on J
-slots (docs/PERFORMANCE.md, "How many cores a threshold search uses").
+slots (docs/PERFORMANCE.md, "What a study costs").
 
-    bench/schedule_replay.py [--slots 2,4,8] [--defer] STUDY_DIR [STUDY_DIR ...]
+    bench/validation/schedule_replay.py [--slots 2,4,8] [--defer] STUDY_DIR [STUDY_DIR ...]
 
 STUDY_DIR is a threshold study of one Re* and one group (runs.csv, study.json), with
 full levels. Its levels are replayed in the order its search chose them, each member
 taking the wall_seconds it took, on J slots fed from one queue in submission order, as
 the study runner does: the first two levels are submitted together, and each later level
 as soon as the previous ones' verdicts are fixed by their members 0 … j − 1 (the
-runner's rule, study.mobile_fraction and study.blowup, through bench/validation_caps.py's
+runner's rule, study.mobile_fraction and study.blowup, through bench/validation/validation_caps.py's
 mobile_at). For each J it prints the work over J (the wall time if no slot ever waited),
 the replayed wall time, and the share of slot time spent waiting on the search.
 

@@ -14,9 +14,10 @@
 # under a minute, so its three figures share one regime, where figures taken one code
 # after the other (this script until 2026-12-20) did not.
 #
-#   bench/compare_lammps.sh                  # 3D N = 400, 4000, 40000; 2D N = 200, 2000
-#   ROWS="3:400 2:200" bench/compare_lammps.sh
-#   ROWS="3:400:cs 3:4000:cs 2:200:cs" bench/compare_lammps.sh   # Cundall–Strack friction
+#   bench/perf/compare_lammps.sh                  # 3D N = 400, 4000, 40000; 2D N = 200, 2000
+#   CSV=docs/data/perf/MACHINE/compare_lammps.csv bench/perf/compare_lammps.sh   # the table as CSV too
+#   ROWS="3:400 2:200" bench/perf/compare_lammps.sh
+#   ROWS="3:400:cs 3:4000:cs 2:200:cs" bench/perf/compare_lammps.sh   # Cundall–Strack friction
 #
 # A row DIM:N:cs adds Cundall–Strack friction, μ = 0.5, to both codes: sedonset
 # `contact.friction = "cundall-strack"` (k_t = K/(3 D_ij), no tangential damping) and
@@ -32,7 +33,7 @@
 # at rest since 2026-12-22), so that the figure is the per-step model's whatever the bed
 # settled to, and compares with the rows of earlier runs.
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$(readlink -f "$0")")/../.."
 ROWS=${ROWS:-"3:400 3:4000 3:40000 2:200 2:2000"}
 SECONDS_EACH=${SECONDS_EACH:-5}
 REPEATS=${REPEATS:-3}
@@ -55,6 +56,15 @@ rate() { sed -E 's/.*"median_particle_steps_per_second":([0-9.e+]+).*/\1/'; }  #
 
 printf "%-26s %7s %13s %13s %7s %13s %7s  %s\n" "scene" "N" "sedonset" "LAMMPS" "ratio" "full model" "ratio" \
   "each repeat's ratio, fluid off / full model"
+# CSV: one line per row, with the run's date, commit and CPU, for bench/perf/render_performance.py.
+csv=${CSV:-}
+if [ -n "$csv" ]; then
+  mkdir -p "$(dirname "$csv")"
+  cpu=$(lscpu 2>/dev/null | sed -nE 's/^Model name: +//p' | head -1 | tr ',' ' ')
+  commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
+  lmp_version=$(lmp -h 2>/dev/null | sed -nE 's/^Large-scale Atomic\/Molecular Massively Parallel Simulator - (.*)$/\1/p' | head -1 | tr ',' ' ')
+  echo "date,commit,cpu,lammps,dim,n,friction,repeats,sedonset_rate,lammps_rate,ratio,full_model_rate,full_model_ratio,repeat_ratios" > "$csv.part"
+fi
 for row in $ROWS; do
   dim=3; n=$row; friction=""
   case $row in *:cs) friction=cs; row=${row%:cs} ;; esac
@@ -157,4 +167,7 @@ LMP
   each=$(for k in "${!ratios[@]}"; do printf '%.2f/%.2f ' "${ratios[$k]}" "${full_ratios[$k]}"; done)
   printf "%-26s %7d %13.4g %13.4g %7s %13.4g %7s  %s\n" "$scene" "$n" "$sed_rate" "$lmp_rate" \
     "$ratio" "$full_rate" "$full_ratio" "$each"
+  [ -n "$csv" ] && echo "$(date +%F),$commit,$cpu,$lmp_version,$dim,$n,${friction:-none},$REPEATS,$sed_rate,$lmp_rate,$ratio,$full_rate,$full_ratio,${each% }" >> "$csv.part"
 done
+[ -n "$csv" ] && mv "$csv.part" "$csv"
+exit 0

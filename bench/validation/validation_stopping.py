@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """How the members of threshold studies stopped, level by level (docs/VALIDATION.md §a).
 
-    bench/validation_stopping.py STUDY_DIR [STUDY_DIR ...]
+    bench/validation/validation_stopping.py STUDY_DIR [STUDY_DIR ...]
 
 STUDY_DIR is one threshold study (a folder holding runs.csv, e.g.
 runs/validation/convergence/N___800__phi_skip_0_01/re_0.3). For each Θ level it prints a
@@ -10,7 +10,7 @@ largest stopping time, and, for the members still moving at the cap, the mobile
 fraction of the grains and q* at the end (from each run's summary.json). It reads
 records only and runs nothing.
 
-    bench/validation_stopping.py --arrests STUDY_DIR [STUDY_DIR ...]
+    bench/validation/validation_stopping.py --arrests STUDY_DIR [STUDY_DIR ...]
 
 prints instead, for every member that stopped after 400 t0, how it stopped (from its
 timeseries.csv): the last time more than half its grains were mobile, as a fraction of

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """What study.early_verdict would have saved on finished threshold studies
-(docs/PERFORMANCE.md, "No runs past a decided verdict").
+(docs/PERFORMANCE.md, "What a study costs").
 
-    bench/early_verdict_savings.py STUDY_DIR [STUDY_DIR ...]
+    bench/validation/early_verdict_savings.py STUDY_DIR [STUDY_DIR ...]
 
 For each level, in member order, it finds the first members 0 … j − 1 whose outcomes
 fix the level's verdict whatever the others would give (the rule of study.early_verdict,

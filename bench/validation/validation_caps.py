@@ -2,7 +2,7 @@
 """Θc at shorter run caps, read from the runs of one long-cap threshold study
 (docs/VALIDATION.md §a).
 
-    bench/validation_caps.py STUDY_DIR [--fractions 1,0.5,0.25,0.125,0.0625]
+    bench/validation/validation_caps.py STUDY_DIR [--fractions 1,0.5,0.25,0.125,0.0625]
 
 STUDY_DIR is one threshold study (a folder holding runs.csv and threshold.csv, e.g.
 runs/validation/convergence/N___800__phi_skip_0_01__run_length_x4/re_0.3), or a sweep

@@ -6,9 +6,10 @@
 # section resumes where it stopped. Prints a Markdown table per section: Θc, bracket,
 # runs, and the runs' summed wall time (core-seconds on this machine).
 #
-#   bench/validation.sh SECTION [OUT]        OUT defaults to runs/validation
+#   bench/validation/validation.sh SECTION [OUT]        OUT defaults to runs/validation
 #   SECTION: convergence (VALIDATION.md §a) | sensitivity (§b) | noise (seed replicates of
-#   the base row) | table SECTION (print only)
+#   the base row) | claims (§b's claims at ten members on two seed sets) | table SECTION
+#   (print only)
 #   RE_LOW / RE_HIGH (environment) change the two Re* values (default 0.3 and 190);
 #   RUN_RE=190 runs the rows at that Re* only (the table still shows both);
 #   ONLY='regex' runs only the rows whose name matches (e.g. ONLY='base|N = 400');
@@ -18,12 +19,12 @@
 # live outside the repository and may be gone) keeps its recorded line; a row that ran
 # replaces it. RUN_RE and ONLY limit what runs, never what the table shows.
 set -euo pipefail
-cd "$(dirname "$0")/.."
-section=${1:?usage: bench/validation.sh convergence|sensitivity|noise|table SECTION [OUT]}
+cd "$(dirname "$(readlink -f "$0")")/../.."
+section=${1:?usage: bench/validation/validation.sh convergence|sensitivity|noise|table SECTION [OUT]}
 print_only=0
 if [ "$section" = table ]; then
   print_only=1
-  section=${2:?usage: bench/validation.sh table SECTION [OUT]}
+  section=${2:?usage: bench/validation/validation.sh table SECTION [OUT]}
   shift
 fi
 out=${2:-runs/validation}
@@ -54,10 +55,10 @@ case "$section" in
       "N = 1600, φ skip 0.01|--set system.n=1600 --set fluid.phi_skip=0.01"
       "N = 3200, φ skip 0.01|--set system.n=3200 --set fluid.phi_skip=0.01"
       # Is the fall with N the fixed cap's? Larger beds take longer to stop (VALIDATION.md
-      # §a, bench/validation_stopping.py): N = 800 with the cap × 4. Run with RUN_RE=0.3.
+      # §a, bench/validation/validation_stopping.py): N = 800 with the cap × 4. Run with RUN_RE=0.3.
       "N = 800, φ skip 0.01, run length ×4|--set system.n=800 --set fluid.phi_skip=0.01 --set run.t_max=600 --set run.t_max_advective=400"
       # The next length, × 16, to see whether N = 800 converges in run length (two
-      # successive ×4 steps within the bracket, issue #12 §a). Run with RUN_RE=0.3.
+      # successive ×4 steps within the bracket, VALIDATION.md §a). Run with RUN_RE=0.3.
       "N = 800, φ skip 0.01, run length ×16|--set system.n=800 --set fluid.phi_skip=0.01 --set run.t_max=2400 --set run.t_max_advective=1600"
     )
     ;;
@@ -93,8 +94,33 @@ case "$section" in
       "seeds 21–25|--seed 21"
     )
     ;;
+  claims)
+    # Each setting that tests a claim of the study (MODEL.md §11), at ten members and on
+    # two seed sets, each against the base row of the same seeds; the base on two more
+    # sets measures the noise of a ten-member Θc. bench/validation/validation_claims.py decides.
+    settings=(
+      "base|"
+      "e_n = 0.5|--set contact.restitution=0.5"
+      "e_n = 0.1|--set contact.restitution=0.1"
+      "b = 2|--set fluid.b=2"
+      "φ_m = 0.62|--set fluid.phi_m=0.62"
+      "f_max = 4|--set fluid.f_max=4"
+      "f_max = 2|--set fluid.f_max=2"
+      "φ: layer|--set fluid.phi=layer"
+      "stop thresholds ÷10|--set run.a_thresh=0.01 --set run.v_thresh=1e-4"
+      "lattice spacing ×1.3|--set system.lattice_spacing=1.3"
+      "lattice 5 D above the floor|--set system.lattice_z0=5"
+      "K = 20 000|--set contact.stiffness=20000"
+    )
+    rows=()
+    for s in "${settings[@]}"; do
+      rows+=("${s%%|*}, seeds 1–10|${s#*|} --members 10")
+      rows+=("${s%%|*}, seeds 11–20|${s#*|} --members 10 --seed 11")
+    done
+    rows+=("base, seeds 21–30|--members 10 --seed 21" "base, seeds 31–40|--members 10 --seed 31")
+    ;;
   *)
-    echo "bench/validation.sh: unknown section $section (convergence, sensitivity, noise)" >&2
+    echo "bench/validation/validation.sh: unknown section $section (convergence, sensitivity, noise, claims)" >&2
     exit 2
     ;;
 esac
@@ -103,7 +129,7 @@ echo "| setting | Re* | Θc | bracket | state | runs | core-s |"
 echo "|---|---|---|---|---|---|---|"
 header="setting,re_star,theta_c,theta_lo,theta_hi,state,runs,core_seconds"
 record="docs/data/validation/$section.csv"
-csv="$out/$section.csv"  # the same table as CSV, for bench/validation_plot.py
+csv="$out/$section.csv"  # the same table as CSV, for bench/validation/validation_plot.py
 mkdir -p "$out" "$(dirname "$record")"
 echo "$header" > "$csv.part"
 # The line of row $name at Re* $re in a CSV file (names are quoted and may hold commas;

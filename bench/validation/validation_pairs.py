@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
-"""One row per setting of a bench/validation.sh section: Θc at the low and the high Re*,
+"""One row per setting of a bench/validation/validation.sh section: Θc at the low and the high Re*,
 their ratio, the change against the base row, whether that change exceeds the noise of a
 five-member Θc (measured by the `noise` section: seed replicates of the base row), and
 the study claim the row tests (MODEL.md §11) with whether the model supports it.
 
-    python3 bench/validation_pairs.py runs/validation/sensitivity.csv runs/validation/noise.csv
+    python3 bench/validation/validation_pairs.py runs/validation/sensitivity.csv runs/validation/noise.csv
 
 A change counts as beyond noise when |ln(Θc/Θc_base)| > 2·√2·σ, σ the sample standard
 deviation of ln Θc over the replicates at that Re* (a difference of two estimates, each

@@ -1,5 +1,5 @@
 # shellcheck shell=bash
-# Shared by bench/validation_maps.sh and bench/validation_studies.sh (sourced, not run):
+# Shared by bench/validation/validation_maps.sh and bench/validation/validation_studies.sh (sourced, not run):
 # keeping a study's CSV files in docs/data/validation and summing its runs' wall time.
 record=docs/data/validation
 

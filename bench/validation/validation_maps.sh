@@ -5,12 +5,12 @@
 # levels.csv then kept in docs/data/validation/MAP-{threshold,levels}.csv, the record the
 # tables are made from. Prints the study's table and its runs' summed wall time.
 #
-#   bench/validation_maps.sh MAP [OUT]       (MAP = list prints the maps)
+#   bench/validation/validation_maps.sh MAP [OUT]       (MAP = list prints the maps)
 #   SEDONSET_BIN=path runs that binary instead of build/sedonset (a copy, for long
 #   background runs, so that a rebuild does not change the program under them).
 set -euo pipefail
-cd "$(dirname "$0")/.."
-map=${1:?usage: bench/validation_maps.sh MAP [OUT] (MAP = list prints the maps)}
+cd "$(dirname "$(readlink -f "$0")")/../.."
+map=${1:?usage: bench/validation/validation_maps.sh MAP [OUT] (MAP = list prints the maps)}
 out=${2:-runs/validation}
 bin=${SEDONSET_BIN:-build/sedonset}
 skip="--set fluid.phi_skip=0.01"
@@ -29,7 +29,7 @@ maps=(
   # Is the skip's one-step shift a bias? The two shifted rows with ten members per level.
   "skip-bias-S-1-190|S-1-quick --re-star 190 --members 10 --vary fluid.phi_skip=0,0.01"
   "skip-bias-S-3-0.29|S-3-quick --re-star 0.29 --members 10 --vary fluid.phi_skip=0,0.01"
-  # The grain scope of the skip (fluid.phi_skip_scope, issue #14) against the rows above.
+  # The grain scope of the skip (fluid.phi_skip_scope) against the rows above.
   "scope-grain-S-1-190|S-1-quick --re-star 190 --members 10 --set fluid.phi_skip=0.01 --set fluid.phi_skip_scope=grain"
 )
 if [ "$map" = list ]; then
@@ -39,7 +39,7 @@ fi
 args=""
 for m in "${maps[@]}"; do [ "${m%%|*}" = "$map" ] && args=${m#*|}; done
 if [ -z "$args" ]; then
-  echo "bench/validation_maps.sh: unknown map $map (bench/validation_maps.sh list)" >&2
+  echo "bench/validation/validation_maps.sh: unknown map $map (bench/validation/validation_maps.sh list)" >&2
   exit 2
 fi
 [ -x "$bin" ] || make build >/dev/null
@@ -48,8 +48,8 @@ start=$(date +%s)
 # shellcheck disable=SC2086  # args is a list of words
 "$bin" threshold $args --out "$dir"
 wall=$(($(date +%s) - start))
-# shellcheck source=bench/records.sh
-. bench/records.sh
+# shellcheck source=bench/validation/records.sh
+. bench/validation/records.sh
 for t in threshold levels; do keep_record "$dir/$t.csv" "$map-$t.csv"; done
 core=$(core_seconds "$dir/runs.csv")
 echo "$map: $(($(wc -l < "$dir/runs.csv") - 1)) runs, ${wall} s wall this call, ${core} core-s in all; kept in $record/$map-{threshold,levels}.csv"

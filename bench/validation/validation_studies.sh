@@ -5,12 +5,12 @@
 # resumes), its CSV files then kept in docs/data/validation/STUDY-*.csv, the record the
 # tables are made from. Prints the summed wall time of its runs (core-seconds here).
 #
-#   bench/validation_studies.sh STUDY [OUT]    (STUDY = list prints the studies)
+#   bench/validation/validation_studies.sh STUDY [OUT]    (STUDY = list prints the studies)
 #   SEDONSET_BIN=path runs that binary instead of build/sedonset (a copy, for long
 #   background runs, so that a rebuild does not change the program under them).
 set -euo pipefail
-cd "$(dirname "$0")/.."
-study=${1:?usage: bench/validation_studies.sh STUDY [OUT] (STUDY = list prints the studies)}
+cd "$(dirname "$(readlink -f "$0")")/../.."
+study=${1:?usage: bench/validation/validation_studies.sh STUDY [OUT] (STUDY = list prints the studies)}
 out=${2:-runs/validation}
 bin=${SEDONSET_BIN:-build/sedonset}
 # name|command|arguments
@@ -64,7 +64,7 @@ for s in "${studies[@]}"; do
   fi
 done
 if [ -z "$cmd" ]; then
-  echo "bench/validation_studies.sh: unknown study $study (bench/validation_studies.sh list)" >&2
+  echo "bench/validation/validation_studies.sh: unknown study $study (bench/validation/validation_studies.sh list)" >&2
   exit 2
 fi
 [ -x "$bin" ] || make build >/dev/null
@@ -73,8 +73,8 @@ start=$(date +%s)
 # shellcheck disable=SC2086  # args is a list of words
 "$bin" "$cmd" $args --quiet --out "$dir"
 wall=$(($(date +%s) - start))
-# shellcheck source=bench/records.sh
-. bench/records.sh
+# shellcheck source=bench/validation/records.sh
+. bench/validation/records.sh
 keep() { keep_record "$1" "$study-$2"; }
 if [ "$cmd" = threshold ]; then
   keep "$dir/threshold.csv" threshold.csv

@@ -2,7 +2,7 @@
 """The arrest rate λ(Θ) of one bed, fitted across studies, and the Θc it predicts for
 each run cap (docs/VALIDATION.md §a).
 
-    bench/arrest_rates.py --theta-range LO,HI STUDY_DIR [STUDY_DIR ...]
+    bench/validation/arrest_rates.py --theta-range LO,HI STUDY_DIR [STUDY_DIR ...]
 
 Each STUDY_DIR is a threshold study or a sweep (runs.csv, study.json, each run's
 summary.json) of the same bed and Re*, differing in their run caps only, e.g. the N = 800
@@ -14,13 +14,13 @@ stopped at t_s in one study and still moving at a cap above t_s in another, or t
 stopping times more than 1 % apart) stop the script with an error.
 
 The levels with LO <= Θ <= HI are fitted by a log-linear hazard, λ(Θ) = exp(a + b Θ),
-read as a constant hazard in time as in bench/validation_caps.py: each level's k arrests
+read as a constant hazard in time as in bench/validation/validation_caps.py: each level's k arrests
 in its summed observed time E are Poisson with mean λ(Θ) E, and (a, b) maximise that
 likelihood (Newton's method; standard errors from the observed information). The
 deviance against the saturated model, with its degrees of freedom, says whether one
 exponential in Θ describes the levels. Choose the range from the stopping records, not
 from the fit: the levels where members stop by arrest out of a creep of the whole bed
-(bench/validation_stopping.py --arrests), not those far below Θc where every member stops
+(bench/validation/validation_stopping.py --arrests), not those far below Θc where every member stops
 in the settling transient.
 
 A cap T(Θ) turns a level mobile when at least half of its members still move, i.e. when

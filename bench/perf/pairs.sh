@@ -1,5 +1,5 @@
 #!/bin/bash
-# The loop that bench/fixed_ab.sh and bench/steady_ab.sh share (source it, do not run it):
+# The loop that bench/perf/fixed_ab.sh and bench/perf/steady_ab.sh share (source it, do not run it):
 #
 #   alternate_pairs OLD NEW PAIRS RATIO UNIT MEASURE ARGS...
 #
@@ -19,7 +19,7 @@ alternate_pairs() {
     ratios+=("$r")
     printf 'pair %d: old %.4g %s, new %.4g %s, %s %s\n' "$k" "$a" "$unit" "$b" "$unit" "$ratio" "$r"
   done
-  "${py:?bench/pairs.sh needs py, a Python 3}" -c "import statistics, sys
+  "${py:?bench/perf/pairs.sh needs py, a Python 3}" -c "import statistics, sys
 v = [float(x) for x in sys.argv[2:]]
 print('median %s %.3f (min %.3f, max %.3f, %d pairs)' % (sys.argv[1], statistics.median(v), min(v), max(v), len(v)))" \
     "$ratio" "${ratios[@]}"

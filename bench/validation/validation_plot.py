@@ -2,9 +2,9 @@
 """Figure of a docs/VALIDATION.md section: Θc with its bracket for every row, one panel
 per Re*, the base row's bracket shaded across the panel.
 
-    bench/validation_plot.py runs/validation/convergence.csv docs/img/validation-convergence.png
+    bench/validation/validation_plot.py runs/validation/convergence.csv docs/img/validation-convergence.png
 
-Reads the CSV that bench/validation.sh writes beside its study folders. Needs numpy and
+Reads the CSV that bench/validation/validation.sh writes beside its study folders. Needs numpy and
 matplotlib (Debian: python3-numpy, python3-matplotlib, seen by /usr/bin/python3).
 """
 import csv

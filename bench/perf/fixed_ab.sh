@@ -1,25 +1,25 @@
 #!/bin/bash
-# Alternated A/B timing of two sedonset binaries on a fixed amount of work (issue #14):
+# Alternated A/B timing of two sedonset binaries on a fixed amount of work:
 #
-#   bench/fixed_ab.sh OLD_BINARY NEW_BINARY PAIRS RUN_ARGS...
+#   bench/perf/fixed_ab.sh OLD_BINARY NEW_BINARY PAIRS RUN_ARGS...
 #
 # Each pair runs `OLD run RUN_ARGS` and then `NEW run RUN_ARGS` on core 0 and times each
 # as user + system CPU seconds; it prints each pair's speed-up (old time / new time) and
 # their median. Both binaries must give the same trajectory (a change that keeps every
 # bit), so both do the same work: the bed, its settling and the run to run.t_max (or to
 # the run's stop). A run of a few seconds is shorter than this VM's speed regimes last,
-# so the ratio within a pair holds where `bench/ab.sh`'s rates swing (PERFORMANCE.md,
+# so the ratio within a pair holds where `bench/perf/ab.sh`'s rates swing (PERFORMANCE.md,
 # section of 2026-12-19, night). Example:
 #
-#   bench/fixed_ab.sh old/sedonset build/sedonset 6 S-1 --set system.n=4000 \
+#   bench/perf/fixed_ab.sh old/sedonset build/sedonset 6 S-1 --set system.n=4000 \
 #     --set fluid.flow=still --set fluid.drag=linear --set fluid.theta=0.1 \
 #     --set fluid.re_star=10 --set run.t_max=20
 set -euo pipefail
-old=${1:?usage: bench/fixed_ab.sh OLD_BINARY NEW_BINARY PAIRS RUN_ARGS...}
-new=${2:?usage: bench/fixed_ab.sh OLD_BINARY NEW_BINARY PAIRS RUN_ARGS...}
-pairs=${3:?usage: bench/fixed_ab.sh OLD_BINARY NEW_BINARY PAIRS RUN_ARGS...}
+old=${1:?usage: bench/perf/fixed_ab.sh OLD_BINARY NEW_BINARY PAIRS RUN_ARGS...}
+new=${2:?usage: bench/perf/fixed_ab.sh OLD_BINARY NEW_BINARY PAIRS RUN_ARGS...}
+pairs=${3:?usage: bench/perf/fixed_ab.sh OLD_BINARY NEW_BINARY PAIRS RUN_ARGS...}
 shift 3
-here=$(cd "$(dirname "$0")/.." && pwd)
+here=$(cd "$(dirname "$0")/../.." && pwd)
 py=$("$here/scripts/find-python.sh" 2>/dev/null || echo python3)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -42,6 +42,6 @@ seconds() {
   awk '{print $1 + $2}' <<< "$t"
 }
 
-# shellcheck source=bench/pairs.sh
+# shellcheck source=bench/perf/pairs.sh
 . "$here/bench/pairs.sh"
 alternate_pairs "$old" "$new" "$pairs" old/new s seconds "$@"

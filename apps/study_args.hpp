@@ -1,6 +1,6 @@
 // The arguments of the study commands, and how they map onto [study] keys: every
 // option that is a list (or a study-only value) is shorthand for a key, so a study
-// folder's config.toml reproduces the study (README "Every study option is a [study] key").
+// folder's config.toml reproduces the study (docs/USAGE.md "Every study option is a [study] key").
 #pragma once
 
 #include <CLI/CLI.hpp>

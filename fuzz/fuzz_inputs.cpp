@@ -6,7 +6,7 @@
 // and checksum checked) or its fields alone (so that mutations reach the field reader
 // and the engine's own checks, past the checksum). Bad input must come back as error messages or a
 // std::runtime_error naming the problem; anything else (another exception, a crash, a
-// sanitizer report) is a finding. `make test` runs it on fuzz/corpus (README "Testing").
+// sanitizer report) is a finding. `make test` runs it on fuzz/corpus (docs/TESTING.md).
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>

@@ -142,7 +142,7 @@ void Engine<D>::refresh_moved_grains() {
   ++phi_refreshes_;
   // With new lists every pair is recomputed, and so it is when over a third of the grains
   // moved: more than half the pairs would be, and the full pass saves the marking and the
-  // per-pair sums (docs/PERFORMANCE.md). Every reference is then reset, which keeps the
+  // per-pair sums. Every reference is then reset, which keeps the
   // bound: each pair is computed at the references of both its grains.
   if (!phi_terms_valid_ || 3 * flagged > n) {
     phi_grains_refreshed_ += static_cast<long>(n);

@@ -1,6 +1,6 @@
 // The forces on one grain that do not come from another grain, each written once and
 // called from every pass that needs it (round grains, asperity clusters, both
-// integrators). MODEL.md §2 (the floor) and §4 (the fluid); reduced units (README "Units").
+// integrators). MODEL.md §2 (the floor) and §4 (the fluid); reduced units (MODEL.md §1).
 // Each adds to an accumulator in a fixed order, so that every caller gets the same bits.
 #pragma once
 

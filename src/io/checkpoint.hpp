@@ -1,5 +1,5 @@
 // Checkpoint files: the state of a run at one step (core/state_io.hpp's fields), so that
-// an interrupted run continues exactly where it stopped (README "Checkpoints").
+// an interrupted run continues exactly where it stopped (docs/USAGE.md "Checkpoints").
 //
 //   "SEDONSET CHECKPOINT\n"  20 bytes of magic
 //   u32 format version       kCheckpointVersion; another version is refused, not guessed

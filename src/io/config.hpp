@@ -2,7 +2,7 @@
 // `--set section.key=value` overrides become a resolved Config holding every key
 // (defaults filled in, derived lengths computed), or the full list of errors, each as
 // `key = value: rule (hint)`. The schema in config_schema.cpp is the one place where
-// keys, units, defaults and ranges live; the README's reference table is printed from it.
+// keys, units, defaults and ranges live; docs/CONFIG.md's table is printed from it.
 #pragma once
 
 #include <cstdint>
@@ -44,7 +44,7 @@ struct KeySpec {
 const std::vector<KeySpec>& schema();
 const KeySpec* find_key(std::string_view key);
 
-/// The schema as a Markdown table (for the README and `sedonset keys`).
+/// The schema as a Markdown table (for docs/CONFIG.md and `sedonset keys`).
 std::string schema_markdown();
 
 class Config {

@@ -93,7 +93,7 @@ const std::vector<KeySpec>& schema() {
        "m g'",
        "normal stiffness K (results must not depend on it; paper: > 3000), or \"auto\": the smallest K ≥ "
        "contact.stiffness_floor at which a head-on impact of two large grains at the clear-fluid speed f(0) v0 "
-       "(an onset ramp: at its highest Θ) overlaps at most contact.auto_overlap (README \"Blow-ups\")"},
+       "(an onset ramp: at its highest Θ) overlaps at most contact.auto_overlap (docs/USAGE.md \"Blow-ups\")"},
       real1("contact.stiffness_floor", 5000.0, 0.0, 1e9, true, false, "m g'",
             "the smallest K that contact.stiffness = \"auto\" picks"),
       real1("contact.auto_overlap", 0.1, 0.0, 0.5, true, false, "",
@@ -172,7 +172,7 @@ const std::vector<KeySpec>& schema() {
             "longest run time (onset: of the cessation run that prepares the bed)"),
       real1("run.t_max_advective", 0.0, 0.0, 1e9, false, false, "D/v0",
             "floor on the run length in advective units: a run lasts up to max(run.t_max, this × D/v0) (low Re*: "
-            "grains move at ≈ v0 ≪ sqrt(g'D); README \"Run length\"); 0 = off"),
+            "grains move at ≈ v0 ≪ sqrt(g'D); docs/USAGE.md \"Run length\"); 0 = off"),
       real1("run.t_max_collisions", 0.0, 0.0, 1e12, false, false, "τ_c",
             "floor on the run length in collision times, which follows K (the study ran about 10^6 τ_c whatever "
             "its K): a run lasts up to max(run.t_max, run.t_max_advective D/v0, this × τ_c); 0 = off"),
@@ -214,9 +214,9 @@ const std::vector<KeySpec>& schema() {
       real1("output.interval", 1.0, 0.0, 1e6, true, false, "t0",
             "time between rows of timeseries.csv and profile samples"),
       real1("output.trajectory_interval", 0.0, 0.0, 1e9, false, false, "t0",
-            "time between frames of trajectory.xyz (extended XYZ for OVITO and ASE; README \"Trajectories\"); 0 = off"),
+            "time between frames of trajectory.xyz (extended XYZ for OVITO and ASE; docs/USAGE.md \"Trajectories and movies\"); 0 = off"),
       real1("output.checkpoint_interval", 0.0, 0.0, 1e12, false, false, "t0",
-            "simulated time between checkpoints of a run (README \"Checkpoints\"); 0 = none by simulated time"),
+            "simulated time between checkpoints of a run (docs/USAGE.md \"Checkpoints\"); 0 = none by simulated time"),
       real1("output.checkpoint_wall", 600.0, 0.0, 1e9, false, false, "s",
             "wall-clock time between checkpoints of a run; 0 = none by wall time (SIGTERM and SIGINT "
             "always write one)"),

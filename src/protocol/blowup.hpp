@@ -1,4 +1,4 @@
-// Why a run blew up, in one sentence for its summary (README "Blow-ups").
+// Why a run blew up, in one sentence for its summary (docs/USAGE.md "Blow-ups").
 #pragma once
 
 #include <string>

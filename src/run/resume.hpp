@@ -1,4 +1,4 @@
-// What cessation and onset runs share to write and resume checkpoints (README
+// What cessation and onset runs share to write and resume checkpoints (docs/USAGE.md
 // "Checkpoints"): the head every run checkpoint starts with, the policy of RunOptions::
 // Resume, and streamed files continued from the length a checkpoint recorded.
 #pragma once

@@ -198,7 +198,7 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
     const double lo = g.search.theta_lo(), hi = g.search.theta_hi();
     // Blown-up members of the two levels of the final bracket: Θc rests on these levels,
     // so a blown-up member there means the verdict leaned on contacts too soft for the
-    // impacts (none is the goal; VALIDATION.md and README "Blow-ups").
+    // impacts (none is the goal; VALIDATION.md and docs/USAGE.md "Blow-ups").
     auto failed_at = [&](double theta) -> std::string {
       if (!(theta > 0)) return "";
       for (const Level& l : g.levels)

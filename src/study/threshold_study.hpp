@@ -1,5 +1,5 @@
 // `sedonset threshold` (MODEL.md §8): at each Re*, bracket Θc and bisect on the ensemble
-// majority; `sedonset sweep`: the grid form. Both write into one folder (README "Study
+// majority; `sedonset sweep`: the grid form. Both write into one folder (docs/USAGE.md "Study
 // outputs"): runs.csv, levels.csv or sweep.csv, threshold.csv, shields_fits.csv,
 // study.json, config.toml, the plots, and every run's folder under runs/.
 #pragma once

@@ -1,4 +1,4 @@
-// The one list of per-grain arrays that every permutation goes through (issue #15): a
+// The one list of per-grain arrays that every permutation goes through: a
 // member added to Grains or to the engine's CarriedArrays but not to its for_each_array
 // would be left behind by a re-sort and break the run silently. These tests fail then.
 #include <gtest/gtest.h>

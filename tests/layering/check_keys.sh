@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Every config key the code names as a string ("fluid.theta" in cfg.real("fluid.theta"),
 # in key lists, in overrides) must be a key of the schema (`sedonset keys`): a misspelt
-# key then fails here, in a test, instead of as an out_of_range at run time (issue #15).
+# key then fails here, in a test, instead of as an out_of_range at run time.
 # Literals that name files (onset.csv, study.json, …) are not keys.
 # Usage: check_keys.sh SRC_DIR APPS_DIR SEDONSET_BINARY
 set -euo pipefail

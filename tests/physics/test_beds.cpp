@@ -93,7 +93,7 @@ TEST(Beds, WeakFlowStopsAtRandomClosePacking2D) {
 TEST(Beds, StrongFlowKeepsMoving) {
   // At Θ = 0.5 grains meet at about 20 sqrt(g'D), faster than K = 5000 holds to a fifth
   // of a diameter's overlap (the 2D bed blew up so in one of twelve seeds): the stiffness
-  // is set for the flow's speed ("auto", README "Blow-ups").
+  // is set for the flow's speed ("auto", docs/USAGE.md "Blow-ups").
   const RunOutcome o3 =
       run(kBed3, {"fluid.theta=0.5", "run.t_max=60", "contact.stiffness=auto"}, testkit::temp_dir("bed3_move"));
   EXPECT_EQ(o3.result.status, RunStatus::kMoving);

@@ -1,4 +1,4 @@
-// Exact restart (issue #16): an engine saved after n steps and loaded into a fresh engine
+// Exact restart: an engine saved after n steps and loaded into a fresh engine
 // of the same plan makes, over n more steps, bit for bit the steps of the run that never
 // stopped, for both integrators, every contact law and any thread count; a damaged,
 // truncated or foreign checkpoint is a clear StateError, never a wrong start.

@@ -43,7 +43,7 @@ void relaxes_in_uniform_flow(double B2) {
     const double V = u - B1 * u * ex / (B1 + B2 * u * (1.0 - ex));
     worst = std::max(worst, std::abs(e.grains().v[0][0] - V) / V);
   }
-  EXPECT_LT(worst, 1e-4);  // issue #2: relative error below 1e-4 (velocity Verlet: O(dt²) ≈ 1e-7 here)
+  EXPECT_LT(worst, 1e-4);  // relative error below 1e-4 (velocity Verlet: O(dt²) ≈ 1e-7 here)
 }
 
 template <int D>

@@ -43,7 +43,7 @@ void energy_is_conserved() {
   }
   ASSERT_GT(contacts_seen, 50);  // the gas really collides (sampled every 100 steps)
   const double e1 = e.kinetic_energy() + e.elastic_energy();
-  EXPECT_LT(std::abs(e1 - e0) / e0, 1e-3);  // issue #2 bound over 10^5 steps
+  EXPECT_LT(std::abs(e1 - e0) / e0, 1e-3);  // the energy bound over 10^5 steps
 }
 
 template <int D>

@@ -1,4 +1,4 @@
-// fluid.phi_skip (issue #14): a scheduled φ refresh is skipped while no grain has moved
+// fluid.phi_skip: a scheduled φ refresh is skipped while no grain has moved
 // δ since the last one (scope "bed"), or only the probe pairs of the grains moved δ/2
 // since their own last refresh are recomputed (scope "grain"). A bed at rest then keeps
 // its φ and steps ~3× faster; the trajectory stays within a stated tolerance of the

@@ -1,4 +1,4 @@
-// The stored reference (issue #15): fixed short beds, one per kind of physics, whose final
+// The stored reference: fixed short beds, one per kind of physics, whose final
 // state and output files must hash to the values in reference_hashes.txt, on 1, 2 and 4
 // threads. Any refactoring leaves them unchanged; a change of physics updates them on
 // purpose, with a sentence why in its commit:
@@ -112,7 +112,7 @@ std::map<std::string, Hashes> read_stored() {
 
 }  // namespace
 
-// The same bits on 1, 2 and 4 threads (README "Testing"), in every build.
+// The same bits on 1, 2 and 4 threads (docs/TESTING.md), in every build.
 TEST(Reference, ThreadCountLeavesEveryCaseBitIdentical) {
   for (const Case& c : cases()) {
     const Hashes one = run_case(c, 1, "threads");

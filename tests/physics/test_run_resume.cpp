@@ -1,4 +1,4 @@
-// Exact resume of whole runs (issue #16): a run stopped and resumed, once or twice, on
+// Exact resume of whole runs: a run stopped and resumed, once or twice, on
 // other thread counts, writes the files of the run that never stopped; onset ramps from a
 // bed state are the ramps of the prepared bed; foreign or damaged bed states and
 // checkpoints of another configuration are refused or restarted, never resumed wrongly.
@@ -101,7 +101,7 @@ TEST(Checkpoint, ACheckpointOfAnotherConfigurationIsNotResumed) {
   EXPECT_EQ(hex64(testkit::files_hash(dir)), hex64(testkit::files_hash(fresh)));
 }
 
-// Bed files keep contact history (issue #16, item 2): the ramp from the bed.ckpt that an
+// Bed files keep contact history: the ramp from the bed.ckpt that an
 // onset run writes is the ramp of the bed it prepared, bit for bit, springs included; a
 // Cundall–Strack bed read from bed.xyz says that its springs start unloaded.
 TEST(Checkpoint, AnOnsetRampFromBedCkptIsTheRampOfThePreparedBed) {

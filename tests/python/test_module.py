@@ -1,4 +1,4 @@
-"""The Python module (issue #17, item 3): configs with the command line's own messages,
+"""The Python module: configs with the command line's own messages,
 runs that write the command line's folders, an engine stepped from Python, and the
 threshold study. Run by ctest (tests/CMakeLists.txt) with build/python on PYTHONPATH and
 SEDONSET_BINARY naming the command line built next to it."""

@@ -97,7 +97,7 @@ TEST(Study, ResumeAfterAnInterruptionEqualsAnUninterruptedStudy) {
   // A run folder left half-written by a killed process (config, no summary) is redone.
   std::filesystem::create_directories(dir / "cut" / "runs" / "re_10" / "theta_0.3" / "m02");
   std::ofstream(dir / "cut" / "runs" / "re_10" / "theta_0.3" / "m02" / "config.toml") << "# half-written\n";
-  // Runs in flight at the interruption wrote checkpoints (README "Checkpoints"); the
+  // Runs in flight at the interruption wrote checkpoints (docs/USAGE.md "Checkpoints"); the
   // resumed study continues them, and a finished run keeps none.
   auto checkpoints = [&] {
     long n = 0;

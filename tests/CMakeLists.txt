@@ -80,6 +80,12 @@ if(SEDONSET_PYTHON)
            COMMAND ${SEDONSET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_validation_claims.py
                    ${PROJECT_SOURCE_DIR}/bench/validation)
   set_tests_properties(Bench.ValidationClaimsVerdicts PROPERTIES LABELS unit)
+  # The docs: every path they cite exists, and PERFORMANCE.md's tables are their records'.
+  add_test(NAME Docs.EveryCitedPathExists COMMAND ${SEDONSET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_doc_paths.py
+                                                  ${PROJECT_SOURCE_DIR})
+  add_test(NAME Docs.PerformanceTablesMatchTheirRecords
+           COMMAND ${SEDONSET_PYTHON} ${PROJECT_SOURCE_DIR}/bench/perf/render_performance.py --check)
+  set_tests_properties(Docs.EveryCitedPathExists Docs.PerformanceTablesMatchTheirRecords PROPERTIES LABELS unit)
 endif()
 
 # SIGTERM mid-run, then --resume: the files of the run that never stopped.

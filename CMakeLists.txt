@@ -154,8 +154,13 @@ target_link_libraries(sedonset PRIVATE sedonset_cli)
 target_compile_options(sedonset PRIVATE ${SEDONSET_WARNINGS})
 
 # `import sedonset` from build/python with the interpreter that has numpy (README "Python").
-if(SEDONSET_PYTHON_MODULE AND SEDONSET_PYTHON)
-  set(PYTHON_EXECUTABLE ${SEDONSET_PYTHON})
+# SEDONSET_MODULE_PYTHON: the interpreter the module is built for (setup.py passes the one
+# that runs pip); by default the one that has numpy.
+if(NOT SEDONSET_MODULE_PYTHON)
+  set(SEDONSET_MODULE_PYTHON "${SEDONSET_PYTHON}")
+endif()
+if(SEDONSET_PYTHON_MODULE AND SEDONSET_MODULE_PYTHON)
+  set(PYTHON_EXECUTABLE ${SEDONSET_MODULE_PYTHON})
   find_package(pybind11 CONFIG)
   if(NOT pybind11_FOUND)
     message(WARNING "no pybind11 (apt-get install pybind11-dev python3-dev): the Python module is not built")
@@ -166,6 +171,7 @@ if(SEDONSET_PYTHON_MODULE AND SEDONSET_PYTHON)
                                                                            ${PROJECT_BINARY_DIR}/python)
     target_link_libraries(sedonset_python PRIVATE sedonset_cli)
     target_include_directories(sedonset_python PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+    target_compile_definitions(sedonset_python PRIVATE SEDONSET_VERSION="${PROJECT_VERSION}")
   endif()
 endif()
 

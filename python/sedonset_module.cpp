@@ -1,4 +1,4 @@
-// The `sedonset` Python module (pybind11; README "Python"): configs read, overridden and
+// The `sedonset` Python module (pybind11; docs/USAGE.md "Python"): configs read, overridden and
 // validated with the command line's own messages (sedonset.ConfigError), one run with its
 // summary, time series and profiles as dicts of numpy arrays, an engine stepped from
 // Python with its positions, velocities and φ as numpy arrays, and the threshold study.
@@ -292,6 +292,7 @@ py::list threshold(const ModConfig& cfg, const std::vector<double>& re_star, con
 
 PYBIND11_MODULE(sedonset, m) {
   m.doc() = "sedonset: the onset and cessation of sediment motion in DEM beds sheared by a model fluid";
+  m.attr("__version__") = SEDONSET_VERSION;
   py::register_exception<ConfigError>(m, "ConfigError", PyExc_ValueError);
 
   py::class_<ModConfig>(m, "Config", "A config: a TOML file or a preset name, with overrides")

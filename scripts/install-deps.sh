@@ -17,6 +17,7 @@ packages=(
   clang-14 libclang-rt-14-dev libomp-14-dev   # the libFuzzer target (make test-fuzz)
   python3-numpy python3-matplotlib python3-ase   # plots, and the extended-XYZ reader test
   pybind11-dev python3-dev python3-pytest        # the Python module and its tests
+  python3-setuptools python3-venv                # pip install . (offline, --no-build-isolation)
 )
 
 missing=()

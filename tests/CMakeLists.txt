@@ -56,6 +56,10 @@ if(TARGET sedonset_python)
                                       ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(Python.Module PROPERTIES LABELS physics ENVIRONMENT
                        "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SEDONSET_BINARY=$<TARGET_FILE:sedonset>")
+  # `pip install .` (README "Python") into a fresh virtual environment.
+  add_test(NAME Python.PipInstall COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/test_pip_install.sh ${PROJECT_SOURCE_DIR}
+                                          ${PROJECT_BINARY_DIR} ${SEDONSET_MODULE_PYTHON})
+  set_tests_properties(Python.PipInstall PROPERTIES LABELS physics RUN_SERIAL ON)
 endif()
 
 # bench/validation/validation_caps.py (VALIDATION.md §a: Θc at shorter caps from a long study's

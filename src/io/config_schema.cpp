@@ -214,7 +214,8 @@ const std::vector<KeySpec>& schema() {
       real1("output.interval", 1.0, 0.0, 1e6, true, false, "t0",
             "time between rows of timeseries.csv and profile samples"),
       real1("output.trajectory_interval", 0.0, 0.0, 1e9, false, false, "t0",
-            "time between frames of trajectory.xyz (extended XYZ for OVITO and ASE; docs/USAGE.md \"Trajectories and movies\"); 0 = off"),
+            "time between frames of trajectory.xyz (extended XYZ for OVITO and ASE; docs/USAGE.md \"Trajectories and "
+            "movies\"); 0 = off"),
       real1("output.checkpoint_interval", 0.0, 0.0, 1e12, false, false, "t0",
             "simulated time between checkpoints of a run (docs/USAGE.md \"Checkpoints\"); 0 = none by simulated time"),
       real1("output.checkpoint_wall", 600.0, 0.0, 1e9, false, false, "s",

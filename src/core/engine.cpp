@@ -19,7 +19,7 @@ double contact_cut_for(const EngineParams& p) {
 
 double probe_cut_for(const EngineParams& p) {
   if (!p.fluid.enabled || p.fluid.still || p.fluid.phi_mode == PhiMode::kLayer) return 0.0;
-  return probe_reach(p.d_large, p.fluid.lambda != 0.0);
+  return probe_reach(p.d_large, p.fluid.lift_probes());
 }
 }  // namespace
 
@@ -35,6 +35,15 @@ Engine<D>::Engine(Grains<D> grains, const Box<D>& box, const EngineParams& param
   const std::size_t n = g_.size();
   lists_.set_threads(p_.threads);
   team_ = team_size(p_.threads, n);
+  if (p_.fluid.wall) {
+    // One table per grain size (two species; the clusters' effective diameters), up to
+    // 50 D above the zero plane (higher grains are computed directly).
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = 0.5 * g_.diameter[i];
+      if (std::none_of(wall_tables_.begin(), wall_tables_.end(), [&](const WallTable& t) { return t.radius() == r; }))
+        wall_tables_.emplace_back(p_.fluid.wall_law, r, D, 50.0);
+    }
+  }
   set_grain_fluid_constants();
   rebuild_lists();
   history_.reset(lists_);
@@ -60,15 +69,19 @@ void Engine<D>::set_grain_fluid_constants() {
     carried_.b1[i] = p_.fluid.B1 * d;
     carried_.b2[i] = p_.fluid.B2 * d * d;
     carried_.lift_force[i] =
-        p_.fluid.lambda * (carried_.b1[i] * p_.fluid.v0 + carried_.b2[i] * p_.fluid.v0 * p_.fluid.v0);
+        p_.fluid.wiberg_smith
+            // C_l ½ ρ_f A_i, which the lift term u_t² − u_b² (in g.lift) multiplies.
+            ? wiberg_smith_lift(p_.fluid.lift_coefficient, 1.0, 0.0, d, p_.fluid.density_ratio, D)
+            : p_.fluid.lambda * (carried_.b1[i] * p_.fluid.v0 + carried_.b2[i] * p_.fluid.v0 * p_.fluid.v0);
   }
 }
 
 template <int D>
-void Engine<D>::set_fluid_coefficients(double B1, double B2, double v0) {
+void Engine<D>::set_fluid_coefficients(double B1, double B2, double v0, double u_star) {
   p_.fluid.B1 = B1;
   p_.fluid.B2 = B2;
   p_.fluid.v0 = v0;
+  if (u_star > 0.0) p_.fluid.u_star = u_star;
   set_grain_fluid_constants();
   refresh_fluid();
 }
@@ -76,9 +89,10 @@ void Engine<D>::set_fluid_coefficients(double B1, double B2, double v0) {
 template <int D>
 void Engine<D>::refresh_fluid() {
   if (!p_.fluid.enabled || p_.fluid.still) return;  // still fluid: u_i, l_i stay 0
-  const bool lift = p_.fluid.lambda != 0.0;
+  const bool lift = p_.fluid.lift_probes();
+  keep_lift_phis();
   if (p_.fluid.phi_mode == PhiMode::kLayer) {
-    layer_packing(g_, box_, p_.fluid.layer_dz, p_.d_large, lift, layer_scratch_);
+    layer_packing(g_, box_, p_.fluid.layer_dz, p_.d_large, lift, layer_scratch_, &packing_scratch_);
   } else if (phi_per_grain()) {
     local_packing_moved(g_, lists_, p_.d_large, lift, packing_scratch_, nullptr, p_.threads, p_.fluid.phi_mode,
                         p_.fluid.phi_kernel);
@@ -86,12 +100,49 @@ void Engine<D>::refresh_fluid() {
   } else {
     local_packing(g_, lists_, p_.d_large, lift, packing_scratch_, p_.threads, p_.fluid.phi_mode, p_.fluid.phi_kernel);
   }
-  const auto f = p_.fluid.profile.template curve<D>();
-  parallel_for(team_, g_.size(), [&](std::size_t i) { g_.u_fluid[i] = p_.fluid.v0 * f(g_.phi[i]); });
+  set_fluid_velocities();
   if (p_.fluid.phi_skip > 0.0) {
     carried_.x_phi.resize(g_.size());
     parallel_for(team_, g_.size(), [&](std::size_t i) { carried_.x_phi[i] = continuous_position(i); });
   }
+}
+
+template <int D>
+void Engine<D>::keep_lift_phis() {
+  PackingScratch& s = packing_scratch_;
+  s.keep_lift_phis = p_.fluid.wiberg_smith && !p_.fluid.wall;
+  if (s.keep_lift_phis) s.lift_phi_below.resize(g_.size()), s.lift_phi_above.resize(g_.size());
+}
+
+template <int D>
+void Engine<D>::set_fluid_velocities(const unsigned char* only) {
+  const FluidModel& fl = p_.fluid;
+  const std::size_t n = g_.size();
+  if (!fl.wall) {
+    const auto f = fl.profile.template curve<D>();
+    const double v0 = fl.v0;
+    parallel_for(team_, n, [&](std::size_t i) {
+      if (only && !only[i]) return;
+      g_.u_fluid[i] = v0 * f(g_.phi[i]);
+      if (fl.wiberg_smith) {  // u_t² − u_b² from the study's profile at the lift probes
+        const double ut = v0 * f(packing_scratch_.lift_phi_above[i]), ub = v0 * f(packing_scratch_.lift_phi_below[i]);
+        g_.lift[i] = ut * ut - ub * ub;
+      }
+    });
+    return;
+  }
+  // The wall law (MODEL.md §12): heights from the zero plane of the slab profile φ(z).
+  layer_profile(g_, box_, fl.layer_dz, layer_scratch_);
+  zero_plane_ = zero_plane_height(layer_scratch_, fl.layer_dz);
+  const double us = fl.u_star;
+  parallel_for(team_, n, [&](std::size_t i) {
+    const double r = 0.5 * g_.diameter[i];
+    const WallTable& t =
+        *std::find_if(wall_tables_.begin(), wall_tables_.end(), [&](const WallTable& w) { return w.radius() == r; });
+    const double h = g_.x[i][kZ<D>] - zero_plane_;
+    g_.u_fluid[i] = us * t.mean_u_plus(h);
+    g_.lift[i] = fl.wiberg_smith ? us * us * t.lift_term(h) : (fl.lambda != 0.0 ? g_.lift[i] : 0.0);
+  });
 }
 
 template <int D>
@@ -148,14 +199,13 @@ void Engine<D>::refresh_moved_grains() {
     phi_grains_refreshed_ += static_cast<long>(n);
     return refresh_fluid();
   }
-  const bool lift = p_.fluid.lambda != 0.0;
+  const bool lift = p_.fluid.lift_probes();
+  keep_lift_phis();
   local_packing_moved(g_, lists_, p_.d_large, lift, packing_scratch_, phi_moved_.data(), p_.threads, p_.fluid.phi_mode,
                       p_.fluid.phi_kernel);
   const unsigned char* fresh = packing_scratch_.refreshed.data();
-  const auto f = p_.fluid.profile.template curve<D>();
-  parallel_for(team_, n, [&](std::size_t i) {
-    if (fresh[i]) g_.u_fluid[i] = p_.fluid.v0 * f(g_.phi[i]);
-  });
+  // The wall law's zero plane is the whole bed's, so every grain's flow follows it.
+  set_fluid_velocities(p_.fluid.wall ? nullptr : fresh);
   for (std::size_t i = 0; i < n; ++i) phi_grains_refreshed_ += fresh[i];
 }
 

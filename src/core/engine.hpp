@@ -20,6 +20,7 @@
 #include "core/packing.hpp"
 #include "core/state_io.hpp"
 #include "fluid/fluid_params.hpp"
+#include "fluid/wall_law.hpp"
 
 namespace sedonset {
 
@@ -45,6 +46,21 @@ struct FluidModel {
   /// The probe pass's code (core/packing.hpp): vector where it applies, or the scalar
   /// reference; the same bits either way (`sedonset bench --scalar-phi` compares them).
   PhiKernel phi_kernel = PhiKernel::kVector;
+
+  // Beyond the study (MODEL.md §12), each off by default.
+  /// fluid.profile = "wall": u_i = u* ⟨u⁺⟩ over the grain's exposed height above the bed's
+  /// zero plane, instead of v0 f(φ_i).
+  bool wall = false;
+  WallLaw wall_law;     ///< the law's constants and the run's textbook Re*
+  double u_star = 0.0;  ///< shear velocity sqrt(s Θ), sqrt(g'D)
+  /// fluid.lift_model = "wiberg-smith": F_l = C_l ½ ρ_f (u_t² − u_b²) A_i ẑ from the
+  /// profile in use at the grain's top and bottom, instead of the study's λ term.
+  bool wiberg_smith = false;
+  double lift_coefficient = 0.2;  ///< C_l
+  double density_ratio = 3.0;     ///< s, for ρ_f = ρ_g/s
+  /// Whether φ is needed R_i below and above each grain (the lift probes): for the study's
+  /// lift, and for Wiberg & Smith's on the study's profile.
+  bool lift_probes() const { return lambda != 0.0 || (wiberg_smith && !wall); }
 };
 
 /// How the contact pass forms each grain's partner sum, the −F (and torques) of the pairs
@@ -144,7 +160,10 @@ class Engine {
   /// the per-grain drag and lift constants and u_i now. The forces of the last
   /// evaluation are kept (recomputing them would advance the Cundall–Strack springs a
   /// second time), so the new Θ acts from the next step's force evaluation on.
-  void set_fluid_coefficients(double B1, double B2, double v0);
+  /// u_star: the shear velocity at the new Θ, for fluid.profile = "wall" (0: unchanged).
+  void set_fluid_coefficients(double B1, double B2, double v0, double u_star = 0.0);
+  /// The bed's zero plane at the last φ refresh (fluid.profile = "wall"; 0 otherwise), D.
+  double zero_plane() const { return zero_plane_; }
 
   /// The whole state that the next step depends on, for checkpoints (core/state_io.hpp):
   /// the grains in memory order, the carried arrays (Gear-6 derivatives included), the
@@ -236,6 +255,12 @@ class Engine {
     return p_.fluid.phi_skip > 0.0 && p_.fluid.phi_skip_per_grain && p_.fluid.phi_mode != PhiMode::kLayer;
   }
   void set_grain_fluid_constants();  ///< carried_.b1, b2, lift_force from p_.fluid
+  /// The fluid velocity (and Wiberg & Smith's lift term) of grains from their φ: the
+  /// study's v0 f(φ_i), or the wall law above the zero plane; `only` (or null: every
+  /// grain) the grains whose φ was refreshed.
+  void set_fluid_velocities(const unsigned char* only = nullptr);
+  /// Whether the packing pass keeps the lift probes' φ (Wiberg & Smith on the study's profile).
+  void keep_lift_phis();
   void step_verlet();
   void step_gear6();
   template <bool kFriction, bool kRelativeDamping = false>
@@ -325,6 +350,10 @@ class Engine {
   std::vector<std::uint8_t> touched_;
   std::uint64_t touched_stamp_ = 0;
   std::vector<double> layer_scratch_;
+  // fluid.profile = "wall": the law tabulated per grain size (not state: a function of the
+  // plan), and the zero plane of the last refresh (not state: each refresh finds it anew).
+  std::vector<WallTable> wall_tables_;
+  double zero_plane_ = 0.0;
   // fluid.phi_skip_scope = "grain": grains moved δ/2 since their last refresh (scratch),
   // and whether packing_scratch_ holds the pair terms of the current lists (state).
   std::vector<unsigned char> phi_moved_;

@@ -101,7 +101,7 @@ void Engine<D>::transfer(A& a) {
       for (auto* v : {&ps.phi, &ps.below, &ps.above, &ps.own_pair, &ps.own_pair_below, &ps.own_pair_above}) v->clear();
     }
     if (phi_terms_valid_) {
-      const std::size_t pairs = lists_.probe().pairs(), want_lift = p_.fluid.lambda != 0.0 ? pairs : 0;
+      const std::size_t pairs = lists_.probe().pairs(), want_lift = p_.fluid.lift_probes() ? pairs : 0;
       if (ps.phi.size() != pairs || ps.own_pair.size() != pairs || ps.below.size() != want_lift ||
           ps.above.size() != want_lift || ps.own_pair_below.size() != want_lift ||
           ps.own_pair_above.size() != want_lift)

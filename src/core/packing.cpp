@@ -136,7 +136,9 @@ void finish_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, bo
     if (lift) {
       const double l = below_plane<D>(p, z - r) + g.lift[i] + slot_sum(lo, b, e);
       const double h = below_plane<D>(p, z + r) + scratch.own_above[i] + slot_sum(hi, b, e);
-      g.lift[i] = (std::min(1.0, l * inv) - std::min(1.0, h * inv)) / 0.3;
+      const double phi_below = std::min(1.0, l * inv), phi_above = std::min(1.0, h * inv);
+      g.lift[i] = (phi_below - phi_above) / 0.3;
+      if (scratch.keep_lift_phis) scratch.lift_phi_below[i] = phi_below, scratch.lift_phi_above[i] = phi_above;
     } else {
       g.lift[i] = 0.0;
     }
@@ -346,17 +348,23 @@ double layer_probe_phi(const std::vector<double>& profile, double dz, double pro
 }
 
 template <int D>
-void layer_packing(Grains<D>& g, const Box<D>& box, double dz, double d_large, bool lift,
-                   std::vector<double>& scratch) {
+void layer_packing(Grains<D>& g, const Box<D>& box, double dz, double d_large, bool lift, std::vector<double>& scratch,
+                   PackingScratch* lift_phis) {
   layer_profile(g, box, dz, scratch);
+  const bool keep = lift && lift_phis && lift_phis->keep_lift_phis;
   for (std::size_t i = 0; i < g.size(); ++i) {
     const double z = g.x[i][kZ<D>];
     const double r = 0.5 * g.diameter[i];
     const double probe = r + d_large;
     g.phi[i] = layer_probe_phi<D>(scratch, dz, probe, z);
-    g.lift[i] =
-        lift ? (layer_probe_phi<D>(scratch, dz, probe, z - r) - layer_probe_phi<D>(scratch, dz, probe, z + r)) / 0.3
-             : 0.0;
+    if (!lift) {
+      g.lift[i] = 0.0;
+      continue;
+    }
+    const double below = layer_probe_phi<D>(scratch, dz, probe, z - r),
+                 above = layer_probe_phi<D>(scratch, dz, probe, z + r);
+    g.lift[i] = (below - above) / 0.3;
+    if (keep) lift_phis->lift_phi_below[i] = below, lift_phis->lift_phi_above[i] = above;
   }
 }
 
@@ -372,7 +380,7 @@ template double layer_probe_phi<2>(const std::vector<double>&, double, double, d
 template double layer_probe_phi<3>(const std::vector<double>&, double, double, double);
 template void layer_profile<2>(const Grains<2>&, const Box<2>&, double, std::vector<double>&);
 template void layer_profile<3>(const Grains<3>&, const Box<3>&, double, std::vector<double>&);
-template void layer_packing<2>(Grains<2>&, const Box<2>&, double, double, bool, std::vector<double>&);
-template void layer_packing<3>(Grains<3>&, const Box<3>&, double, double, bool, std::vector<double>&);
+template void layer_packing<2>(Grains<2>&, const Box<2>&, double, double, bool, std::vector<double>&, PackingScratch*);
+template void layer_packing<3>(Grains<3>&, const Box<3>&, double, double, bool, std::vector<double>&, PackingScratch*);
 
 }  // namespace sedonset

@@ -41,6 +41,11 @@ struct PackingScratch {
   // sum here, per grain, instead of the slots: zero between passes (pass 2 reads each
   // and zeroes it).
   std::vector<double> partner_phi;
+  // With keep_lift_phis (Wiberg & Smith's lift on the study's profile), the packing
+  // fractions of each grain's two lift probes, R_i below and above its centre, which the
+  // lift l_i is the difference of.
+  bool keep_lift_phis = false;
+  std::vector<double> lift_phi_below, lift_phi_above;
 };
 
 /// Sum of slot values b .. e in slot order (the fixed order every per-grain sum uses).
@@ -89,8 +94,10 @@ template <int D>
 double layer_probe_phi(const std::vector<double>& profile, double dz, double probe_r, double zc);
 
 /// Fills g.phi (and g.lift) with layer_probe_phi at each grain's height, for its own
-/// probe radius R_i + D_l; Δφ_i from the same average R_i below and above.
+/// probe radius R_i + D_l; Δφ_i from the same average R_i below and above (kept in
+/// `lift_phis` when it asks for them).
 template <int D>
-void layer_packing(Grains<D>& g, const Box<D>& box, double dz, double d_large, bool lift, std::vector<double>& scratch);
+void layer_packing(Grains<D>& g, const Box<D>& box, double dz, double d_large, bool lift, std::vector<double>& scratch,
+                   PackingScratch* lift_phis = nullptr);
 
 }  // namespace sedonset

@@ -39,6 +39,10 @@ struct KeySpec {
   int only_dim = 0;                  ///< 0: both, 2 or 3: that dimension only
   std::string unit;
   std::string doc;
+  /// Physics beyond the study (MODEL.md §12), off by default: a run's resolved config
+  /// lists the key only when it differs from its default, so the files of the study's
+  /// model stay as they were (the stored reference, reused study runs).
+  bool extension = false;
 };
 
 const std::vector<KeySpec>& schema();

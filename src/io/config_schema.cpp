@@ -56,6 +56,10 @@ KeySpec only(KeySpec k, int dim) {
   k.only_dim = dim;
   return k;
 }
+KeySpec extension(KeySpec k) {
+  k.extension = true;
+  return k;
+}
 }  // namespace
 
 const std::vector<KeySpec>& schema() {
@@ -153,6 +157,27 @@ const std::vector<KeySpec>& schema() {
             "bin height of the slab profile φ(z) that fluid.phi = \"layer\" averages over the probe"),
       choice("fluid.re_star_convention", "study", {"study", "stokes"},
              "Re* = √3 τ_ν/τ_Θ (study), or u*D/ν for the grain's Stokes drag (stokes)"),
+      extension(choice("fluid.profile", "study", {"study", "wall"},
+                       "the mean flow a grain sees: the study's v0 f(φ) (study), or the law of the wall, u* ⟨u⁺(z⁺)⟩ "
+                       "over the grain, z⁺ from the bed's zero plane (wall; MODEL.md §12; needs "
+                       "fluid.re_star_convention = \"stokes\")")),
+      extension(real1("fluid.kappa", 0.41, 0.0, 1.0, true, false, "",
+                      "von Kármán's constant κ of the wall law (Reichardt 1951)")),
+      extension(real1("fluid.reichardt_c", 7.8, 0.0, 100.0, false, false, "",
+                      "Reichardt's constant C of the smooth-bed wall law (Reichardt 1951)")),
+      extension(real1("fluid.roughness", 1.0, 0.0, 100.0, true, false, "D",
+                      "equivalent roughness k_s of the rough-bed wall law (Wiberg & Smith 1987: k_s = D)")),
+      extension(real1("fluid.smooth_below", 5.0, 0.0, 1e6, true, false, "",
+                      "k_s⁺ = k_s u*/ν up to which the bed is hydraulically smooth (Nikuradse 1933: 5)")),
+      extension(real1("fluid.rough_above", 70.0, 0.0, 1e6, true, false, "",
+                      "k_s⁺ from which the bed is fully rough (Nikuradse 1933: 70); the wall law blends the smooth "
+                      "and rough laws between the two by a smoothstep in ln k_s⁺ (equal values: a switch)")),
+      extension(
+          choice("fluid.lift_model", "study", {"study", "wiberg-smith"},
+                 "lift: the study's λ (B1_i v0 + B2_i v0²) l_i (study, set by fluid.lift), or Wiberg & Smith's "
+                 "C_l ½ ρ_f (u_t² − u_b²) π D_i²/4 from the profile at the grain's top and bottom (wiberg-smith)")),
+      extension(real1("fluid.lift_coefficient", 0.2, 0.0, 10.0, false, false, "",
+                      "lift coefficient C_l of fluid.lift_model = \"wiberg-smith\" (Wiberg & Smith 1987: 0.2)")),
 
       special("physical.diameter", Kind::kReal, Missing::kOptional, 0.0, kInf, true, true, "m",
               "grain diameter (physical input form)"),

@@ -7,6 +7,7 @@
 
 #include "core/asperity.hpp"
 #include "core/rng.hpp"
+#include "fluid/wall_law.hpp"
 #include "protocol/lattice.hpp"
 
 namespace sedonset {
@@ -250,6 +251,34 @@ PlanResult make_plan(Config cfg) {
         "fluid.phi_skip_scope = \"grain\": needs a probe φ (fluid.phi = \"local\", \"others\" or "
         "\"centres\"), not \"layer\", which is one profile of the whole bed (use \"bed\")");
   fm.layer_dz = cfg.real("fluid.layer_dz");
+  // Beyond the study (MODEL.md §12): the wall law and Wiberg & Smith's lift.
+  fm.wall = cfg.text("fluid.profile") == "wall";
+  fm.wiberg_smith = cfg.text("fluid.lift_model") == "wiberg-smith";
+  fm.lift_coefficient = cfg.real("fluid.lift_coefficient");
+  fm.density_ratio = fi.density_ratio;
+  fm.u_star = shear_velocity(fi.theta, fi.density_ratio);
+  fm.wall_law.kappa = cfg.real("fluid.kappa");
+  fm.wall_law.C = cfg.real("fluid.reichardt_c");
+  fm.wall_law.ks = cfg.real("fluid.roughness");
+  fm.wall_law.smooth_below = cfg.real("fluid.smooth_below");
+  fm.wall_law.rough_above = cfg.real("fluid.rough_above");
+  fm.wall_law.re_star = p.coeffs.re_star_stokes;
+  if (fm.wall && fi.convention != ReStarConvention::kStokes)
+    err.push_back(
+        "fluid.profile = \"wall\": the law of the wall needs the textbook Re* = u*D/ν of the grain's own drag; set "
+        "fluid.re_star_convention = \"stokes\"");
+  if (fm.wall && fm.still)
+    err.push_back(
+        "fluid.profile = \"wall\": fluid.flow = \"still\" has no flow to profile (use fluid.flow = \"model\")");
+  if (fm.wall_law.smooth_below > fm.wall_law.rough_above)
+    err.push_back(fmt::format("fluid.smooth_below = {}: must not exceed fluid.rough_above = {}",
+                              format_value(Value{fm.wall_law.smooth_below}),
+                              format_value(Value{fm.wall_law.rough_above})));
+  if (fm.wiberg_smith && fm.lambda != 0.0)
+    err.push_back(
+        fmt::format("fluid.lift = {}: fluid.lift_model = \"wiberg-smith\" replaces the study's lift (set "
+                    "fluid.lift = 0)",
+                    format_value(Value{fm.lambda})));
 
   // Explicit drag is accurate only if dt resolves the viscous time of the smallest grain,
   // τ_ν,i = m_i/B1_i = D_s^(d−1) τ_ν.
@@ -321,6 +350,7 @@ std::string resolved_toml(const RunPlan& p, bool with_study) {
   for (const KeySpec& k : schema()) {
     auto it = p.config.values.find(k.key);
     if (it == p.config.values.end()) continue;
+    if (k.extension && format_value(it->second) == format_value(p.dim == 2 ? *k.default_2d : *k.default_3d)) continue;
     const auto dot = k.key.find('.');
     const std::string sec = k.key.substr(0, dot);
     if (!with_study && sec == "study") continue;
@@ -347,6 +377,12 @@ std::string resolved_toml(const RunPlan& p, bool with_study) {
   if (p.tau_c_asperity > 0.0) row("tau_c_asperity", p.tau_c_asperity, "collision time of two asperities, t0 (sets dt)");
   row("dt", p.engine.dt, "time step, t0");
   for (const NamedValue& nv : named_values(c)) row(nv.name, nv.value, nv.meaning);
+  if (p.engine.fluid.wall) {
+    const WallLaw& w = p.engine.fluid.wall_law;
+    row("u_star", p.engine.fluid.u_star, "shear velocity sqrt(s Θ), sqrt(g'D)");
+    row("ks_plus", w.re_star * w.ks, "roughness Reynolds number k_s u*/ν of the wall law");
+    row("wall_rough_weight", w.rough_weight(), "weight of the rough law in the wall law's blend");
+  }
   row("v_thresh_abs", p.cessation.v_thresh, "stop threshold on |v|, sqrt(g'D)");
   row("t_run_max", p.cessation.t_max,
       "longest run time max(run.t_max, run.t_max_advective D/v0, run.t_max_collisions τ_c), t0");

@@ -37,7 +37,7 @@ class EngineBed {
 
   void set_theta(double theta) {
     const FluidCoefficients c = coefficients(theta);
-    e_.set_fluid_coefficients(c.B1, c.B2, c.v0);
+    e_.set_fluid_coefficients(c.B1, c.B2, c.v0, shear_velocity(theta, plan_.fluid_inputs.density_ratio));
     v_thresh_ = plan_.onset.v_thresh * c.v0;
     if (on_level_) on_level_(theta, e_.time());
   }

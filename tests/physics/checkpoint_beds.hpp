@@ -33,6 +33,12 @@ inline const std::vector<Bed>& beds() {
       {"3d-phi-skip-grain-lift",  // and the kept pair terms of the grain scope, lift included
        "[system]\nn = 40\nfill_height = 3.0\n[fluid]\ntheta = 0.3\nre_star = 10.0\nlift = 0.5\nphi_skip = 0.01\n"
        "phi_skip_scope = \"grain\"\n"},
+      {"3d-wall-wiberg-smith",  // the wall law's flow and lift (MODEL.md §12)
+       "[system]\nn = 40\nfill_height = 3.0\n[fluid]\ntheta = 0.5\nre_star = 10.0\nre_star_convention = \"stokes\"\n"
+       "profile = \"wall\"\nlift_model = \"wiberg-smith\"\n"},
+      {"3d-study-wiberg-smith-grain-scope",  // Wiberg & Smith's lift on the study's profile
+       "[system]\nn = 40\nfill_height = 3.0\n[fluid]\ntheta = 0.3\nre_star = 10.0\nlift_model = \"wiberg-smith\"\n"
+       "phi_skip = 0.01\nphi_skip_scope = \"grain\"\n"},
       {"3d-gear6-frictionless",
        "[system]\nn = 40\nfill_height = 3.0\n[fluid]\ntheta = 0.5\nre_star = 10.0\n[run]\nintegrator = \"gear6\"\n"},
   };

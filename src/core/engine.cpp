@@ -36,12 +36,13 @@ Engine<D>::Engine(Grains<D> grains, const Box<D>& box, const EngineParams& param
   lists_.set_threads(p_.threads);
   team_ = team_size(p_.threads, n);
   if (p_.fluid.wall) {
-    // One table per grain size (two species; the clusters' effective diameters), up to
-    // 50 D above the zero plane (higher grains are computed directly).
+    // One table per species (its one diameter; the clusters' effective one), up to 50 D
+    // above the zero plane (higher grains are computed directly).
+    wall_tables_.resize(2);
     for (std::size_t i = 0; i < n; ++i) {
-      const double r = 0.5 * g_.diameter[i];
-      if (std::none_of(wall_tables_.begin(), wall_tables_.end(), [&](const WallTable& t) { return t.radius() == r; }))
-        wall_tables_.emplace_back(p_.fluid.wall_law, r, D, 50.0);
+      const auto s = static_cast<std::size_t>(g_.species[i]);
+      if (wall_tables_[s].radius() != 0.5 * g_.diameter[i])
+        wall_tables_[s] = WallTable(p_.fluid.wall_law, 0.5 * g_.diameter[i], D, 50.0);
     }
   }
   set_grain_fluid_constants();
@@ -131,14 +132,22 @@ void Engine<D>::set_fluid_velocities(const unsigned char* only) {
     });
     return;
   }
-  // The wall law (MODEL.md §12): heights from the zero plane of the slab profile φ(z).
-  layer_profile(g_, box_, fl.layer_dz, layer_scratch_);
-  zero_plane_ = zero_plane_height(layer_scratch_, fl.layer_dz);
+  // The wall law (MODEL.md §12): heights from the zero plane of the horizontally averaged
+  // packing, here each grain's volume binned by its centre (the 1 D window of
+  // zero_plane_height smooths the profile far more than exact slabs would change it).
+  constexpr int Z = kZ<D>;
+  const double dz = fl.layer_dz;
+  double top = 0.0;
+  for (std::size_t i = 0; i < n; ++i) top = std::max(top, g_.x[i][Z]);
+  layer_scratch_.assign(static_cast<std::size_t>(std::max(0.0, top) / dz) + 1, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    layer_scratch_[static_cast<std::size_t>(std::max(0.0, g_.x[i][Z]) / dz)] += g_.volume[i];
+  const double inv = 1.0 / (box_.area() * dz);
+  for (double& v : layer_scratch_) v *= inv;
+  zero_plane_ = zero_plane_height(layer_scratch_, dz);
   const double us = fl.u_star;
   parallel_for(team_, n, [&](std::size_t i) {
-    const double r = 0.5 * g_.diameter[i];
-    const WallTable& t =
-        *std::find_if(wall_tables_.begin(), wall_tables_.end(), [&](const WallTable& w) { return w.radius() == r; });
+    const WallTable& t = wall_tables_[static_cast<std::size_t>(g_.species[i])];
     const double h = g_.x[i][kZ<D>] - zero_plane_;
     g_.u_fluid[i] = us * t.mean_u_plus(h);
     g_.lift[i] = fl.wiberg_smith ? us * us * t.lift_term(h) : (fl.lambda != 0.0 ? g_.lift[i] : 0.0);

@@ -68,7 +68,7 @@ class WallTable {
       return t * t - b * b;
     });
   }
-  double radius() const { return r_; }
+  double radius() const { return r_; }  ///< 0 for a table not built
 
  private:
   template <class Direct>
@@ -81,7 +81,7 @@ class WallTable {
     return table[k] + f * (table[k + 1] - table[k]);
   }
   WallLaw law_;
-  double r_ = 0.5, dh_ = 1e-3;
+  double r_ = 0.0, dh_ = 1e-3;
   int dim_ = 3;
   std::vector<double> mean_, lift_;
 };

@@ -88,6 +88,35 @@ struct NormalLaw {
   double energy(double xi, double d_ij) const { return 0.5 * stiffness * d_ij * xi * xi; }
 };
 
+/// contact.restitution_model = "stokes" (MODEL.md §3): a contact's restitution depends on
+/// the Stokes number of its impact, e = e_dry exp(−β/St) (Legendre et al. 2006), and no
+/// rebound (critical damping) below St_c (Joseph et al. 2001), with
+/// St = (ρ_g + ρ_f/2) v d/(9 μ) = (s + ½) v d/(9 ν), v the normal approach speed at first
+/// contact. γ is fixed at that first contact and kept for the contact's life.
+struct WetRestitution {
+  bool on = false;
+  double e_dry = 0.9;         ///< contact.restitution
+  double beta = 35.0;         ///< β of the fit
+  double st_critical = 10.0;  ///< St_c: below it, no rebound
+  double st_per_speed = 0.0;  ///< St/(v d) = (s + ½)/(9 ν), in 1/(sqrt(g'D) D)
+
+  double stokes(double v, double d) const { return st_per_speed * v * d; }
+  /// e_dry exp(−β/St), or 0 below St_c.
+  double restitution(double st) const { return st < st_critical ? 0.0 : e_dry * std::exp(-beta / st); }
+  /// γ that gives a contact of reduced mass m_c and law diameter d_c (D_ij for a pair, R_i
+  /// with the floor's mirror image) the restitution of an impact at speed v: with
+  /// ω0² = K/(m_c d_c) and L = −ln e, γ = 2 L ω0/sqrt(π² + L²) (MODEL.md §3's closed form,
+  /// for this contact's own ω0), and 2 ω0 (critical damping) for e = 0. d_st: the
+  /// diameter of the Stokes number (D_ij, or D_i with the floor).
+  double gamma(double stiffness, double v, double d_st, double m_c, double d_c) const {
+    const double w0 = std::sqrt(stiffness / (m_c * d_c));
+    const double e = restitution(stokes(v, d_st));
+    if (e <= 0.0) return 2.0 * w0;
+    const double L = -std::log(e);
+    return 2.0 * L * w0 / std::sqrt(kPi * kPi + L * L);
+  }
+};
+
 }  // namespace sedonset
 
 namespace sedonset {

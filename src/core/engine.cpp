@@ -48,6 +48,12 @@ Engine<D>::Engine(Grains<D> grains, const Box<D>& box, const EngineParams& param
   set_grain_fluid_constants();
   rebuild_lists();
   history_.reset(lists_);
+  if (p_.wet.on) {
+    if (p_.friction == Friction::kAsperity)
+      throw std::invalid_argument("contact.restitution_model = \"stokes\" needs round grains");
+    damping_.reset(lists_);
+    carried_.floor_gamma.assign(n, 0.0);
+  }
   carried_.wp = g_.omega;
   carried_.floor_touch.assign(n, 0);
   if (p_.floor)
@@ -56,6 +62,7 @@ Engine<D>::Engine(Grains<D> grains, const Box<D>& box, const EngineParams& param
         for (int k = 0; k < kZ<D>; ++k) g_.v[i][k] = 0.0;
   g_.vp = g_.v;
   refresh_fluid();
+  start_turbulence();
   compute_forces();
 }
 
@@ -85,6 +92,7 @@ void Engine<D>::set_fluid_coefficients(double B1, double B2, double v0, double u
   if (u_star > 0.0) p_.fluid.u_star = u_star;
   set_grain_fluid_constants();
   refresh_fluid();
+  set_flow_scale();
 }
 
 template <int D>
@@ -281,6 +289,7 @@ void Engine<D>::step_gear6() {
   ++steps_;
   time_ += dt;
   if (steps_ % p_.fluid.phi_interval == 0) refresh_fluid_on_schedule();
+  advance_turbulence();
   compute_forces();
   parallel_for(team_, n, [&](std::size_t i) {
     const Vec<D> delta = g_.f[i] * (half_dt2 * g_.inv_mass[i]) - r2[i];
@@ -359,6 +368,7 @@ void Engine<D>::step_verlet() {
   ++steps_;
   time_ += dt;
   if (steps_ % p_.fluid.phi_interval == 0) refresh_fluid_on_schedule();
+  advance_turbulence();
   // Second half kick, v(t + dt) = v(t + dt/2) + a(t + dt) dt/2, grain by grain as its force
   // is summed. The floor has infinite friction: a touching grain's horizontal velocity and
   // spin are held at zero (its horizontal force was zeroed with it).
@@ -383,6 +393,7 @@ void Engine<D>::rebuild() {
     orient();
     history_.capture(lists_, g_);  // keyed by grain ids: survives the re-sort
   }
+  if (p_.wet.on) damping_.capture(lists_, g_);  // a scalar: no orientation
   if (p_.sort_interval > 0 && (lists_.builds() + 1) % p_.sort_interval == 0) {
     // Grains that are near in space become near in memory, so the pair loops stream
     // through cache lines instead of jumping across them. The previous build's cell order
@@ -399,6 +410,7 @@ void Engine<D>::rebuild() {
     history_.restore(lists_, g_);
     orient();
   }
+  if (p_.wet.on) damping_.restore(lists_, g_);
 }
 
 template <int D>

@@ -19,6 +19,7 @@
 #include "core/neighbor_list.hpp"
 #include "core/packing.hpp"
 #include "core/state_io.hpp"
+#include "core/turbulence.hpp"
 #include "fluid/fluid_params.hpp"
 #include "fluid/wall_law.hpp"
 
@@ -58,6 +59,9 @@ struct FluidModel {
   bool wiberg_smith = false;
   double lift_coefficient = 0.2;  ///< C_l
   double density_ratio = 3.0;     ///< s, for ρ_f = ρ_g/s
+  /// fluid.turbulence: the driving stress Θ X(t) ("stress"), or a velocity field u′
+  /// added to the flow a grain sees ("field"); core/turbulence.hpp.
+  TurbulenceParams turbulence;
   /// Whether φ is needed R_i below and above each grain (the lift probes): for the study's
   /// lift, and for Wiberg & Smith's on the study's profile.
   bool lift_probes() const { return lambda != 0.0 || (wiberg_smith && !wall); }
@@ -79,6 +83,9 @@ enum class Integrator { kVerlet, kGear6 };
 struct EngineParams {
   Integrator integrator = Integrator::kVerlet;
   NormalLaw normal{5000.0, 0.0};
+  /// contact.restitution_model = "stokes": each contact's γ from its impact's Stokes
+  /// number (round grains; the scalar contact pass), instead of normal.gamma.
+  WetRestitution wet;
   Friction friction = Friction::kNone;
   TangentialLaw tangential;  ///< μ of Cundall–Strack friction
   AsperityModel asperity;    ///< shape of Friction::kAsperity grains (2D only)
@@ -122,15 +129,17 @@ struct CarriedArrays {
   std::vector<Spin<D>> angle;              ///< 2D: mirrors Grains::orientation; 3D: ∫ω dt
   std::vector<unsigned char> floor_touch;  ///< asperity clusters: an asperity touches the floor
   std::vector<Vec<D>> x_phi;               ///< fluid.phi_skip: continuous positions at the last φ refresh
+  std::vector<Vec<D>> u_turb;              ///< fluid.turbulence = "field": u′ at the grain, sqrt(g'D)
+  std::vector<double> floor_gamma;         ///< contact.restitution_model = "stokes": γ with the floor (0: apart)
 
   template <class Visit>
   void for_each_array(Visit&& visit) {
     visit(b1), visit(b2), visit(lift_force), visit(wp), visit(external);
     for (auto& a : gear) visit(a);
     for (auto& a : gear_spin) visit(a);
-    visit(angle), visit(floor_touch), visit(x_phi);
+    visit(angle), visit(floor_touch), visit(x_phi), visit(u_turb), visit(floor_gamma);
   }
-  static constexpr std::size_t kArrays = 16;
+  static constexpr std::size_t kArrays = 18;
 };
 
 template <int D>
@@ -164,6 +173,14 @@ class Engine {
   void set_fluid_coefficients(double B1, double B2, double v0, double u_star = 0.0);
   /// The bed's zero plane at the last φ refresh (fluid.profile = "wall"; 0 otherwise), D.
   double zero_plane() const { return zero_plane_; }
+  /// fluid.turbulence = "stress": X(t) = Θ(t)/Θ now (1 otherwise).
+  double stress_factor() const { return p_.fluid.turbulence.kind == Turbulence::kStress ? std::exp(turb_y_) : 1.0; }
+  /// fluid.turbulence = "field": u′ at each grain now, in memory order (empty otherwise),
+  /// and the field itself.
+  const std::vector<Vec<D>>& fluctuations() const { return carried_.u_turb; }
+  const FluctuationField<D>& fluctuation_field() const { return field_; }
+  /// Steps between updates of u′ at the grains: T/20, at least one.
+  int fluctuation_interval() const { return turb_interval_; }
 
   /// The whole state that the next step depends on, for checkpoints (core/state_io.hpp):
   /// the grains in memory order, the carried arrays (Gear-6 derivatives included), the
@@ -222,6 +239,10 @@ class Engine {
   /// Σ (x_i × m_i v_i + I_i ω_i), about the origin, with x unwrapped (no periodic wrap
   /// between list builds); exact only while no grain is wrapped.
   Spin<D> angular_momentum() const;
+  /// contact.restitution_model = "stokes": γ of each contact-list pair (0: not touching
+  /// since its last separation), in list order; and of each grain with the floor.
+  const std::vector<double>& pair_damping() const { return damping_.values(); }
+  const std::vector<double>& floor_damping() const { return carried_.floor_gamma; }
   /// Tangential spring u_t of each contact-list pair (Cundall–Strack), in list order.
   const std::vector<Vec<D>>& tangential_springs() const { return history_.values(); }
   /// Whether grain i touches the floor (z_i < R_i).
@@ -255,6 +276,11 @@ class Engine {
     return p_.fluid.phi_skip > 0.0 && p_.fluid.phi_skip_per_grain && p_.fluid.phi_mode != PhiMode::kLayer;
   }
   void set_grain_fluid_constants();  ///< carried_.b1, b2, lift_force from p_.fluid
+  /// fluid.turbulence: X(t) and u′ at the grains, before each force evaluation of a step.
+  void start_turbulence();
+  void advance_turbulence();
+  void set_flow_scale();        ///< flow_scale_ from X(t) and the mean Θ of p_.fluid
+  void refresh_fluctuations();  ///< carried_.u_turb at the current time
   /// The fluid velocity (and Wiberg & Smith's lift term) of grains from their φ: the
   /// study's v0 f(φ_i), or the wall law above the zero plane; `only` (or null: every
   /// grain) the grains whose φ was refreshed.
@@ -288,7 +314,7 @@ class Engine {
   bool prepare_partner_sums(const PairList& list);
   ContactPass choose_contact_pass(bool friction, bool thin) const;
   std::uint8_t* friction_flags(const PairList& list, bool scatter, const ContactPass& pass);
-  template <bool kFriction, bool kRelativeDamping, bool kScatter>
+  template <bool kFriction, bool kRelativeDamping, bool kScatter, bool kWet = false>
   double scalar_contact_pass(const ContactRows& rows);
   template <bool kFriction, bool kRelativeDamping>
   double vector_contact_pass(const ContactRows& rows, bool scatter, std::uint8_t* touched);
@@ -314,6 +340,7 @@ class Engine {
   NeighborLists<D> lists_;
   PackingScratch packing_scratch_;
   ContactHistory<D, Vec<D>> history_;  // Cundall–Strack u_t, one per contact pair
+  ContactHistory<D, double> damping_;  // contact.restitution_model = "stokes": γ, one per contact pair
   std::vector<Spin<D>> own_torque_;    // as own_force_ (friction)
   /// A slot with friction (Cundall–Strack, asperities): the partner's force and torque in
   /// one place, so the contact pass writes one place per pair and pass 2 reads one stream.
@@ -358,6 +385,14 @@ class Engine {
   // and whether packing_scratch_ holds the pair terms of the current lists (state).
   std::vector<unsigned char> phi_moved_;
   bool phi_terms_valid_ = false;
+  // fluid.turbulence: ln X(t) ("stress"; state), and what follows from it and the plan:
+  // the multipliers of u_i and of the lift, the field's modes and its update interval.
+  double turb_y_ = 0.0;
+  struct FlowScale {
+    double u = 1.0, lift = 1.0;
+  } flow_scale_;
+  FluctuationField<D> field_;
+  int turb_interval_ = 1;
   double time_ = 0.0;
   long steps_ = 0;
   long sorts_ = 0;

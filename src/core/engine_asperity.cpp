@@ -119,6 +119,8 @@ double Engine<D>::asperity_finish(double kick_h) {
   const double K = p_.normal.stiffness, gamma = p_.normal.gamma;
   const PairList& list = lists_.contact();
   const bool fluid = p_.fluid.enabled;
+  const FlowScale scale = flow_scale_;  // 1 and 1 without fluid.turbulence = "stress": the same bits
+  const Vec<D>* du = carried_.u_turb.empty() ? nullptr : carried_.u_turb.data();
   const bool kick = kick_h > 0.0;
   return parallel_max(team_, g_.size(), [&](std::size_t i) {
     double max_xi = 0.0;
@@ -128,7 +130,8 @@ double Engine<D>::asperity_finish(double kick_h) {
     if (!carried_.external.empty()) f += carried_.external[i];
     for (std::uint32_t k = list.row[i]; k < list.row[i + 1]; ++k) f += pair_ft_[k].f, t += pair_ft_[k].t;
     if (fluid)
-      add_fluid_force(f, g_.vp[i], g_.u_fluid[i], carried_.b1[i], carried_.b2[i], carried_.lift_force[i], g_.lift[i]);
+      add_fluid_force(f, g_.vp[i], g_.u_fluid[i] * scale.u, carried_.b1[i], carried_.b2[i],
+                      carried_.lift_force[i] * scale.lift, g_.lift[i], du ? du + i : nullptr);
     carried_.floor_touch[i] = 0;
     if (p_.floor) {
       const double ri = 0.5 * p_.asperity.d * g_.diameter[i];

@@ -53,6 +53,9 @@ void Engine<D>::compute_forces_with(double kick_h) {
   double max_pair = 0.0;
   if (pass.vector)
     max_pair = vector_contact_pass<kFriction, kRelativeDamping>(rows, scatter, touched);
+  else if (p_.wet.on)
+    max_pair = scatter ? scalar_contact_pass<kFriction, kRelativeDamping, true, true>(rows)
+                       : scalar_contact_pass<kFriction, kRelativeDamping, false, true>(rows);
   else if (scatter)
     max_pair = scalar_contact_pass<kFriction, kRelativeDamping, true>(rows);
   else
@@ -78,11 +81,15 @@ typename Engine<D>::ContactRows Engine<D>::contact_rows() {
     if (moved2 < 0.0 && !near_.whole()) moved2 = measure();
     // A Cundall–Strack spring stays with its list pair; the spring of a pair the rows
     // leave out is zeroed at the take, as a pass over it would zero it (apart).
+    // So does a pair's wet damping, which then ends.
     std::vector<Vec<D>>& springs = history_.values();
+    std::vector<double>& damping = damping_.values();
+    const bool wet = p_.wet.on;
     if (!near_.valid(full, n, moved2))
       near_.take(full, lists_, g_, pair_inv_dij_, pair_mass_, p_.near_skin, p_.skin, steps_,
                  moved2 < 0.0 ? measure() : moved2, team_, [&]([[maybe_unused]] std::uint32_t q) {
                    if constexpr (kFriction) springs[q] = Vec<D>{};
+                   if (wet) damping[q] = 0.0;
                  });
     if (!near_.whole())
       return {&near_.list(),    near_.inv_dij().data(), near_.mass().data(),
@@ -123,6 +130,7 @@ typename Engine<D>::ContactPass Engine<D>::choose_contact_pass(bool friction, bo
   // the frictionless vector pass goes over the pairs flat, and kAuto takes it untimed
   // (docs/PERFORMANCE.md gives the measurements behind both rules).
   ContactPass c;
+  if (p_.wet.on) return c;  // per-pair damping: the scalar loop only
   c.choose = p_.contact_kernel == ContactKernel::kAuto && (friction || !thin);
   c.timed = c.choose && contact_choice_.timing();
   const int picked = c.choose ? contact_choice_.pick() : (p_.contact_kernel == ContactKernel::kScalar ? 0 : 1);
@@ -150,7 +158,7 @@ std::uint8_t* Engine<D>::friction_flags(const PairList& list, bool scatter, cons
 }
 
 template <int D>
-template <bool kFriction, bool kRelativeDamping, bool kScatter>
+template <bool kFriction, bool kRelativeDamping, bool kScatter, bool kWet>
 double Engine<D>::scalar_contact_pass(const ContactRows& rows) {
   const PairList& list = *rows.list;
   const double K = p_.normal.stiffness, gamma = p_.normal.gamma, mu = p_.tangential.mu, dt = p_.dt;
@@ -164,6 +172,8 @@ double Engine<D>::scalar_contact_pass(const ContactRows& rows) {
     const double* const inv_dij = rows.inv_dij;
     const double* const pair_mass = rows.mass;
     Vec<D>* const springs = history_.values().data();
+    double* const damping = damping_.values().data();
+    const WetRestitution wet = p_.wet;
     Vec<D>* const partner_f = partner_force_.data();
     FrictionSlot* const partner_t = partner_ft_.data();
     const Vec<D> xi_pos = g_.x[i];
@@ -178,6 +188,7 @@ double Engine<D>::scalar_contact_pass(const ContactRows& rows) {
       const double dij = ri + rj;
       const double r2 = norm2(d);
       if (r2 >= dij * dij) {  // apart: the history ends, the slot is zero
+        if constexpr (kWet) damping[spring_of(q)] = 0.0;
         if constexpr (kFriction) {
           springs[spring_of(q)] = Vec<D>{};
           if constexpr (!kScatter) pair_ft_[list.mirror[q]] = FrictionSlot{};
@@ -187,12 +198,20 @@ double Engine<D>::scalar_contact_pass(const ContactRows& rows) {
         continue;
       }
       const Vec<D> dv = g_.vp[i] - g_.vp[j];
+      // contact.restitution_model = "stokes": the pair's γ, set from the normal approach
+      // speed at its first touch.
+      kernel::Params<double> pair_law = law;
+      if constexpr (kWet) {
+        double& gp = damping[spring_of(q)];
+        if (gp == 0.0) gp = wet.gamma(K, std::max(0.0, -dot(dv, d) / std::sqrt(r2)), dij, pair_mass[q], dij);
+        pair_law.gamma = gp;
+      }
       Vec<D> F;
       double xi;
       if constexpr (kFriction) {
         Spin<D> tq{}, tj{};
         kernel::friction_contact<D>(d.c, r2, dv.c, comps(carried_.wp[i]), comps(carried_.wp[j]), ri, rj, inv_dij[q],
-                                    pair_mass[q], law, springs[spring_of(q)].c, xi, F.c, comps(tq), comps(tj));
+                                    pair_mass[q], pair_law, springs[spring_of(q)].c, xi, F.c, comps(tq), comps(tj));
         ti += tq;
         if constexpr (kScatter) {
           partner_t[j].f -= F;
@@ -201,7 +220,7 @@ double Engine<D>::scalar_contact_pass(const ContactRows& rows) {
           pair_ft_[list.mirror[q]] = FrictionSlot{-F, tj};
         }
       } else {
-        xi = kernel::normal_contact<D, kRelativeDamping>(d.c, r2, dv.c, inv_dij[q], pair_mass[q], law, F.c);
+        xi = kernel::normal_contact<D, kRelativeDamping>(d.c, r2, dv.c, inv_dij[q], pair_mass[q], pair_law, F.c);
         if constexpr (kScatter)
           partner_f[j] -= F;
         else
@@ -273,6 +292,9 @@ double Engine<D>::finish_forces(const PairList& list, double kick_h) {
   constexpr int Z = kZ<D>;
   const double K = p_.normal.stiffness, gamma = p_.normal.gamma;
   const bool fluid = p_.fluid.enabled;
+  const FlowScale scale = flow_scale_;  // 1 and 1 without fluid.turbulence = "stress": the same bits
+  const Vec<D>* du = carried_.u_turb.empty() ? nullptr : carried_.u_turb.data();
+  double* const floor_gamma = p_.wet.on ? carried_.floor_gamma.data() : nullptr;
   const bool kick = kick_h > 0.0;
   return parallel_max(team_, g_.size(), [&](std::size_t i) SEDONSET_INLINE {
     double max_xi = 0.0;
@@ -300,7 +322,8 @@ double Engine<D>::finish_forces(const PairList& list, double kick_h) {
       f += s;
     }
     if (fluid) [[likely]]  // the model fluid, or still fluid's drag: off only in verification beds
-      add_fluid_force(f, g_.vp[i], g_.u_fluid[i], carried_.b1[i], carried_.b2[i], carried_.lift_force[i], g_.lift[i]);
+      add_fluid_force(f, g_.vp[i], g_.u_fluid[i] * scale.u, carried_.b1[i], carried_.b2[i],
+                      carried_.lift_force[i] * scale.lift, g_.lift[i], du ? du + i : nullptr);
     bool floored = false;
     if (p_.floor) {
       const double z = g_.x[i][Z];
@@ -308,9 +331,17 @@ double Engine<D>::finish_forces(const PairList& list, double kick_h) {
       if (z < ri) {
         const double xi = floor_overlap(z, ri);
         max_xi = std::max(max_xi, xi);
-        f[Z] += floor_normal_force(xi, g_.vp[i][Z], K, gamma, g_.mass[i]);
+        double gi = gamma;
+        if (floor_gamma) [[unlikely]] {  // contact.restitution_model = "stokes"
+          double& gf = floor_gamma[i];
+          if (gf == 0.0) gf = p_.wet.gamma(K, std::max(0.0, -g_.vp[i][Z]), 2.0 * ri, g_.mass[i], ri);
+          gi = gf;
+        }
+        f[Z] += floor_normal_force(xi, g_.vp[i][Z], K, gi, g_.mass[i]);
         hold_force_on_floor(f);
         floored = true;
+      } else if (floor_gamma) [[unlikely]] {
+        floor_gamma[i] = 0.0;
       }
     }
     g_.f[i] = f;

@@ -42,7 +42,11 @@ void Engine<D>::transfer(A& a) {
         a.invalid("grain array " + std::to_string(k - 1) + " is not for " + std::to_string(n) + " grains");
   });
   k = 0;
+  const Turbulence turbulence = p_.fluid.turbulence.kind;
   carried_.for_each_array([&](auto& v) {
+    // u′ only where it is used, so the states of every other run keep their bytes.
+    if (static_cast<const void*>(&v) == &carried_.u_turb && turbulence != Turbulence::kField) return;
+    if (static_cast<const void*>(&v) == &carried_.floor_gamma && !p_.wet.on) return;
     a.field("carried." + std::to_string(k++), v);
     if constexpr (A::kLoading)
       if (!v.empty() && v.size() != n)
@@ -50,6 +54,7 @@ void Engine<D>::transfer(A& a) {
   });
   lists_.transfer(a, n);
   a.field("engine.springs", history_.values());
+  if (p_.wet.on) a.field("engine.pair_damping", damping_.values());
   a.field("engine.asperity_offsets", asp_off_);
   a.field("engine.gear_started", gear_started_);
   a.field("engine.time", time_);
@@ -72,7 +77,14 @@ void Engine<D>::transfer(A& a) {
   a.field("engine.B1", p_.fluid.B1);
   a.field("engine.B2", p_.fluid.B2);
   a.field("engine.v0", p_.fluid.v0);
+  // The shear velocity, which an onset ramp changes with Θ, where it is used.
+  if (p_.fluid.wall || turbulence != Turbulence::kNone) a.field("engine.u_star", p_.fluid.u_star);
+  if (turbulence == Turbulence::kStress) a.field("engine.turbulence_y", turb_y_);
   if constexpr (A::kLoading) {
+    set_flow_scale();
+    if (turbulence == Turbulence::kField && carried_.u_turb.size() != n) a.invalid("turbulent fluctuations missing");
+    if (p_.wet.on && (damping_.values().size() != lists_.contact().pairs() || carried_.floor_gamma.size() != n))
+      a.invalid("the wet contacts' damping is not that of the contact list");
     if (p_.friction != Friction::kNone && history_.values().size() != lists_.contact().pairs())
       a.invalid("the springs are not those of the contact list");
     const std::size_t asp = p_.friction == Friction::kAsperity ? n * static_cast<std::size_t>(p_.asperity.n) : 0;

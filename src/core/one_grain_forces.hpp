@@ -14,11 +14,13 @@ namespace sedonset {
 /// Adds the fluid force F_f = B1_i w + B2_i |w| w + λ (B1_i v0 + B2_i v0²) l_i ẑ to f,
 /// w = u_i x̂ − v_i: drag on the grain's velocity v relative to the stream-wise fluid
 /// velocity u at the grain, and lift along z. b1 = B1 D_i, b2 = B2 D_i², lift_force =
-/// λ (B1_i v0 + B2_i v0²), lift = l_i = Δφ_i / 0.3.
+/// λ (B1_i v0 + B2_i v0²), lift = l_i = Δφ_i / 0.3. du (or null): a fluctuation u′ of the
+/// fluid velocity, added to w (fluid.turbulence = "field").
 template <int D>
-inline void add_fluid_force(Vec<D>& f, const Vec<D>& v, double u, double b1, double b2, double lift_force,
-                            double lift) {
+inline void add_fluid_force(Vec<D>& f, const Vec<D>& v, double u, double b1, double b2, double lift_force, double lift,
+                            const Vec<D>* du = nullptr) {
   Vec<D> w = -v;
+  if (du) w += *du;
   w[0] += u;
   // Linear drag (b2 = 0) skips the root: b1 + 0 · |w| is b1, bit for bit, for any finite w.
   f += w * (b2 != 0.0 ? b1 + b2 * norm(w) : b1);

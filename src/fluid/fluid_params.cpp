@@ -17,13 +17,17 @@ FluidCoefficients derive_coefficients(const FluidInputs& in) {
   c.B2 = in.drag == Drag::kQuadratic ? 0.3 / in.density_ratio : 0.0;
   // Positive root of B2 v0² + B1 v0 − 1.5 Θ = 0 in the cancellation-free form
   // v0 = 3Θ / (B1 + sqrt(B1² + 6 B2 Θ)); reduces to 1.5 Θ/B1 for B2 = 0.
-  c.v0 = 3.0 * in.theta / (c.B1 + std::sqrt(c.B1 * c.B1 + 6.0 * c.B2 * in.theta));
+  c.v0 = v0_from_balance(in.theta, c.B1, c.B2);
   c.re_p0 = 60.0 * c.B2 * c.v0 / c.B1;
   c.tau_nu = 1.0 / c.B1;
   c.tau_theta = 1.0 / sq_theta;
   c.re_star_study = std::sqrt(3.0) * c.tau_nu / c.tau_theta;
   c.re_star_stokes = 18.0 / std::sqrt(in.density_ratio) * c.tau_nu / c.tau_theta;
   return c;
+}
+
+double v0_from_balance(double theta, double B1, double B2) {
+  return 3.0 * theta / (B1 + std::sqrt(B1 * B1 + 6.0 * B2 * theta));
 }
 
 std::vector<NamedValue> named_values(const FluidCoefficients& c) {

@@ -43,6 +43,10 @@ struct FluidCoefficients {
 /// B2 = (π/20) ρ_f D² = 0.3 m/(s D) for quadratic drag.
 FluidCoefficients derive_coefficients(const FluidInputs& in);
 
+/// v0 from the force balance Θ = (2/3)(B1 v0 + B2 v0²)/(m g'), the positive root, in the
+/// form derive_coefficients uses (the same bits).
+double v0_from_balance(double theta, double B1, double B2);
+
 /// A named derived quantity, for every place that lists them (params, config.toml,
 /// summary.json), so the names and descriptions are written once.
 struct NamedValue {

@@ -112,6 +112,15 @@ const std::vector<KeySpec>& schema() {
              "velocity, which also damps sliding (relative; contact.friction = \"none\" only)"),
       real1("contact.mu", 0.5, 0.0, 100.0, false, false, "",
             "Coulomb friction coefficient μ of contact.friction = \"cundall-strack\""),
+      extension(choice("contact.restitution_model", "constant", {"constant", "stokes"},
+                       "restitution of every contact: contact.restitution (constant), or e_dry exp(−β/St) from the "
+                       "Stokes number St = (s + ½) v D_ij/(9 ν) of the impact's normal speed v at first touch, no "
+                       "rebound below St_c, e_dry = contact.restitution (stokes; MODEL.md §3)")),
+      extension(real1("contact.stokes_beta", 35.0, 0.0, 1e6, false, false, "",
+                      "β of contact.restitution_model = \"stokes\" (Legendre et al. 2006: 35)")),
+      extension(real1("contact.stokes_critical", 10.0, 0.0, 1e6, false, false, "",
+                      "St_c below which a contact does not rebound (critical damping) under "
+                      "contact.restitution_model = \"stokes\" (Joseph et al. 2001: 10)")),
 
       only(integer("grain.asperities", 3, 2, 5, "", "asperities n per grain (contact.friction = \"asperity\")"), 2),
       only(real1("grain.a_over_d", 0.4, 0.0, 10.0, true, false, "",
@@ -178,6 +187,30 @@ const std::vector<KeySpec>& schema() {
                  "C_l ½ ρ_f (u_t² − u_b²) π D_i²/4 from the profile at the grain's top and bottom (wiberg-smith)")),
       extension(real1("fluid.lift_coefficient", 0.2, 0.0, 10.0, false, false, "",
                       "lift coefficient C_l of fluid.lift_model = \"wiberg-smith\" (Wiberg & Smith 1987: 0.2)")),
+      extension(choice("fluid.turbulence", "none", {"none", "stress", "field"},
+                       "turbulent fluctuations: none; the whole bed's driving stress Θ X(t), X log-normal of unit "
+                       "mean, ln X an Ornstein–Uhlenbeck process (stress); or a velocity u′(x, t) from random Fourier "
+                       "modes added to the flow each grain sees (field); MODEL.md §12")),
+      extension(real1("fluid.turbulence_intensity", 0.4, 0.0, 10.0, false, false, "",
+                      "fluid.turbulence = \"stress\": relative standard deviation of Θ(t)/Θ (wall shear stress: "
+                      "0.4, Alfredsson et al. 1988)")),
+      extension(real1("fluid.turbulence_time", 0.1353, 0.0, 1e6, true, false, "D/u*",
+                      "correlation time of the fluctuations: of ln X (stress), the integral time of u′ (field) "
+                      "(0.33 κ D/u*, the eddy lifetime at z = D of Maurin et al. 2015)")),
+      extension(real1("fluid.turbulence_length", 2.0, 0.0, 1e6, true, false, "D",
+                      "fluid.turbulence = \"field\": integral length of u′'s spatial correlation (\"a few D\": a "
+                      "choice, not a measured value)")),
+      extension(real1("fluid.turbulence_sigma_u", 2.30, 0.0, 100.0, false, false, "u*",
+                      "fluid.turbulence = \"field\": streamwise intensity σ_u (Nezu & Nakagawa 1993 near the bed: "
+                      "2.30 u*)")),
+      extension(real1("fluid.turbulence_sigma_w", 1.27, 0.0, 100.0, false, false, "u*",
+                      "fluid.turbulence = \"field\": vertical intensity σ_w (Nezu & Nakagawa 1993 near the bed: "
+                      "1.27 u*)")),
+      extension(real1("fluid.turbulence_reynolds_stress", 1.0, 0.0, 1e4, false, false, "u*²",
+                      "fluid.turbulence = \"field\": −⟨u′_x u′_z⟩ (near the bed the bed's stress, 1 u*²); at most "
+                      "σ_u σ_w")),
+      extension(integer("fluid.turbulence_modes", 32, 1, 1e5, "",
+                        "fluid.turbulence = \"field\": random Fourier modes of the field")),
 
       special("physical.diameter", Kind::kReal, Missing::kOptional, 0.0, kInf, true, true, "m",
               "grain diameter (physical input form)"),

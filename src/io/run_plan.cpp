@@ -274,6 +274,44 @@ PlanResult make_plan(Config cfg) {
     err.push_back(fmt::format("fluid.smooth_below = {}: must not exceed fluid.rough_above = {}",
                               format_value(Value{fm.wall_law.smooth_below}),
                               format_value(Value{fm.wall_law.rough_above})));
+  // contact.restitution_model = "stokes": St = (s + ½) v d/(9 ν), with the fluid's ν from
+  // the textbook Re* = u* D/ν whatever the drag's convention (SPEC §12).
+  WetRestitution& wet = p.engine.wet;
+  wet.on = cfg.text("contact.restitution_model") == "stokes";
+  wet.e_dry = cfg.real("contact.restitution");
+  wet.beta = cfg.real("contact.stokes_beta");
+  wet.st_critical = cfg.real("contact.stokes_critical");
+  if (wet.on) {
+    if (p.engine.friction == Friction::kAsperity)
+      err.push_back(
+          "contact.restitution_model = \"stokes\": needs round grains (contact.friction = \"none\" or "
+          "\"cundall-strack\"), not \"asperity\"");
+    if (!fm.enabled || fi.theta <= 0.0 || p.coeffs.re_star_stokes <= 0.0)
+      err.push_back(
+          "contact.restitution_model = \"stokes\": needs the fluid (fluid.enabled = true, fluid.theta > 0) for "
+          "its viscosity");
+    else
+      wet.st_per_speed = (fi.density_ratio + 0.5) * p.coeffs.re_star_stokes / (9.0 * fm.u_star);
+  }
+  TurbulenceParams& tp = fm.turbulence;
+  const std::string turbulence = cfg.text("fluid.turbulence");
+  tp.kind = turbulence == "stress"  ? Turbulence::kStress
+            : turbulence == "field" ? Turbulence::kField
+                                    : Turbulence::kNone;
+  tp.intensity = cfg.real("fluid.turbulence_intensity");
+  tp.time = cfg.real("fluid.turbulence_time");
+  tp.length = cfg.real("fluid.turbulence_length");
+  tp.sigma_u = cfg.real("fluid.turbulence_sigma_u");
+  tp.sigma_w = cfg.real("fluid.turbulence_sigma_w");
+  tp.reynolds_stress = cfg.real("fluid.turbulence_reynolds_stress");
+  tp.modes = static_cast<int>(cfg.integer("fluid.turbulence_modes"));
+  if (tp.kind == Turbulence::kField && tp.reynolds_stress > tp.sigma_u * tp.sigma_w)
+    err.push_back(fmt::format(
+        "fluid.turbulence_reynolds_stress = {}: must not exceed fluid.turbulence_sigma_u × fluid.turbulence_sigma_w "
+        "= {} (a correlation of u′_x and u′_z beyond ±1)",
+        format_value(Value{tp.reynolds_stress}), format_value(Value{tp.sigma_u * tp.sigma_w})));
+  if (tp.kind != Turbulence::kNone && (fm.still || !fm.enabled))
+    err.push_back(fmt::format("fluid.turbulence = \"{}\": needs a flowing fluid (fluid.flow = \"model\")", turbulence));
   if (fm.wiberg_smith && fm.lambda != 0.0)
     err.push_back(
         fmt::format("fluid.lift = {}: fluid.lift_model = \"wiberg-smith\" replaces the study's lift (set "
@@ -329,6 +367,8 @@ PlanResult make_plan(Config cfg) {
   p.lattice_spacing = cfg.real("system.lattice_spacing");
   p.lattice_z0 = cfg.real("system.lattice_z0");
   p.seed = static_cast<std::uint64_t>(cfg.integer("run.seed"));
+  // The turbulence's own stream, apart from the bed's (which the seed also draws).
+  p.engine.fluid.turbulence.seed = Rng::derive(p.seed, 0x5475726275ull);
 
   p.config = std::move(cfg);
   if (err.empty()) out.plan = std::move(p);
@@ -382,6 +422,13 @@ std::string resolved_toml(const RunPlan& p, bool with_study) {
     row("u_star", p.engine.fluid.u_star, "shear velocity sqrt(s Θ), sqrt(g'D)");
     row("ks_plus", w.re_star * w.ks, "roughness Reynolds number k_s u*/ν of the wall law");
     row("wall_rough_weight", w.rough_weight(), "weight of the rough law in the wall law's blend");
+  }
+  if (p.engine.wet.on)
+    row("stokes_per_speed", p.engine.wet.st_per_speed,
+        "Stokes number of an impact per unit speed and diameter, (s + ½)/(9 ν), 1/(sqrt(g'D) D)");
+  if (const TurbulenceParams& tp = p.engine.fluid.turbulence; tp.kind != Turbulence::kNone) {
+    if (!p.engine.fluid.wall) row("u_star", p.engine.fluid.u_star, "shear velocity sqrt(s Θ), sqrt(g'D)");
+    row("turbulence_time_t0", tp.time / p.engine.fluid.u_star, "correlation time of the fluctuations, t0");
   }
   row("v_thresh_abs", p.cessation.v_thresh, "stop threshold on |v|, sqrt(g'D)");
   row("t_run_max", p.cessation.t_max,

@@ -39,6 +39,17 @@ inline const std::vector<Bed>& beds() {
       {"3d-study-wiberg-smith-grain-scope",  // Wiberg & Smith's lift on the study's profile
        "[system]\nn = 40\nfill_height = 3.0\n[fluid]\ntheta = 0.3\nre_star = 10.0\nlift_model = \"wiberg-smith\"\n"
        "phi_skip = 0.01\nphi_skip_scope = \"grain\"\n"},
+      {"3d-turbulence-stress",  // ln X(t) and u* (MODEL.md §12)
+       "[system]\nn = 40\nfill_height = 3.0\n[fluid]\ntheta = 0.5\nre_star = 10.0\nturbulence = \"stress\"\n"},
+      {"3d-turbulence-field",  // u′ at the grains, re-sorted with them
+       "[system]\nn = 40\nfill_height = 3.0\n[fluid]\ntheta = 0.5\nre_star = 10.0\nturbulence = \"field\"\n"
+       "turbulence_modes = 8\n"},
+      {"3d-wet-restitution",  // each contact's γ from its impact's St, and the floor's
+       "[system]\nn = 40\nfill_height = 3.0\n[contact]\nrestitution_model = \"stokes\"\n[fluid]\ntheta = 0.5\n"
+       "re_star = 10.0\n"},
+      {"3d-wet-cundall-strack",
+       "[system]\nn = 40\nfill_height = 3.0\n[contact]\nfriction = \"cundall-strack\"\nmu = 0.5\n"
+       "restitution_model = \"stokes\"\n[fluid]\ntheta = 0.3\nre_star = 100.0\n"},
       {"3d-gear6-frictionless",
        "[system]\nn = 40\nfill_height = 3.0\n[fluid]\ntheta = 0.5\nre_star = 10.0\n[run]\nintegrator = \"gear6\"\n"},
   };

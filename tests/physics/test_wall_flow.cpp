@@ -15,50 +15,27 @@
 #include "core/state_hash.hpp"
 #include "fluid/wall_law.hpp"
 #include "helpers.hpp"
+#include "high_grain.hpp"
 #include "io/run_plan.hpp"
 #include "run/run.hpp"
 
 using namespace sedonset;
 
+using testkit::plan_errors;
+using testkit::with_high_grain;
+
 namespace {
 
-// A 3D plan of `toml` with overrides.
-RunPlan plan(const std::string& toml, std::vector<std::string> sets = {}) {
-  PlanResult p = plan_from_text(toml, "wall-test", sets);
-  if (!p.plan) ADD_FAILURE() << (p.errors.empty() ? "no plan" : p.errors.front());
-  return *p.plan;
-}
+RunPlan plan(const std::string& toml, std::vector<std::string> sets = {}) { return testkit::plan_with(toml, sets); }
 
-std::string errors_of(const std::string& toml) {
-  PlanResult p = plan_from_text(toml, "wall-test", {});
-  std::string all;
-  for (const auto& e : p.errors) all += e + "\n";
-  return all;
-}
-
-const std::string kBed = "[system]\nn = 200\nfill_height = 3.0\n[fluid]\ntheta = 0.1\nre_star = 10.0\n";
-
-// The engine of a plan with one more grain, of diameter 1, at rest at height z_top above
-// the bed's lattice, far above every other grain (so the fluid and gravity are its only
-// forces): returns the engine, the grain's index is the last.
-Engine<3> with_high_grain(const RunPlan& p, double z_top) {
-  Engine<3> tmp = build_engine<3>(p, 1);
-  Grains<3> g = tmp.grains();
-  Vec<3> x{};
-  x[0] = 0.5 * tmp.box().length[0], x[1] = 0.5 * tmp.box().length[1], x[2] = z_top;
-  g.add(x, 1.0, Species::kSmall);
-  for (auto& v : g.v) v = Vec<3>{};
-  g.diameter.back() = 1.0;
-  g.mass.back() = 1.0, g.inv_mass.back() = 1.0, g.inertia.back() = 0.1, g.volume.back() = kPi / 6.0;
-  return Engine<3>(std::move(g), tmp.box(), p.engine);
-}
+const std::string kWallBed = "[system]\nn = 200\nfill_height = 3.0\n[fluid]\ntheta = 0.1\nre_star = 10.0\n";
 
 }  // namespace
 
 TEST(WallFlow, DragAndLiftOnOneGrainAtThreeReStar) {
   for (const double re : {0.3, 10.0, 300.0}) {
-    const RunPlan p = plan(kBed, {"fluid.profile=\"wall\"", "fluid.re_star_convention=\"stokes\"",
-                                  "fluid.lift_model=\"wiberg-smith\"", fmt::format("fluid.re_star={}", re)});
+    const RunPlan p = plan(kWallBed, {"fluid.profile=\"wall\"", "fluid.re_star_convention=\"stokes\"",
+                                      "fluid.lift_model=\"wiberg-smith\"", fmt::format("fluid.re_star={}", re)});
     const FluidModel& fl = p.engine.fluid;
     ASSERT_TRUE(fl.wall && fl.wiberg_smith);
     Engine<3> e = with_high_grain(p, 14.0);
@@ -96,8 +73,8 @@ TEST(WallFlow, TheLiftTermGrowsFromTheViscousToTheBufferLayer) {
   double term[2];
   int k = 0;
   for (const double re : {0.1, 3.0}) {
-    const RunPlan p = plan(kBed, {"fluid.profile=\"wall\"", "fluid.re_star_convention=\"stokes\"",
-                                  "fluid.lift_model=\"wiberg-smith\"", fmt::format("fluid.re_star={}", re)});
+    const RunPlan p = plan(kWallBed, {"fluid.profile=\"wall\"", "fluid.re_star_convention=\"stokes\"",
+                                      "fluid.lift_model=\"wiberg-smith\"", fmt::format("fluid.re_star={}", re)});
     Engine<3> e = with_high_grain(p, 14.0);
     WallLaw law;
     law.re_star = re;
@@ -112,7 +89,7 @@ TEST(WallFlow, TheLiftTermGrowsFromTheViscousToTheBufferLayer) {
 
 TEST(WallFlow, WibergSmithLiftOnTheStudysProfile) {
   // u_t and u_b are the study's v0 f(φ) at the lift probes R_i above and below the grain.
-  const RunPlan p = plan(kBed, {"fluid.lift_model=\"wiberg-smith\""});
+  const RunPlan p = plan(kWallBed, {"fluid.lift_model=\"wiberg-smith\""});
   ASSERT_TRUE(p.engine.fluid.wiberg_smith && !p.engine.fluid.wall && p.engine.fluid.lift_probes());
   Engine<3> e = build_engine<3>(p, 1);
   const Grains<3>& g = e.grains();
@@ -150,16 +127,18 @@ TEST(WallFlow, OneAndTwoThreadsGiveTheSameBits) {
 }
 
 TEST(WallFlow, KeysAreCheckedAndSilentWhenUnused) {
-  EXPECT_NE(errors_of(kBed + "profile = \"wall\"\n").find("fluid.re_star_convention = \"stokes\""), std::string::npos);
-  EXPECT_NE(errors_of(kBed + "lift = 0.5\nlift_model = \"wiberg-smith\"\n").find("fluid.lift = 0.5"),
+  EXPECT_NE(plan_errors(kWallBed + "profile = \"wall\"\n").find("fluid.re_star_convention = \"stokes\""),
             std::string::npos);
-  EXPECT_NE(errors_of(kBed + "smooth_below = 80.0\n").find("fluid.smooth_below = 80"), std::string::npos);
-  EXPECT_NE(errors_of(kBed + "profile = \"log\"\n").find("fluid.profile"), std::string::npos);
+  EXPECT_NE(plan_errors(kWallBed + "lift = 0.5\nlift_model = \"wiberg-smith\"\n").find("fluid.lift = 0.5"),
+            std::string::npos);
+  EXPECT_NE(plan_errors(kWallBed + "smooth_below = 80.0\n").find("fluid.smooth_below = 80"), std::string::npos);
+  EXPECT_NE(plan_errors(kWallBed + "profile = \"log\"\n").find("fluid.profile"), std::string::npos);
   // A run of the study's model lists none of the new keys, so its files are as before.
-  const std::string plain = resolved_toml(plan(kBed));
+  const std::string plain = resolved_toml(plan(kWallBed));
   for (const char* k : {"profile =", "kappa", "reichardt_c", "roughness", "lift_model", "lift_coefficient", "u_star"})
     EXPECT_EQ(plain.find(k), std::string::npos) << k;
-  const std::string wall = resolved_toml(plan(kBed, {"fluid.profile=\"wall\"", "fluid.re_star_convention=\"stokes\""}));
+  const std::string wall =
+      resolved_toml(plan(kWallBed, {"fluid.profile=\"wall\"", "fluid.re_star_convention=\"stokes\""}));
   EXPECT_NE(wall.find("profile = \"wall\""), std::string::npos);
   EXPECT_NE(wall.find("u_star = "), std::string::npos);
   EXPECT_EQ(wall.find("lift_model"), std::string::npos);  // still at its default

@@ -69,7 +69,7 @@ endfunction()
 # The fluid model as pure math (geometry of overlaps, (Θ, Re*) → coefficients, f(φ)),
 # below the engine: core uses it, it uses nothing of core.
 sedonset_library(sedonset_fluid src/fluid/fluid_params.cpp src/fluid/wall_law.cpp)
-sedonset_library(sedonset_core src/core/neighbor_list.cpp src/core/packing.cpp src/core/probe_simd.cpp src/core/contact_simd_friction.cpp src/core/contact_simd_normal.cpp src/core/engine.cpp
+sedonset_library(sedonset_core src/core/neighbor_list.cpp src/core/packing.cpp src/core/probe_simd.cpp src/core/contact_simd_friction.cpp src/core/contact_simd_normal.cpp src/core/fluctuation_simd.cpp src/core/engine.cpp
                  src/core/engine_forces.cpp src/core/engine_asperity.cpp src/core/engine_diagnostics.cpp src/core/engine_turbulence.cpp src/core/engine_state.cpp src/core/asperity.cpp)
 target_link_libraries(sedonset_core PUBLIC sedonset_fluid OpenMP::OpenMP_CXX fmt::fmt hwy::hwy)
 # The vector probe pass gives the scalar pass's bits because neither fuses multiply-adds:

@@ -318,7 +318,7 @@ class Engine {
   double scalar_contact_pass(const ContactRows& rows);
   template <bool kFriction, bool kRelativeDamping>
   double vector_contact_pass(const ContactRows& rows, bool scatter, std::uint8_t* touched);
-  template <bool kFriction, bool kScatter>
+  template <bool kFriction, bool kScatter, bool kExtras = false>
   double finish_forces(const PairList& list, double kick_h);
   // The asperity clusters' evaluation and its stages (core/engine_asperity.cpp).
   void compute_forces_asperity(double kick_h);
@@ -393,6 +393,7 @@ class Engine {
   } flow_scale_;
   FluctuationField<D> field_;
   int turb_interval_ = 1;
+  std::vector<double> turb_scratch_;  // the modes' cosines and sines, per thread (scratch)
   double time_ = 0.0;
   long steps_ = 0;
   long sorts_ = 0;

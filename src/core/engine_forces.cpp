@@ -62,8 +62,16 @@ void Engine<D>::compute_forces_with(double kick_h) {
     max_pair = scalar_contact_pass<kFriction, kRelativeDamping, false>(rows);
   if (pass.choose)
     contact_choice_.record(pass.timed ? std::chrono::duration<double>(Clock::now() - t_start).count() : 0.0);
-  const double max_floor = scatter ? finish_forces<kFriction, true>(*rows.list, kick_h)
-                                   : finish_forces<kFriction, false>(*rows.list, kick_h);
+  // The per-grain extras of MODEL.md §12 and §3 (turbulence, the floor's wet damping) in
+  // their own instance of pass 2, so that without them it is the study's code alone.
+  const bool extras = p_.fluid.turbulence.kind != Turbulence::kNone || p_.wet.on;
+  double max_floor;
+  if (extras)
+    max_floor = scatter ? finish_forces<kFriction, true, true>(*rows.list, kick_h)
+                        : finish_forces<kFriction, false, true>(*rows.list, kick_h);
+  else
+    max_floor = scatter ? finish_forces<kFriction, true>(*rows.list, kick_h)
+                        : finish_forces<kFriction, false>(*rows.list, kick_h);
   max_overlap_ = std::max(max_pair, max_floor);
 }
 
@@ -200,12 +208,17 @@ double Engine<D>::scalar_contact_pass(const ContactRows& rows) {
       const Vec<D> dv = g_.vp[i] - g_.vp[j];
       // contact.restitution_model = "stokes": the pair's γ, set from the normal approach
       // speed at its first touch.
-      kernel::Params<double> pair_law = law;
-      if constexpr (kWet) {
-        double& gp = damping[spring_of(q)];
-        if (gp == 0.0) gp = wet.gamma(K, std::max(0.0, -dot(dv, d) / std::sqrt(r2)), dij, pair_mass[q], dij);
-        pair_law.gamma = gp;
-      }
+      const kernel::Params<double> pair_law = [&]() SEDONSET_INLINE {
+        if constexpr (kWet) {
+          double& gp = damping[spring_of(q)];
+          if (gp == 0.0) gp = wet.gamma(K, std::max(0.0, -dot(dv, d) / std::sqrt(r2)), dij, pair_mass[q], dij);
+          kernel::Params<double> l = law;
+          l.gamma = gp;
+          return l;
+        } else {
+          return law;
+        }
+      }();
       Vec<D> F;
       double xi;
       if constexpr (kFriction) {
@@ -284,7 +297,7 @@ double Engine<D>::vector_contact_pass(const ContactRows& rows, bool scatter, std
 }
 
 template <int D>
-template <bool kFriction, bool kScatter>
+template <bool kFriction, bool kScatter, bool kExtras>
 double Engine<D>::finish_forces(const PairList& list, double kick_h) {
   // Per grain: its own sum, gravity, the partner sum (from +0, added once), the fluid
   // (MODEL.md §4), the floor as a mirror image whose infinite friction takes up the
@@ -321,9 +334,13 @@ double Engine<D>::finish_forces(const PairList& list, double kick_h) {
       }
       f += s;
     }
-    if (fluid) [[likely]]  // the model fluid, or still fluid's drag: off only in verification beds
-      add_fluid_force(f, g_.vp[i], g_.u_fluid[i] * scale.u, carried_.b1[i], carried_.b2[i],
-                      carried_.lift_force[i] * scale.lift, g_.lift[i], du ? du + i : nullptr);
+    if (fluid) [[likely]] {  // the model fluid, or still fluid's drag: off only in verification beds
+      if constexpr (kExtras)
+        add_fluid_force(f, g_.vp[i], g_.u_fluid[i] * scale.u, carried_.b1[i], carried_.b2[i],
+                        carried_.lift_force[i] * scale.lift, g_.lift[i], du ? du + i : nullptr);
+      else
+        add_fluid_force(f, g_.vp[i], g_.u_fluid[i], carried_.b1[i], carried_.b2[i], carried_.lift_force[i], g_.lift[i]);
+    }
     bool floored = false;
     if (p_.floor) {
       const double z = g_.x[i][Z];
@@ -332,7 +349,7 @@ double Engine<D>::finish_forces(const PairList& list, double kick_h) {
         const double xi = floor_overlap(z, ri);
         max_xi = std::max(max_xi, xi);
         double gi = gamma;
-        if (floor_gamma) [[unlikely]] {  // contact.restitution_model = "stokes"
+        if (kExtras && floor_gamma) {  // contact.restitution_model = "stokes"
           double& gf = floor_gamma[i];
           if (gf == 0.0) gf = p_.wet.gamma(K, std::max(0.0, -g_.vp[i][Z]), 2.0 * ri, g_.mass[i], ri);
           gi = gf;
@@ -340,7 +357,7 @@ double Engine<D>::finish_forces(const PairList& list, double kick_h) {
         f[Z] += floor_normal_force(xi, g_.vp[i][Z], K, gi, g_.mass[i]);
         hold_force_on_floor(f);
         floored = true;
-      } else if (floor_gamma) [[unlikely]] {
+      } else if (kExtras && floor_gamma) {
         floor_gamma[i] = 0.0;
       }
     }

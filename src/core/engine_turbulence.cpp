@@ -66,9 +66,18 @@ void Engine<D>::refresh_fluctuations() {
   carried_.u_turb.resize(n);
   // Inside the bed u′ is damped as the study's mean flow is, by f(φ_i)/f(0).
   const auto f = fl.profile.template curve<D>();
-  const double inv_f0 = 1.0 / f(0.0), us = fl.u_star, t = time_;
-  parallel_for(team_, n,
-               [&](std::size_t i) { carried_.u_turb[i] = field_.velocity(g_.x[i], t) * (us * f(g_.phi[i]) * inv_f0); });
+  const double inv_f0 = 1.0 / f(0.0), us = fl.u_star;
+  const std::vector<double> q = field_.phases(time_);
+  // One block of grains per thread, each with its own scratch for the modes' terms.
+  const std::size_t m = field_.padded();
+  turb_scratch_.resize(2 * m * static_cast<std::size_t>(team_));
+  parallel_for(team_, static_cast<std::size_t>(team_), [&](std::size_t t) {
+    double* c = turb_scratch_.data() + 2 * m * t;
+    const std::size_t b = block_begin(n, static_cast<int>(t), team_),
+                      e = block_begin(n, static_cast<int>(t) + 1, team_);
+    for (std::size_t i = b; i < e; ++i)
+      carried_.u_turb[i] = field_.velocity(g_.x[i], q, c, c + m) * (us * f(g_.phi[i]) * inv_f0);
+  });
 }
 
 // engine.hpp's `extern template class` stops implicit instantiation here: every member

@@ -9,6 +9,7 @@
 //    (FluctuationField).
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -61,16 +62,26 @@ struct StressProcess {
   }
 };
 
+/// The phases' sines and cosines of a field's modes at one point, cos and sin of
+/// θ_n = k_n·x − q_n for n < m, in vector code (core/fluctuation_simd.cpp, Highway's Sin
+/// and Cos: at most 3 ULP from std::sin, valid for |θ| < 39 000, which the phases' reduction
+/// keeps). k: m wave vectors' components (x, then y in 3D, then z), each array padded to
+/// a multiple of 8; cos_out and sin_out get m + padding values.
+void fluctuation_phases(const double* const* k, int dim, const double* q, std::size_t m, const double* x,
+                        double* cos_out, double* sin_out);
+
 /// u′(x, t) = u* (σ_u (ρ ξ1 + sqrt(1 − ρ²) ξ3), σ_w ξ1) in (x, z), ρ = −c/(σ_u σ_w), where
-/// ξ1 and ξ3 are unit-variance fields ξ = sqrt(2/M) Σ_n cos(k_n·x − ω_n t + ψ_n) sharing
-/// the modes' wave vectors and frequencies, ξ3's phases a quarter turn after ξ1's (so the
-/// two are uncorrelated at a point in every realization, not only on average). Each component of
-/// k_n is normal with standard deviation σ_k = sqrt(π/2)/L and ω_n normal with
-/// σ_ω = sqrt(π/2)/T, so that the ensemble's correlations are exp(−σ_k² r²/2) in space
-/// along any direction and exp(−σ_ω² t²/2) in time, with integral scales L and T. The
-/// periodic components of k_n are rounded to the box's lattice 2π m/L_box, so the field
-/// is periodic as the box is (the spectrum is then the lattice's sampling of the normal
-/// law; close to it when L_box ≫ L). Lengths in D, times in t0, velocities in units of u*.
+/// ξ1 = sqrt(2/M) Σ_n cos(k_n·x − ω_n t + ψ_n) and ξ3 the same with the phases a quarter
+/// turn on, −sqrt(2/M) Σ_n sin(…): the two share the modes' wave vectors and frequencies
+/// and are uncorrelated at a point in every realization, not only on average. Each
+/// component of k_n is normal with standard deviation σ_k = sqrt(π/2)/L and ω_n normal
+/// with σ_ω = sqrt(π/2)/T, so that the ensemble's correlations are exp(−σ_k² r²/2) in
+/// space along any direction and exp(−σ_ω² t²/2) in time, with integral scales L and T.
+/// The periodic components of k_n are rounded to the box's lattice 2π m/L_box, so the
+/// field is periodic as the box is (the spectrum is then the lattice's sampling of the
+/// normal law; close to it when L_box ≫ L). Lengths in D, times in t0, velocities in u*.
+/// A time enters through the modes' phases q_n = (ω_n t mod 2π) − ψ_n (phases()), taken
+/// once per update for every grain.
 template <int D>
 class FluctuationField {
  public:
@@ -79,59 +90,68 @@ class FluctuationField {
   FluctuationField(const TurbulenceParams& p, double T, const Vec<D>& box) {
     Rng rng(Rng::derive(p.seed, 0x7475726275ull));  // "turbu"
     const double sk = std::sqrt(kPi / 2.0) / p.length, sw = std::sqrt(kPi / 2.0) / T;
-    const auto m = static_cast<std::size_t>(p.modes);
-    k_.resize(m), omega_.resize(m), c1_.resize(m), s1_.resize(m), c3_.resize(m), s3_.resize(m);
-    for (std::size_t n = 0; n < m; ++n) {
+    m_ = static_cast<std::size_t>(p.modes);
+    const std::size_t padded = (m_ + 7) / 8 * 8;
+    for (auto& c : k_) c.assign(padded, 0.0);
+    omega_.assign(m_, 0.0), psi_.assign(m_, 0.0);
+    for (std::size_t n = 0; n < m_; ++n) {
       for (int a = 0; a < D; ++a) {
         double k = sk * rng.normal();
         if (a != kZ<D>) {
           const double q = 2.0 * kPi / box[a];
           k = q * std::nearbyint(k / q);
         }
-        k_[n][a] = k;
+        k_[a][n] = k;
       }
       omega_[n] = sw * rng.normal();
-      // ξ3's phase is ξ1's plus π/2: then every mode's ξ1 ξ3 averages to zero in space, so
-      // each realization has the set Reynolds stress, not one off by O(σ_u σ_w/sqrt(M)).
-      const double psi1 = 2.0 * kPi * rng.uniform();
-      c1_[n] = std::cos(psi1), s1_[n] = std::sin(psi1), c3_[n] = -s1_[n], s3_[n] = c1_[n];
+      psi_[n] = 2.0 * kPi * rng.uniform();
     }
-    norm_ = std::sqrt(2.0 / static_cast<double>(m));
+    norm_ = std::sqrt(2.0 / static_cast<double>(m_));
     const double rho = -p.reynolds_stress / (p.sigma_u * p.sigma_w);
     ax1_ = p.sigma_u * rho;
     ax3_ = p.sigma_u * std::sqrt(1.0 - rho * rho);
     az1_ = p.sigma_w;
   }
 
-  /// The two unit fields ξ1, ξ3 at x and t: cos(θ + ψ) = cos θ cos ψ − sin θ sin ψ, one
-  /// sine and cosine per mode for both.
-  void unit_fields(const Vec<D>& x, double t, double& xi1, double& xi3) const {
-    double a1 = 0.0, a3 = 0.0;
-    for (std::size_t n = 0; n < k_.size(); ++n) {
-      const double th = dot(k_[n], x) - omega_[n] * t;
-      const double c = std::cos(th), s = std::sin(th);
-      a1 += c * c1_[n] - s * s1_[n];
-      a3 += c * c3_[n] - s * s3_[n];
-    }
-    xi1 = norm_ * a1, xi3 = norm_ * a3;
+  /// q_n = (ω_n t mod 2π) − ψ_n, padded with zeros: the phases of time t.
+  std::vector<double> phases(double t) const {
+    std::vector<double> q(k_[0].size(), 0.0);
+    for (std::size_t n = 0; n < m_; ++n) q[n] = std::fmod(omega_[n] * t, 2.0 * kPi) - psi_[n];
+    return q;
   }
 
-  /// u′/u* at x and t: streamwise and vertical components, zero across the stream.
-  Vec<D> velocity(const Vec<D>& x, double t) const {
-    double xi1 = 0.0, xi3 = 0.0;
-    unit_fields(x, t, xi1, xi3);
+  /// u′/u* at x for the phases q of a time (phases()): streamwise and vertical
+  /// components, zero across the stream. scratch: two arrays of the padded length.
+  Vec<D> velocity(const Vec<D>& x, const std::vector<double>& q, double* cos_scratch, double* sin_scratch) const {
+    const double* k[D];
+    for (int a = 0; a < D; ++a) k[a] = k_[a].data();
+    fluctuation_phases(k, D, q.data(), m_, x.c, cos_scratch, sin_scratch);
+    double a1 = 0.0, a3 = 0.0;
+    for (std::size_t n = 0; n < m_; ++n) a1 += cos_scratch[n], a3 -= sin_scratch[n];  // mode order: any target's bits
+    const double xi1 = norm_ * a1, xi3 = norm_ * a3;
     Vec<D> u{};
     u[0] = ax1_ * xi1 + ax3_ * xi3;
     u[kZ<D>] = az1_ * xi1;
     return u;
   }
+  /// The same at x and t (for tests and single points).
+  Vec<D> velocity(const Vec<D>& x, double t) const {
+    std::vector<double> c(padded()), s(padded());
+    return velocity(x, phases(t), c.data(), s.data());
+  }
 
-  std::size_t modes() const { return k_.size(); }
-  const Vec<D>& wave_vector(std::size_t n) const { return k_[n]; }
+  std::size_t modes() const { return m_; }
+  std::size_t padded() const { return k_[0].size(); }
+  Vec<D> wave_vector(std::size_t n) const {
+    Vec<D> k{};
+    for (int a = 0; a < D; ++a) k[a] = k_[a][n];
+    return k;
+  }
 
  private:
-  std::vector<Vec<D>> k_;
-  std::vector<double> omega_, c1_, s1_, c3_, s3_;
+  std::array<std::vector<double>, D> k_;
+  std::vector<double> omega_, psi_;
+  std::size_t m_ = 0;
   double norm_ = 0.0, ax1_ = 0.0, ax3_ = 0.0, az1_ = 0.0;
 };
 

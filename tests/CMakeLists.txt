@@ -84,6 +84,11 @@ if(SEDONSET_PYTHON)
            COMMAND ${SEDONSET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_validation_claims.py
                    ${PROJECT_SOURCE_DIR}/bench/validation)
   set_tests_properties(Bench.ValidationClaimsVerdicts PROPERTIES LABELS unit)
+  # bench/validation/extensions_plot.py (docs/EXTENSIONS.md: the curves beyond the study).
+  add_test(NAME Bench.ExtensionsPlotSummary
+           COMMAND ${SEDONSET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_extensions_plot.py
+                   ${PROJECT_SOURCE_DIR}/bench/validation)
+  set_tests_properties(Bench.ExtensionsPlotSummary PROPERTIES LABELS unit)
   # The docs: every path they cite exists, and PERFORMANCE.md's tables are their records'.
   add_test(NAME Docs.EveryCitedPathExists COMMAND ${SEDONSET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_doc_paths.py
                                                   ${PROJECT_SOURCE_DIR})

@@ -8,8 +8,9 @@
 #
 #   bench/validation/validation.sh SECTION [OUT]        OUT defaults to runs/validation
 #   SECTION: convergence (VALIDATION.md §a) | sensitivity (§b) | noise (seed replicates of
-#   the base row) | claims (§b's claims at ten members on two seed sets) | table SECTION
-#   (print only)
+#   the base row) | claims (§b's claims at ten members on two seed sets) | extensions
+#   (docs/EXTENSIONS.md: the curve with each effect beyond the study, at the Re* of
+#   RE_LIST, default "3 10 30 100 300 1000") | table SECTION (print only)
 #   RE_LOW / RE_HIGH (environment) change the two Re* values (default 0.3 and 190);
 #   RUN_RE=190 runs the rows at that Re* only (the table still shows both);
 #   ONLY='regex' runs only the rows whose name matches (e.g. ONLY='base|N = 400');
@@ -119,12 +120,35 @@ case "$section" in
     done
     rows+=("base, seeds 21–30|--members 10 --seed 21" "base, seeds 31–40|--members 10 --seed 31")
     ;;
+  extensions)
+    # docs/EXTENSIONS.md: the Shields curve of S-1-quick physics in the textbook Re* (the
+    # stokes convention) with each effect of MODEL.md §12 and §3's restitution by St, at
+    # the literature's defaults, and all together; Θ searched from 0.01 so that a curve
+    # falling below the study's 0.05 is still bracketed. Re* from RE_LIST.
+    base_ext="--set fluid.re_star_convention=stokes --set study.theta_lo=0.01"
+    field_half="--set fluid.turbulence=field --set fluid.turbulence_sigma_u=1.15 --set fluid.turbulence_sigma_w=0.635 --set fluid.turbulence_reynolds_stress=0.25"
+    rows=(
+      "base|$base_ext"
+      "wall profile|$base_ext --set fluid.profile=wall"
+      "wall profile, W&S lift|$base_ext --set fluid.profile=wall --set fluid.lift_model=wiberg-smith"
+      "study profile, W&S lift|$base_ext --set fluid.lift_model=wiberg-smith"
+      "restitution by St|$base_ext --set contact.restitution_model=stokes"
+      "stress turbulence, I = 0.2|$base_ext --set fluid.turbulence=stress --set fluid.turbulence_intensity=0.2"
+      "stress turbulence, I = 0.4|$base_ext --set fluid.turbulence=stress"
+      "field turbulence, half intensity|$base_ext $field_half"
+      "field turbulence|$base_ext --set fluid.turbulence=field"
+      "all together|$base_ext --set fluid.profile=wall --set fluid.lift_model=wiberg-smith --set contact.restitution_model=stokes --set fluid.turbulence=field"
+    )
+    ;;
   *)
-    echo "bench/validation/validation.sh: unknown section $section (convergence, sensitivity, noise, claims)" >&2
+    echo "bench/validation/validation.sh: unknown section $section (convergence, sensitivity, noise, claims, extensions)" >&2
     exit 2
     ;;
 esac
 
+res=("$re_low" "$re_high")
+# shellcheck disable=SC2206
+[ "$section" = extensions ] && res=(${RE_LIST:-3 10 30 100 300 1000})
 echo "| setting | Re* | Θc | bracket | state | runs | core-s |"
 echo "|---|---|---|---|---|---|---|"
 header="setting,re_star,theta_c,theta_lo,theta_hi,state,runs,core_seconds"
@@ -144,7 +168,7 @@ for row in "${rows[@]}"; do
   slug=$(echo "$name" | sed 's/÷/div/g; s/×/x/g; s/φ/phi/g; s/–/-/g' | tr -c 'a-zA-Z0-9_\n' '_')
   selected=1
   if [ -n "${ONLY:-}" ] && ! echo "$name" | grep -Eq "$ONLY"; then selected=0; fi
-  for re in "$re_low" "$re_high"; do
+  for re in "${res[@]}"; do
     dir="$out/$section/$slug/re_$re"
     if [ "$print_only" = 0 ] && [ "$selected" = 1 ] && { [ -z "${RUN_RE:-}" ] || [ "$RUN_RE" = "$re" ]; }; then
       # shellcheck disable=SC2086

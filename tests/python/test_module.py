@@ -43,6 +43,18 @@ def test_a_config_reads_presets_overrides_and_resolves():
     assert c.values()["system.dim"] == 3
 
 
+def test_the_extensions_keys_and_presets_reach_python():
+    # MODEL.md §3 and §12: the switches beyond the study, from a preset and as overrides.
+    c = sedonset.Config("S-1-quick-every-effect")
+    assert c["fluid.profile"] == "wall"
+    assert c["fluid.turbulence"] == "field"
+    assert c["contact.restitution_model"] == "stokes"
+    d = sedonset.Config("S-1-quick", {"fluid.turbulence": "stress", "fluid.turbulence_intensity": 0.2})
+    assert 'turbulence = "stress"' in d.resolved()
+    assert "turbulence_time_t0" in d.resolved()
+    assert "turbulence" not in sedonset.Config("S-1-quick").resolved()
+
+
 def test_bad_input_raises_the_command_lines_own_message(tmp_path):
     bad = sedonset.Config("S-1-quick", {"fluid.theta": -1})
     with pytest.raises(sedonset.ConfigError) as err:

@@ -51,5 +51,22 @@ class ExtensionsPlot(unittest.TestCase):
             self.assertTrue(os.path.getsize(os.path.join(out, f"extensions-{key}.png")) > 1000, key)
 
 
+    def test_the_example_draws_from_a_section_folder(self):
+        # examples/every_curve.py: OUT/extensions.csv and a row's shields_fits.csv.
+        d = tempfile.mkdtemp()
+        with open(os.path.join(d, "extensions.csv"), "w") as f:
+            f.write("setting,re_star,theta_c,theta_lo,theta_hi,state,runs,core_seconds\n")
+            for name, re, tc in ROWS:
+                f.write(f'"{name}",{re},{tc},{tc * 0.97},{tc * 1.03},bracketed,25,100\n')
+        row = os.path.join(d, "extensions", "base", "re_3")
+        os.makedirs(row)
+        with open(os.path.join(row, "shields_fits.csv"), "w") as f:
+            f.write('fit,label,re_star,theta_c\nx,"A fit",1,0.2\nx,"A fit",1000,0.05\n')
+        example = os.path.join(BENCH, "..", "..", "examples", "every_curve.py")
+        text = subprocess.run([sys.executable, example, d], check=True, capture_output=True, text=True).stdout
+        self.assertIn("| base | 0.235 (Re* = 3) | none |", text)
+        self.assertTrue(os.path.getsize(os.path.join(d, "extensions-all.png")) > 1000)
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -89,7 +89,7 @@ add_custom_command(
           -P ${PROJECT_SOURCE_DIR}/cmake/embed_presets.cmake
   DEPENDS ${SEDONSET_PRESET_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_presets.cmake
   COMMENT "Embedding presets")
-sedonset_library(sedonset_io src/io/config.cpp src/io/config_schema.cpp src/io/run_plan.cpp src/io/files.cpp src/io/run_output.cpp
+sedonset_library(sedonset_io src/io/config.cpp src/io/config_schema.cpp src/io/run_plan.cpp src/io/run_plan_extensions.cpp src/io/files.cpp src/io/run_output.cpp
                  src/io/bed_file.cpp src/io/checkpoint.cpp ${SEDONSET_PRESETS_CPP})
 target_link_libraries(sedonset_io PUBLIC sedonset_protocol tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
 

@@ -51,6 +51,11 @@ struct PlanResult {
 
 PlanResult make_plan(Config cfg);
 
+/// make_plan's part for the keys beyond the study (MODEL.md §3, §12): the engine's wall
+/// law, Wiberg & Smith's lift, wet restitution and turbulence, from the plan's fluid
+/// inputs and coefficients (set before); errors are appended to err.
+void plan_extensions(const Config& cfg, RunPlan& p, std::vector<std::string>& err);
+
 /// The resolved config.toml: every key with its value, then a [derived] table. A run's
 /// own folder leaves out the [study] table (`with_study = false`): it does not change the
 /// run, so a study member stays reusable when only the study settings change.

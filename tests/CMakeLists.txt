@@ -89,6 +89,11 @@ if(SEDONSET_PYTHON)
            COMMAND ${SEDONSET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_extensions_plot.py
                    ${PROJECT_SOURCE_DIR}/bench/validation)
   set_tests_properties(Bench.ExtensionsPlotSummary PROPERTIES LABELS unit)
+  # bench/validation/flux_bursts.py (docs/EXTENSIONS.md: intermittency of transport).
+  add_test(NAME Bench.FluxBurstsCounted
+           COMMAND ${SEDONSET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_flux_bursts.py
+                   ${PROJECT_SOURCE_DIR}/bench/validation)
+  set_tests_properties(Bench.FluxBurstsCounted PROPERTIES LABELS unit)
   # The docs: every path they cite exists, and PERFORMANCE.md's tables are their records'.
   add_test(NAME Docs.EveryCitedPathExists COMMAND ${SEDONSET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_doc_paths.py
                                                   ${PROJECT_SOURCE_DIR})

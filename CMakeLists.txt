@@ -107,7 +107,7 @@ endif()
 
 # Threshold search, fits of Θc, published Shields curves: pure functions of numbers.
 sedonset_library(sedonset_analysis src/analysis/shields_fits.cpp src/analysis/threshold_search.cpp
-                 src/analysis/power_fits.cpp src/analysis/weibull.cpp
+                 src/analysis/power_fits.cpp src/analysis/weibull.cpp src/analysis/arrest_hazard.cpp
                  src/analysis/lift_fit.cpp src/analysis/bed_profiles.cpp src/analysis/phi_layers.cpp)
 target_link_libraries(sedonset_analysis PUBLIC sedonset_core fmt::fmt)
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "analysis/golden.hpp"
 #include "core/rng.hpp"
 
 namespace sedonset {
@@ -46,27 +47,6 @@ double profile(const std::vector<std::vector<double>>& logs, double alpha) {
     L += n * std::log(alpha) - n * log_mean_exp(l, alpha) + (alpha - 1.0) * sum_log - n;
   }
   return L;
-}
-
-/// Maximum of f on [a, b] by golden section (f unimodal there).
-template <class F>
-double golden_max(F f, double a, double b, int iterations, double* best = nullptr) {
-  const double r = 0.5 * (std::sqrt(5.0) - 1.0);
-  double x1 = b - r * (b - a), x2 = a + r * (b - a);
-  double f1 = f(x1), f2 = f(x2);
-  for (int k = 0; k < iterations; ++k) {
-    if (f1 < f2) {
-      a = x1, x1 = x2, f1 = f2;
-      x2 = a + r * (b - a);
-      f2 = f(x2);
-    } else {
-      b = x2, x2 = x1, f2 = f1;
-      x1 = b - r * (b - a);
-      f1 = f(x1);
-    }
-  }
-  if (best) *best = std::max(f1, f2);
-  return f1 > f2 ? x1 : x2;
 }
 
 /// Best α at fixed c and its likelihood. L is concave in α (dL/dα = N/α + Σ ln x −

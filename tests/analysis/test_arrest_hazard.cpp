@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <string>
 #include <vector>
 
 #include "analysis/arrest_hazard.hpp"
@@ -112,4 +114,29 @@ TEST(ArrestHazard, ChiSquareTailMatchesTables) {
   const double q5 = std::erfc(std::sqrt(x / 2.0)) + std::sqrt(2.0 * x / M_PI) * std::exp(-x / 2.0) * (1.0 + x / 3.0);
   EXPECT_NEAR(chi2_upper(x, 5), q5, 1e-12 * q5 + 1e-18);
   EXPECT_EQ(chi2_upper(1.0, 0), 1.0);
+}
+
+TEST(ArrestHazard, AgreesWithTheResearchScriptOnItsSample) {
+  // tests/analysis/data/arrest_sample.csv: 7 levels × 60 members drawn in Python (random
+  // seed 3, A = 13.8, b = −80, k = 1.5, t_d = 10, cap 500), as (Θ, t, arrested). Fitted
+  // by bench/validation/arrest_rates.py's weibull_rate_fit, the same law by another
+  // code: A = 13.246429958780638, b = −77.6274853698444, k = 1.5614447995422132,
+  // se_A = 0.42461578550963275, se_b = 1.8831905300917373, log L = −1758.2511313991838.
+  // Both profile k by golden section, so they agree to its tolerance, not to the bit.
+  std::ifstream in(std::string(SEDONSET_SOURCE_DIR) + "/tests/analysis/data/arrest_sample.csv");
+  ASSERT_TRUE(in.good());
+  std::vector<ArrestObservation> obs;
+  double theta = 0.0, t = 0.0;
+  int arrested = 0;
+  char c1 = 0, c2 = 0;
+  while (in >> theta >> c1 >> t >> c2 >> arrested) obs.push_back({theta, t, arrested == 1});
+  ASSERT_EQ(obs.size(), 420u);
+  const ArrestHazardFit f = fit_arrest_hazard(obs, 10.0);
+  ASSERT_TRUE(f.ok) << f.why;
+  EXPECT_NEAR(f.A, 13.246429958780638, 1e-6);
+  EXPECT_NEAR(f.b, -77.6274853698444, 1e-5);
+  EXPECT_NEAR(f.k, 1.5614447995422132, 1e-6);
+  EXPECT_NEAR(f.se_A, 0.42461578550963275, 1e-5);
+  EXPECT_NEAR(f.se_b, 1.8831905300917373, 1e-4);
+  EXPECT_NEAR(f.log_likelihood, -1758.2511313991838, 1e-6);
 }

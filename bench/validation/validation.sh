@@ -127,17 +127,29 @@ case "$section" in
     # falling below the study's 0.05 is still bracketed. Re* from RE_LIST.
     base_ext="--set fluid.re_star_convention=stokes --set study.theta_lo=0.01"
     field_half="--set fluid.turbulence=field --set fluid.turbulence_sigma_u=1.15 --set fluid.turbulence_sigma_w=0.635 --set fluid.turbulence_reynolds_stress=0.25"
+    # Under a fluctuating drive a bed at rest vibrates above the study's instantaneous
+    # |v| threshold (the row "…, instantaneous verdict": below range everywhere), so the
+    # turbulence rows stop by each grain's mean speed over 10 D/v0 (run.stop_verdict;
+    # EXTENSIONS.md "Stopping under turbulence"), and so does a control row without it.
+    window="--set run.stop_verdict=window-mean --set run.stop_window=10"
     rows=(
       "base|$base_ext"
       "wall profile|$base_ext --set fluid.profile=wall"
       "wall profile, W&S lift|$base_ext --set fluid.profile=wall --set fluid.lift_model=wiberg-smith"
       "study profile, W&S lift|$base_ext --set fluid.lift_model=wiberg-smith"
       "restitution by St|$base_ext --set contact.restitution_model=stokes"
-      "stress turbulence, I = 0.2|$base_ext --set fluid.turbulence=stress --set fluid.turbulence_intensity=0.2"
-      "stress turbulence, I = 0.4|$base_ext --set fluid.turbulence=stress"
-      "field turbulence, half intensity|$base_ext $field_half"
-      "field turbulence|$base_ext --set fluid.turbulence=field"
-      "all together|$base_ext --set fluid.profile=wall --set fluid.lift_model=wiberg-smith --set contact.restitution_model=stokes --set fluid.turbulence=field"
+      "stress turbulence, I = 0.4, instantaneous verdict|$base_ext --set fluid.turbulence=stress"
+      "base, window-mean verdict|$base_ext $window"
+      "stress turbulence, I = 0.4|$base_ext $window --set fluid.turbulence=stress"
+      "field turbulence|$base_ext $window --set fluid.turbulence=field"
+      "all together|$base_ext $window --set fluid.profile=wall --set fluid.lift_model=wiberg-smith --set contact.restitution_model=stokes --set fluid.turbulence=field"
+      "stress turbulence, I = 0.2|$base_ext $window --set fluid.turbulence=stress --set fluid.turbulence_intensity=0.2"
+      "field turbulence, half intensity|$base_ext $window $field_half"
+      # Sensitivity of the turbulence rows to what is not the literature's: the verdict's
+      # window, the field's correlation length (2 D, "a few D") and its time.
+      "stress turbulence, I = 0.4, window 30 D/v0|$base_ext $window --set fluid.turbulence=stress --set run.stop_window=30"
+      "field turbulence, L = 4 D|$base_ext $window --set fluid.turbulence=field --set fluid.turbulence_length=4"
+      "field turbulence, time ×3|$base_ext $window --set fluid.turbulence=field --set fluid.turbulence_time=0.406"
     )
     ;;
   *)

@@ -241,6 +241,15 @@ const std::vector<KeySpec>& schema() {
       real1("run.a_thresh", 0.1, 0.0, 1e3, true, false, "g'", "stopped when max |a_i| is below this ..."),
       real1("run.v_thresh", 1e-3, 0.0, 1.0, true, false, "v0", "... and max |v_i| below this (units of v0)"),
       real1("run.check_interval", 1.0, 0.0, 1e6, true, false, "t0", "time between stop checks"),
+      extension(choice("run.stop_verdict", "instantaneous", {"instantaneous", "window-mean"},
+                       "how a check decides the bed has stopped: max |a_i| and max |v_i| at the check (instantaneous, "
+                       "the study's), or every grain's mean speed since the previous check below run.v_thresh, the "
+                       "acceleration not tested (window-mean: for a fluctuating drive, fluid.turbulence, under which "
+                       "a bed at rest vibrates; MODEL.md §6)")),
+      extension(real1("run.stop_window", 0.0, 0.0, 1e9, false, false, "D/v0",
+                      "window W of run.stop_verdict = \"window-mean\": the bed has stopped when no grain has "
+                      "moved run.v_thresh × W over the last W (with the default run.v_thresh, 0.01 D for W = 10 "
+                      "D/v0); units of t0 without the fluid; 0 = one check interval")),
       real1("run.v_init", 0.05, 0.0, 10.0, false, false, "sqrt(g'D)", "spread of the initial random velocities"),
       real1("run.skin", 0.3, 0.01, 5.0, false, false, "D", "neighbor-list skin (numerics only)"),
       real1("run.near_skin", 0.02, 0.0, 5.0, false, false, "D",

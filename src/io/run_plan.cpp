@@ -289,6 +289,12 @@ PlanResult make_plan(Config cfg) {
   p.checkpoint_wall = cfg.real("output.checkpoint_wall");
   cs.a_thresh = cfg.real("run.a_thresh");
   cs.v_thresh = cfg.real("run.v_thresh") * (fm.enabled ? p.coeffs.v0 : 1.0);
+  cs.verdict = cfg.text("run.stop_verdict") == "window-mean" ? StopVerdict::kWindowMean : StopVerdict::kInstantaneous;
+  const bool advective = fm.enabled && !fm.still && p.coeffs.v0 > 0.0;
+  cs.stop_window = cfg.real("run.stop_window") / (advective ? p.coeffs.v0 : 1.0);
+  if (cs.stop_window > 0.0 && cs.verdict != StopVerdict::kWindowMean)
+    err.push_back(fmt::format("run.stop_window = {:g}: only with run.stop_verdict = \"window-mean\" (it is \"{}\")",
+                              cfg.real("run.stop_window"), cfg.text("run.stop_verdict")));
   cs.theta = fi.theta;
   cs.profile_dz = cfg.real("output.profile_dz");
   cs.profile_height = cfg.real("output.profile_height");
@@ -367,6 +373,9 @@ std::string resolved_toml(const RunPlan& p, bool with_study) {
     row("turbulence_time_t0", tp.time / p.engine.fluid.u_star, "correlation time of the fluctuations, t0");
   }
   row("v_thresh_abs", p.cessation.v_thresh, "stop threshold on |v|, sqrt(g'D)");
+  if (p.cessation.verdict == StopVerdict::kWindowMean)
+    row("stop_window_t0", p.cessation.stop_window > 0.0 ? p.cessation.stop_window : p.cessation.check_interval,
+        "window of the window-mean stop verdict, t0");
   row("t_run_max", p.cessation.t_max,
       "longest run time max(run.t_max, run.t_max_advective D/v0, run.t_max_collisions τ_c), t0");
   return out;

@@ -34,7 +34,8 @@ CessationRun<D>::CessationRun(Engine<D>& engine, const CessationSettings& s, Ces
       s_(s),
       hooks_(std::move(hooks)),
       profiles_(s.profile_dz, s.profile_height, s.theta),
-      hops_(s.hop_min, s.average_window) {}
+      hops_(s.hop_min, s.average_window),
+      window_(s.stop_window > 0.0 ? s.stop_window : s.check_interval, s.check_interval) {}
 
 template <int D>
 Sample CessationRun<D>::take_sample() {
@@ -46,9 +47,18 @@ Sample CessationRun<D>::take_sample() {
 }
 
 template <int D>
+bool CessationRun<D>::window_stopped() {
+  const Grains<D>& g = e_.grains();
+  return window_.check(
+      e_.time(), g.size(), s_.v_thresh, 0.5 * e_.params().dt, [&](std::size_t i) { return g.id[i]; },
+      [&](std::size_t i) { return e_.continuous_position(i); });
+}
+
+template <int D>
 template <class A>
 void CessationRun<D>::transfer(A& a) {
   a.field("cessation.samples", samples_);
+  if (s_.verdict == StopVerdict::kWindowMean) window_.transfer(a);  // absent from the study's checkpoints
   profiles_.transfer(a);
   hops_.transfer(a, e_.grains().size());
   a.field("cessation.wall_seconds", wall_before_);
@@ -92,10 +102,12 @@ CessationResult CessationRun<D>::run() {
     hooks_.on_checkpoint();
     wall_checkpoint = wall_before_;
   };
+  const bool window_verdict = s_.verdict == StopVerdict::kWindowMean;
   if (!resumed_) {
     if (frame_every) hooks_.on_frame();
     take_sample();
     next_checkpoint_ = checkpoint_every;
+    if (window_verdict) window_stopped();  // keeps the start: the first window begins here
   }
 
   CessationResult r;
@@ -120,7 +132,8 @@ CessationResult CessationRun<D>::run() {
     }
     if (check_now) {
       if (hooks_.on_check) hooks_.on_check(smp, wall());
-      if (smp.a_max < s_.a_thresh && smp.v_max < s_.v_thresh) {
+      const bool stopped = window_verdict ? window_stopped() : smp.a_max < s_.a_thresh && smp.v_max < s_.v_thresh;
+      if (stopped) {
         r.status = RunStatus::kStopped;
         r.t_stop = e_.time();
         if (!sample_now) take_sample();

@@ -1,6 +1,8 @@
 // The cessation (mobile → static) protocol of MODEL.md §6 at constant Θ: run from the
 // lattice start until the bed stops (max |a_i| < a_thresh and max |v_i| < v_thresh,
-// checked every check_interval) or t_max. Reduced units.
+// checked every check_interval) or t_max. Reduced units. Under a fluctuating drive
+// (fluid.turbulence) a packed bed vibrates without moving; the window-mean verdict asks
+// instead that every grain's mean speed over a window be below v_thresh (stop_window.hpp).
 #pragma once
 
 #include <atomic>
@@ -12,8 +14,15 @@
 #include "core/engine.hpp"
 #include "protocol/hops.hpp"
 #include "protocol/observables.hpp"
+#include "protocol/stop_window.hpp"
 
 namespace sedonset {
+
+/// How a check decides that the bed has stopped (run.stop_verdict, MODEL.md §6).
+enum class StopVerdict {
+  kInstantaneous,  ///< the study's: max |a_i| < a_thresh and max |v_i| < v_thresh at the check
+  kWindowMean,     ///< max |X_i(t) − X_i(t − W)| / W < v_thresh, X continuous (stop_window.hpp)
+};
 
 struct CessationSettings {
   double t_max = 1000.0;         ///< t0
@@ -23,6 +32,8 @@ struct CessationSettings {
   double average_window = 0.1;   ///< final fraction of the run averaged for q*, profiles, z_max
   double a_thresh = 0.1;         ///< g'
   double v_thresh = 1e-3;        ///< sqrt(g'D) (absolute; the config gives it in units of v0)
+  StopVerdict verdict = StopVerdict::kInstantaneous;
+  double stop_window = 0.0;      ///< t0, window of the window-mean verdict; 0: one check interval
   double max_overlap = 0.2;      ///< an overlap fraction above this is a numerical blow-up
   double theta = 0.1;            ///< Θ, to normalise the acceleration profile
   double profile_dz = 0.25;      ///< D
@@ -89,6 +100,8 @@ class CessationRun {
   template <class A>
   void transfer(A& a);
   Sample take_sample();
+  /// The window-mean verdict at a check (protocol/stop_window.hpp).
+  bool window_stopped();
   CessationResult finish(CessationResult r);
 
   Engine<D>& e_;
@@ -97,6 +110,7 @@ class CessationRun {
   ProfileAccumulator profiles_;
   HopTracker<D> hops_;
   std::vector<Sample> samples_;
+  StopWindow<D> window_;      ///< the window-mean verdict's kept positions
   double wall_before_ = 0.0;  ///< wall seconds of the sessions before the checkpoint
   long next_checkpoint_ = 0;  ///< step from which a checkpoint by simulated time is due
   bool resumed_ = false;

@@ -89,6 +89,10 @@ void Engine<D>::set_fluid_coefficients(double B1, double B2, double v0, double u
   p_.fluid.B1 = B1;
   p_.fluid.B2 = B2;
   p_.fluid.v0 = v0;
+  // The field's time scale follows u* (an onset ramp); an unchanged u* leaves its clock,
+  // so a run whose u* never changes has the modes' time t exactly.
+  if (u_star > 0.0 && u_star != p_.fluid.u_star && p_.fluid.turbulence.kind == Turbulence::kField && field_u0_ > 0.0)
+    retime_field(u_star);
   if (u_star > 0.0) p_.fluid.u_star = u_star;
   set_grain_fluid_constants();
   refresh_fluid();

@@ -179,7 +179,7 @@ class Engine {
   /// and the field itself.
   const std::vector<Vec<D>>& fluctuations() const { return carried_.u_turb; }
   const FluctuationField<D>& fluctuation_field() const { return field_; }
-  /// Steps between updates of u′ at the grains: T/20, at least one.
+  /// Steps between updates of u′ at the grains: T/20 at the current u*, at least one.
   int fluctuation_interval() const { return turb_interval_; }
 
   /// The whole state that the next step depends on, for checkpoints (core/state_io.hpp):
@@ -393,7 +393,16 @@ class Engine {
   } flow_scale_;
   FluctuationField<D> field_;
   int turb_interval_ = 1;
+  // "field": the modes' time, t_f = s + (t − t_c) u*/u*_0 with (t_c, s) set where an
+  // onset ramp changed u* (state; t_f = t while u* is the plan's), and u*_0 the plan's.
+  struct FieldClock {
+    double t_change = 0.0, s = 0.0, rate = 1.0;
+  } field_clock_;
+  double field_u0_ = 0.0;
+  double field_time() const { return field_clock_.s + (time_ - field_clock_.t_change) * field_clock_.rate; }
+  void retime_field(double u_star);
   std::vector<double> turb_scratch_;  // the modes' cosines and sines, per thread (scratch)
+  std::vector<double> turb_phases_;   // the modes' phases at the last update (scratch)
   double time_ = 0.0;
   long steps_ = 0;
   long sorts_ = 0;

@@ -1,5 +1,6 @@
 // Engine::save and Engine::load: the engine's whole dynamic state as named fields of a
 // checkpoint (core/state_io.hpp, io/checkpoint.hpp), written and read by one template.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -80,8 +81,15 @@ void Engine<D>::transfer(A& a) {
   // The shear velocity, which an onset ramp changes with Θ, where it is used.
   if (p_.fluid.wall || turbulence != Turbulence::kNone) a.field("engine.u_star", p_.fluid.u_star);
   if (turbulence == Turbulence::kStress) a.field("engine.turbulence_y", turb_y_);
+  if (turbulence == Turbulence::kField) {
+    a.field("engine.field_clock", field_clock_);
+    if constexpr (A::kLoading)
+      if (!(field_clock_.rate > 0.0) || !std::isfinite(field_clock_.s)) a.invalid("a field clock that does not run");
+  }
   if constexpr (A::kLoading) {
     set_flow_scale();
+    if (turbulence == Turbulence::kField && p_.fluid.u_star > 0.0)
+      turb_interval_ = field_update_interval(p_.fluid.turbulence.time / p_.fluid.u_star, p_.dt);
     if (turbulence == Turbulence::kField && carried_.u_turb.size() != n) a.invalid("turbulent fluctuations missing");
     if (p_.wet.on && (damping_.values().size() != lists_.contact().pairs() || carried_.floor_gamma.size() != n))
       a.invalid("the wet contacts' damping is not that of the contact list");

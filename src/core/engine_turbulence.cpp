@@ -22,8 +22,19 @@ void Engine<D>::start_turbulence() {
     return;
   }
   field_ = FluctuationField<D>(tp, T, box_.length);
-  turb_interval_ = std::max(1, static_cast<int>(T / (20.0 * p_.dt)));
+  field_u0_ = fl.u_star;
+  field_clock_ = FieldClock{};
+  turb_interval_ = field_update_interval(T, p_.dt);
   refresh_fluctuations();
+}
+
+template <int D>
+void Engine<D>::retime_field(double u_star) {
+  // The modes keep their draws; their frequencies scale with u* from here on, with the
+  // phases continuous: t_f goes on from its value now at the rate u*/u*_0.
+  const double now = field_time();
+  field_clock_ = FieldClock{time_, now, u_star / field_u0_};
+  turb_interval_ = field_update_interval(p_.fluid.turbulence.time / u_star, p_.dt);
 }
 
 template <int D>
@@ -67,7 +78,8 @@ void Engine<D>::refresh_fluctuations() {
   // Inside the bed u′ is damped as the study's mean flow is, by f(φ_i)/f(0).
   const auto f = fl.profile.template curve<D>();
   const double inv_f0 = 1.0 / f(0.0), us = fl.u_star;
-  const std::vector<double> q = field_.phases(time_);
+  std::vector<double>& q = turb_phases_;
+  field_.phases(field_time(), q);
   // One block of grains per thread, each with its own scratch for the modes' terms.
   const std::size_t m = field_.padded();
   turb_scratch_.resize(2 * m * static_cast<std::size_t>(team_));
@@ -88,6 +100,8 @@ template void Engine<2>::advance_turbulence();
 template void Engine<3>::advance_turbulence();
 template void Engine<2>::set_flow_scale();
 template void Engine<3>::set_flow_scale();
+template void Engine<2>::retime_field(double);
+template void Engine<3>::retime_field(double);
 template void Engine<2>::refresh_fluctuations();
 template void Engine<3>::refresh_fluctuations();
 

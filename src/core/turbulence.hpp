@@ -9,6 +9,7 @@
 //    (FluctuationField).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -82,6 +83,9 @@ void fluctuation_phases(const double* const* k, int dim, const double* q, std::s
 /// normal law; close to it when L_box ≫ L). Lengths in D, times in t0, velocities in u*.
 /// A time enters through the modes' phases q_n = (ω_n t mod 2π) − ψ_n (phases()), taken
 /// once per update for every grain.
+/// Steps between updates of a field at the grains: T/20, at least one.
+inline int field_update_interval(double T, double dt) { return std::max(1, static_cast<int>(T / (20.0 * dt))); }
+
 template <int D>
 class FluctuationField {
  public:
@@ -113,10 +117,15 @@ class FluctuationField {
     az1_ = p.sigma_w;
   }
 
-  /// q_n = (ω_n t mod 2π) − ψ_n, padded with zeros: the phases of time t.
-  std::vector<double> phases(double t) const {
-    std::vector<double> q(k_[0].size(), 0.0);
+  /// q_n = (ω_n t mod 2π) − ψ_n, padded with zeros: the phases of time t, into q (no
+  /// allocation once q has the padded length).
+  void phases(double t, std::vector<double>& q) const {
+    q.assign(k_[0].size(), 0.0);
     for (std::size_t n = 0; n < m_; ++n) q[n] = std::fmod(omega_[n] * t, 2.0 * kPi) - psi_[n];
+  }
+  std::vector<double> phases(double t) const {
+    std::vector<double> q;
+    phases(t, q);
     return q;
   }
 

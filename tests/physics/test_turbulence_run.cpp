@@ -9,6 +9,8 @@
 #include <string>
 
 #include "core/state_hash.hpp"
+#include "core/state_io.hpp"
+#include "core/turbulence.hpp"
 #include "fluid/wall_law.hpp"
 #include "helpers.hpp"
 #include "high_grain.hpp"
@@ -95,6 +97,45 @@ TEST(TurbulenceRun, TheFieldAddsItsVelocityToTheDrag) {
     const Vec<3> now = e.fluctuation_field().velocity(e.grains().x[i], e.time()) * (us * f(e.grains().phi[i]) / f(0.0));
     for (int a = 0; a < 3; ++a) EXPECT_NEAR(e.fluctuations()[i][a], now[a], 1e-12);
   }
+}
+
+TEST(TurbulenceRun, TheFieldsTimeScaleFollowsAnOnsetRampsShearVelocity) {
+  // An onset ramp raises Θ, and with it u*: the field's frequencies scale with u* from
+  // there on, its phases continuous. With u* doubled at t_1 the modes' time is
+  // t_f = t_1 + 2 (t − t_1), the update interval halves, and a saved and loaded engine goes
+  // on with the same bits.
+  const RunPlan p = testkit::plan_with(kTurbulenceBed, {"fluid.turbulence=\"field\""});
+  Engine<3> e = with_high_grain(p, 14.0);
+  const std::size_t i = e.grains().size() - 1;
+  const auto f = p.engine.fluid.profile.curve<3>();
+  const int before = e.fluctuation_interval();
+  for (int s = 0; s < 2 * before; ++s) e.step();
+  const double t1 = e.time(), us0 = p.engine.fluid.u_star, us1 = 2.0 * us0;
+  const Vec<3> at_t1 = e.fluctuations()[i];
+  e.set_fluid_coefficients(p.coeffs.B1, p.coeffs.B2, p.coeffs.v0, us1);
+  EXPECT_EQ(e.fluctuation_interval(), field_update_interval(p.engine.fluid.turbulence.time / us1, p.engine.dt));
+  EXPECT_LE(std::abs(2 * e.fluctuation_interval() - before), 1);
+  for (int a = 0; a < 3; ++a) EXPECT_EQ(e.fluctuations()[i][a], at_t1[a]);  // nothing jumps at t_1
+  Engine<3> twin = e;
+  for (int updates = 0; updates < 3;) {  // compared right after each update
+    e.step();
+    if (e.steps() % e.fluctuation_interval() != 0) continue;
+    ++updates;
+    const double tf = t1 + 2.0 * (e.time() - t1);
+    const Vec<3> want = e.fluctuation_field().velocity(e.grains().x[i], tf) * (us1 * f(e.grains().phi[i]) / f(0.0));
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(e.fluctuations()[i][a], want[a], 1e-12 * (1.0 + std::abs(want[a])));
+  }
+  // The clock travels in the state: the twin, saved and loaded into an engine of the
+  // plan (built at u*_0), makes the same steps as e did.
+  StateWriter w;
+  twin.save(w);
+  Engine<3> loaded = with_high_grain(p, 14.0);
+  StateReader r(w.bytes(), "twin");
+  loaded.load(r);
+  r.finish();
+  EXPECT_EQ(loaded.fluctuation_interval(), e.fluctuation_interval());
+  while (loaded.steps() < e.steps()) loaded.step();
+  EXPECT_EQ(hex64(state_hash(loaded.grains())), hex64(state_hash(e.grains())));
 }
 
 TEST(TurbulenceRun, OneAndTwoThreadsGiveTheSameBits) {

@@ -124,7 +124,7 @@ add_custom_command(
   DEPENDS ${SEDONSET_PLOTS_PY} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
   COMMENT "Embedding the plot package")
 set(SEDONSET_STUDY_SOURCES src/study/run_task.cpp src/study/executor.cpp src/study/study_runner.cpp
-    src/study/levels.cpp src/study/plots.cpp src/study/threshold_study.cpp src/study/onset_study.cpp
+    src/study/levels.cpp src/study/plots.cpp src/study/threshold_study.cpp src/study/threshold_hazard.cpp src/study/onset_study.cpp
     src/study/comparison_studies.cpp src/study/vary.cpp src/study/plateau_study.cpp src/study/study_setup.cpp ${SEDONSET_PLOTS_CPP})
 if(SEDONSET_MPI)
   if(NOT MPI_CXX_FOUND)

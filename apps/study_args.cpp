@@ -30,6 +30,7 @@ std::vector<ListOption> list_options(StudyArgs& a) {
   };
   reals("study.re_stars", a.re_star);
   reals("study.thetas", a.theta);
+  reals("study.observation_times", a.observation_times);
   reals("study.mu", a.mu);
   texts("study.materials", a.materials);
   texts("study.vary", a.vary);
@@ -114,6 +115,11 @@ void add_study_options(CLI::App* cmd, StudyArgs& a, const std::string& kind) {
         ->check(CLI::Range(1e-3, 1.0));
     cmd->add_option("--fit-levels", a.fit_levels, "extra levels each side of the bracket for the fits of Θc")
         ->check(CLI::Range(0, 20));
+    cmd->add_option("--observation-time", a.observation_times,
+                    "observation times T in t0, comma-separated: threshold.csv adds Θc(T) under the fitted arrest "
+                    "hazard (study.observation_times)")
+        ->delimiter(',')
+        ->allow_extra_args(false);
   }
   cmd->add_option("--jobs", a.jobs, "runs at once (default: every core; 1 per rank under mpirun)")
       ->check(CLI::Range(1, 4096));

@@ -16,7 +16,7 @@ namespace sedonset {
 struct StudyArgs {
   std::string config;
   std::vector<std::string> set;
-  std::vector<double> re_star, theta, mu;
+  std::vector<double> re_star, theta, mu, observation_times;
   std::vector<std::string> materials;
   std::vector<std::string> vary;           // threshold: KEY=v1,v2,… (repeatable; the cartesian product)
   std::vector<std::string> cessation_set;  // hysteresis: KEY=VALUE for the cessation searches alone

@@ -307,6 +307,10 @@ const std::vector<KeySpec>& schema() {
       choice("study.blowup", "mobile", {"mobile", "error"},
              "a run that blew up (contacts too soft for its grains' speed) is in motion and votes \"moving\" "
              "(mobile), or does not vote and a level whose every member blew up stops the study (error)"),
+      real1("study.hazard_range", 0.5, 0.0, 100.0, true, false, "",
+            "the arrest hazard of threshold.csv is fitted to the levels within a factor 1 + this of the search's Θc"),
+      real1("study.arrest_delay", 0.0, 0.0, 1e12, false, false, "t0",
+            "settling delay t_d of the arrest hazard: the time at risk counts from t_d on (MODEL.md §8)"),
       real1("study.tol", 0.05, 1e-3, 1.0, false, false, "",
             "relative bracket width Θ_hi/Θ_lo − 1 at which bisection stops"),
       real1("study.theta_lo", 0.05, 0.0, 100.0, true, false, "", "first guess of a static Θ (bracket start)"),
@@ -336,6 +340,9 @@ const std::vector<KeySpec>& schema() {
            "the Re* values of a study (--re-star; absent: re_star_points log-spaced from re_star_min to "
            "re_star_max; plateaus 0.1 and 100; onset fluid.re_star)"),
       list("study.thetas", Kind::kRealList, 0.0, 100.0, true, "", "the Θ values of `sweep` (--theta)"),
+      list("study.observation_times", Kind::kRealList, 0.0, 1e12, true, "t0",
+           "observation times T of threshold studies: threshold.csv gives Θc(T), the Θ at which half the beds "
+           "still move after T, under the fitted arrest hazard (--observation-time; MODEL.md §8)"),
       list("study.mu", Kind::kRealList, 0.0, 100.0, false, "",
            "plateaus: Cundall–Strack μ values (--mu; absent, with no materials: 1e-4, 0.01, 0.1, 0.3, 1, 5)"),
       list("study.materials", Kind::kTextList, 0, 0, false, "",

@@ -141,6 +141,13 @@ StudySetup setup_study(StudyKind k, const Config& c, const StudySource& src, std
   o.early_verdict = c.flag("study.early_verdict");
   o.search = search_settings(c);
   o.base_seed = seed;
+  o.hazard.range = c.real("study.hazard_range");
+  o.hazard.delay = c.real("study.arrest_delay");
+  o.hazard.times = sorted_unique(reals_or(c, "study.observation_times", {}));
+  for (double t : o.hazard.times)
+    if (!(t > o.hazard.delay))
+      errors.push_back(
+          fmt::format("study.observation_times: {:g} t0 is not after study.arrest_delay = {:g} t0", t, o.hazard.delay));
   for (const std::string& e : validate(o.search)) errors.push_back(e);
   // Each kind below runs one search per (group, Re*): the groups' labels and overrides.
   auto add_group = [&](const std::string& label, const std::vector<std::string>& overrides) {

@@ -168,10 +168,14 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
   std::string csv = runner.group_header() +
                     "re_star,re_star_study,re_star_stokes,theta_c,theta_lo,theta_hi,state,members,levels,runs,"
                     "theta_c_flux,theta_c_flux_err,beta_flux,theta_c_tstop,theta_c_tstop_err,gamma_tstop,t_stop0,"
-                    "failed_lo,failed_hi\n";
-  out << fmt::format("{}{:>9} {:>9} {:>21} {:>11} {:>5} {:>18} {:>18} {:>9}\n",
+                    "failed_lo,failed_hi" +
+                    hazard_csv_header(opt.hazard.times) + "\n";
+  // Each Θc is the threshold at an observation time, the runs' length at Θc (MODEL.md §8):
+  // the table says which.
+  out << fmt::format("{}{:>9} {:>9} {:>21} {:>11} {:>5} {:>22} {:>18} {:>18} {:>9}\n",
                      grouped ? fmt::format("{:<18}", "group") : "", "Re*", "Θc", "bracket", "state", "runs",
-                     "Θc (q → 0 fit)", "Θc (t_s fit)", "blown up");
+                     "observed for (at Θc)", "Θc (q → 0 fit)", "Θc (t_s fit)", "blown up");
+  std::string hazard_table;
   int bracket_failed = 0;
   for (std::size_t gi = 0; gi < groups.size(); ++gi) {
     const Group& g = groups[gi];
@@ -196,6 +200,21 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
     }());
     if (pr.plan) re_study = pr.plan->coeffs.re_star_study, re_stokes = pr.plan->coeffs.re_star_stokes;
     const double lo = g.search.theta_lo(), hi = g.search.theta_hi();
+    // The run length at Θc: the observation time the study's Θc belongs to.
+    double cap = NAN, cap_advective = NAN;
+    if (const double tc = g.search.theta_c(); pr.plan && tc > 0.0) {
+      std::vector<std::string> o = in.overrides;
+      if (grouped) o.insert(o.end(), opt.overrides[gi].begin(), opt.overrides[gi].end());
+      o.push_back(fmt::format("fluid.re_star={:.17g}", g.re_star));
+      o.push_back(fmt::format("fluid.theta={:.17g}", tc));
+      if (PlanResult at = plan_from_text(in.config_text, in.source, o); at.plan) {
+        cap = at.plan->cessation.t_max;
+        if (at.plan->engine.fluid.enabled && at.plan->coeffs.v0 > 0.0) cap_advective = cap * at.plan->coeffs.v0;
+      }
+    }
+    std::vector<HazardLevel> hl;
+    for (const Level& l : g.levels) hl.push_back({l.theta, &l.members});
+    const ThresholdHazard hz = threshold_hazard(hl, g.search.theta_c(), cap, cap_advective, opt.hazard);
     // Blown-up members of the two levels of the final bracket: Θc rests on these levels,
     // so a blown-up member there means the verdict leaned on contacts too soft for the
     // impacts (none is the goal; VALIDATION.md and docs/USAGE.md "Blow-ups").
@@ -216,16 +235,23 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
                        fq.ok ? csv_number(fq.exponent) : "", ft.ok ? csv_number(ft.theta_c) : "",
                        ft.ok ? csv_number(ft.theta_c_err) : "", ft.ok ? csv_number(ft.exponent) : "",
                        ft.ok ? csv_number(ft.offset) : "", failed_lo, failed_hi);
+    csv.insert(csv.size() - 1, hazard_csv_cells(hz));  // before the line's end
     auto fit_text = [](const PowerFit& f) {
       return f.ok ? fmt::format("{:.4g} ± {:.2g}", f.theta_c, f.theta_c_err) : std::string("–");
     };
     if (grouped) out << fmt::format("{:<18}", opt.labels[gi]);
+    const std::string observed = !std::isfinite(cap) ? "–"
+                                 : std::isfinite(cap_advective)
+                                     ? fmt::format("{:.4g} t0 = {:.3g} D/v0", cap, cap_advective)
+                                     : fmt::format("{:.4g} t0", cap);
     out << fmt::format(
-        "{:>9.4g} {:>9.4g} {:>21} {:>11} {:>5} {:>18} {:>18} {:>9}\n", g.re_star, g.search.theta_c(),
+        "{:>9.4g} {:>9.4g} {:>21} {:>11} {:>5} {:>22} {:>18} {:>18} {:>9}\n", g.re_star, g.search.theta_c(),
         fmt::format("[{}, {}]", lo > 0 ? fmt::format("{:.4g}", lo) : "–", hi > 0 ? fmt::format("{:.4g}", hi) : "–"),
-        to_string(g.search.state()), runs, fit_text(fq), fit_text(ft),
+        to_string(g.search.state()), runs, observed, fit_text(fq), fit_text(ft),
         fmt::format("{}/{}", failed_lo.empty() ? "–" : failed_lo, failed_hi.empty() ? "–" : failed_hi));
+    hazard_table += hazard_line(grouped ? opt.labels[gi] : "", g.re_star, hz, opt.hazard.times);
   }
+  out << hazard_table;
   if (bracket_failed > 0)
     out << fmt::format(
         "note: {} member{} of the final brackets' levels blew up (column \"blown up\", lower/upper level; counted "

@@ -13,6 +13,7 @@
 #include "study/executor.hpp"
 #include "study/levels.hpp"
 #include "study/study_runner.hpp"
+#include "study/threshold_hazard.hpp"
 
 namespace sedonset {
 
@@ -35,6 +36,7 @@ struct ThresholdOptions {
   bool early_verdict = false;
   SearchSettings search;
   std::uint64_t base_seed = 1;
+  HazardSettings hazard;  ///< threshold.csv's arrest-hazard columns (study.observation_times, …)
 };
 
 struct SweepOptions {

@@ -467,8 +467,8 @@ TEST(Study, BlownUpRunsCountAsMovingAndTheBracketSaysSo) {
   // re_star,theta,members,moving,stopped,failed,fraction_moving,mobile: Θ = 0.3 all blew up, mobile.
   EXPECT_NE(levels.find("10,0.3,3,0,0,3,1,true"), std::string::npos) << levels;
   const std::string th = read_file(dir / "mobile" / "threshold.csv");
-  EXPECT_NE(th.find(",failed_lo,failed_hi\n"), std::string::npos) << th;
-  EXPECT_NE(th.find(",bracketed,3,5,15,,,,,,,,0,1\n"), std::string::npos) << th;
+  EXPECT_NE(th.find(",failed_lo,failed_hi,t_cap,"), std::string::npos) << th;
+  EXPECT_NE(th.find(",bracketed,3,5,15,,,,,,,,0,1,"), std::string::npos) << th;
   EXPECT_NE(r.out.find("1 member of the final brackets' levels blew up"), std::string::npos) << r.out;
   EXPECT_NE(read_file(dir / "mobile" / "study.json").find("\"blowup\": \"mobile\""), std::string::npos);
   // A blown-up run's summary says where, how fast, and what K would hold the impact.
@@ -488,6 +488,33 @@ TEST(Study, BlownUpRunsCountAsMovingAndTheBracketSaysSo) {
   EXPECT_EQ(e.code, 2);
   EXPECT_NE(e.err.find("every run at Re* = 10, Θ = 0.3 blew up"), std::string::npos) << e.err;
   EXPECT_NE(e.err.find("study.blowup = \"mobile\""), std::string::npos) << e.err;
+}
+
+TEST(Study, ThresholdSaysWhatObservationTimeItsValuesBelongTo) {
+  // Θc is the threshold at the runs' length (MODEL.md §8): the table and threshold.csv
+  // give it (t_max = 40 t0 here, above the advective floor's 0), the arrest hazard's
+  // state, and Θc(T) for each --observation-time, which lands in config.toml.
+  const auto dir = testkit::temp_dir("study_observation_time");
+  const auto cfg = tiny_config(dir);
+  const auto r = cli({"threshold", cfg.string(), "--re-star", "10", "--observation-time", "80,20", "--out",
+                      (dir / "s").string(), "--no-plot", "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("observed for (at Θc)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" 40 t0 = "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("arrest hazard, Re* = 10: "), std::string::npos) << r.out;
+  std::istringstream th(read_file(dir / "s" / "threshold.csv"));
+  std::string header, row;
+  std::getline(th, header), std::getline(th, row);
+  EXPECT_NE(header.find(",theta_c_cap,theta_c_cap_err,theta_c_at_20t0,theta_c_at_20t0_err,theta_c_at_80t0,"),
+            std::string::npos)
+      << header;
+  EXPECT_EQ(std::count(row.begin(), row.end(), ','), std::count(header.begin(), header.end(), ','));
+  EXPECT_NE(row.find(",40,"), std::string::npos) << row;  // t_cap
+  EXPECT_NE(read_file(dir / "s" / "config.toml").find("observation_times = [80.0, 20.0]"), std::string::npos);
+  const auto bad = cli({"threshold", cfg.string(), "--re-star", "10", "--observation-time", "0", "--out",
+                        (dir / "bad").string(), "--no-plot", "--quiet"});
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.err.find("study.observation_times"), std::string::npos) << bad.err;
 }
 
 TEST(Study, TheStudyFoldersConfigReproducesTheStudy) {

@@ -25,12 +25,13 @@ Command plot_command() {
           [pa](CLI::App& c) {
             c.add_option(
                  "kind", pa->kind,
-                 "shields, sweep, plateaus, weibull, lift, hysteresis, profiles (a study folder), bed (a "
+                 "shields, hazard (Θc at observation times), sweep, plateaus, weibull, lift, hysteresis, profiles (a "
+                 "study folder), bed (a "
                  "final.xyz) or movie (a run folder with trajectory.xyz: movie.mp4 with ffmpeg, else movie.gif, "
                  "and movie-strip.png)")
                 ->required()
-                ->check(CLI::IsMember(
-                    {"shields", "sweep", "bed", "plateaus", "weibull", "lift", "hysteresis", "profiles", "movie"}));
+                ->check(CLI::IsMember({"shields", "hazard", "sweep", "bed", "plateaus", "weibull", "lift", "hysteresis",
+                                       "profiles", "movie"}));
             c.add_option("dir", pa->dir, "the study folder, or for bed the .xyz file (writes bed.png beside it)")
                 ->required()
                 ->check(CLI::ExistingPath);

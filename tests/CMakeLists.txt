@@ -94,6 +94,10 @@ if(SEDONSET_PYTHON)
            COMMAND ${SEDONSET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_flux_bursts.py
                    ${PROJECT_SOURCE_DIR}/bench/validation)
   set_tests_properties(Bench.FluxBurstsCounted PROPERTIES LABELS unit)
+  # python/sedonset_plots/hazard.py (Θc at observation times, the per-level rates).
+  add_test(NAME Plots.HazardRatesAndFigure
+           COMMAND ${SEDONSET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plots/test_hazard_plot.py ${PROJECT_SOURCE_DIR}/python)
+  set_tests_properties(Plots.HazardRatesAndFigure PROPERTIES LABELS unit)
   # The docs: every path they cite exists, and PERFORMANCE.md's tables are their records'.
   add_test(NAME Docs.EveryCitedPathExists COMMAND ${SEDONSET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_doc_paths.py
                                                   ${PROJECT_SOURCE_DIR})

@@ -2,6 +2,9 @@
 
     python3 -m sedonset_plots shields DIR [--convention study|stokes]
         DIR/threshold.csv + DIR/shields_fits.csv -> DIR/shields.png, DIR/shields.svg
+    python3 -m sedonset_plots hazard DIR
+        DIR/threshold.csv, runs.csv -> DIR/hazard.png, .svg: Θc(Re*) at each observation
+        time under the fitted arrest hazard, and λ(Θ) per Re* with its fit
     python3 -m sedonset_plots sweep DIR
         DIR/sweep.csv -> DIR/sweep.png, DIR/sweep.svg
     python3 -m sedonset_plots plateaus DIR
@@ -35,6 +38,7 @@ import os
 import sys
 
 from .bed import plot_bed, plot_movie
+from .hazard import plot_hazard
 from .shields import plot_shields, plot_sweep
 from .studies import plot_hysteresis, plot_lift, plot_plateaus, plot_profiles
 from .weibull import plot_weibull
@@ -42,8 +46,8 @@ from .weibull import plot_weibull
 
 def main(argv):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("kind", choices=["shields", "sweep", "bed", "plateaus", "weibull", "lift", "hysteresis",
-                                    "profiles", "movie"])
+    p.add_argument("kind", choices=["shields", "hazard", "sweep", "bed", "plateaus", "weibull", "lift",
+                                    "hysteresis", "profiles", "movie"])
     p.add_argument("dir")
     p.add_argument("stem", nargs="?", default=None)
     p.add_argument("--convention", choices=["study", "stokes"], default="study")
@@ -53,6 +57,8 @@ def main(argv):
         plot_bed(a.dir, a.stem or os.path.splitext(a.dir)[0])
     elif a.kind == "movie":
         plot_movie(a.dir)
+    elif a.kind == "hazard":
+        plot_hazard(a.dir)
     elif a.kind == "plateaus":
         plot_plateaus(a.dir)
     elif a.kind == "weibull":

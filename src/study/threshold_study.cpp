@@ -274,6 +274,8 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
     }();
     if (draw_plot("shields", in.out, "--convention " + conv, log))
       out << fmt::format("plot: {}\n", (in.out / "shields.png").string());
+    if (!grouped && draw_plot("hazard", in.out, "", log))
+      out << fmt::format("plot: {}\n", (in.out / "hazard.png").string());
   }
   return 0;
 }

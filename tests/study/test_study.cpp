@@ -143,11 +143,15 @@ TEST(Study, ThresholdPlotFilesAreProduced) {
   const auto cfg = tiny_config(dir).string();
   const auto r = cli({"threshold", cfg, "--re-star", "10", "--tol", "0.6", "--out", (dir / "t").string(), "--quiet"});
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* f : {"shields.png", "shields.svg"}) EXPECT_GT(std::filesystem::file_size(dir / "t" / f), 1000u) << f;
+  for (const char* f : {"shields.png", "shields.svg", "hazard.png", "hazard.svg"})
+    EXPECT_GT(std::filesystem::file_size(dir / "t" / f), 1000u) << f;
   // Redrawing from the CSV files alone works too.
-  std::filesystem::remove(dir / "t" / "shields.png");
-  EXPECT_EQ(cli({"plot", "shields", (dir / "t").string()}).code, 0);
-  EXPECT_GT(std::filesystem::file_size(dir / "t" / "shields.png"), 1000u);
+  for (const char* kind : {"shields", "hazard"}) {
+    const auto png = dir / "t" / (std::string(kind) + ".png");
+    std::filesystem::remove(png);
+    EXPECT_EQ(cli({"plot", kind, (dir / "t").string()}).code, 0) << kind;
+    EXPECT_GT(std::filesystem::file_size(png), 1000u) << kind;
+  }
 }
 
 TEST(Study, BadStudyInputIsAClearError) {

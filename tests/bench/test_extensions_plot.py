@@ -1,6 +1,6 @@
 """bench/validation/extensions_plot.py on synthetic curves whose summary is worked out by
-hand: a curve with a minimum (a point whose bracket lies below both neighbours'), one
-without, and a point that is not bracketed (left out), and the figures it writes.
+hand: a curve with a minimum (its lowest point with a point on each side whose bracket
+lies wholly above it), a broad one (two low points whose brackets overlap), two without, and a point that is not bracketed (left out), and the figures it writes.
 
     python3 tests/bench/test_extensions_plot.py BENCH_DIR
 """
@@ -19,6 +19,13 @@ ROWS = [
     # a curve with a minimum at Re* = 30 of 0.03, 0.6 × its 0.05 at Re* = 300
     ("field turbulence", 3, 0.11), ("field turbulence", 10, 0.06), ("field turbulence", 30, 0.03),
     ("field turbulence", 100, 0.045), ("field turbulence", 300, 0.05),
+    # a broad minimum: the two lowest points' brackets overlap (0.0400 ± 3 % and 0.0390 ±
+    # 3 %), so neither lies below both neighbours; the lowest, at Re* = 30, is still a
+    # minimum: Re* = 3 and Re* = 100 lie wholly above it. 0.0390/0.052 = 0.75.
+    ("all together", 3, 0.22), ("all together", 10, 0.040), ("all together", 30, 0.039),
+    ("all together", 100, 0.050), ("all together", 300, 0.052),
+    # lowest at the end: no minimum, however the points fall
+    ("restitution by St", 3, 0.22), ("restitution by St", 30, 0.20), ("restitution by St", 300, 0.05),
 ]
 
 
@@ -46,6 +53,8 @@ class ExtensionsPlot(unittest.TestCase):
         self.assertIn("| base | 0.235 (Re* = 3) | none | 0.048 (Re* = 300) | above 0.12 ± 0.03 |", text)
         self.assertIn("at Re* = 30: Θc = 0.03, 0.60 × the value at Re* = 300", rows["field turbulence"])
         self.assertIn("within 0.12 ± 0.03", rows["field turbulence"])
+        self.assertIn("at Re* = 30: Θc = 0.039, 0.75 × the value at Re* = 300", rows["all together"])
+        self.assertIn("| none |", rows["restitution by St"])
         self.assertNotIn("wall profile", rows)  # its only point is not bracketed
         for key in ("profile", "restitution", "stress", "field", "all"):
             self.assertTrue(os.path.getsize(os.path.join(out, f"extensions-{key}.png")) > 1000, key)

@@ -1,7 +1,9 @@
 """The threshold at a stated observation time (MODEL.md §8, "The arrest hazard").
 
 Left: Θc(Re*) of the search (at its runs' length, bracket as error bar), Θc(T) at that
-length under the fitted hazard, and Θc(T) at each observation time of threshold.csv. On
+length under the fitted hazard, and Θc(T) at each observation time of threshold.csv
+(open markers: T beyond the runs' length, an extrapolation of the law in time, which
+VALIDATION.md §a found to hold on the viscous plateau and not on the turbulent one). On
 the viscous plateau the curves fan out with T; where no hazard could be fitted there is
 no point (nothing is extrapolated). Right: per Re* with a fit, each level's rate at the
 fitted shape k, λ_l = (arrests / Σ τ^k)^(1/k) over its members' times at risk τ = t − t_d
@@ -85,13 +87,20 @@ def plot_hazard(out_dir):
     if ok.any():
         ax.errorbar(re[ok], cap[ok], yerr=cap_err[ok], fmt="o--", color="0.45", capsize=3, ms=4,
                     label="hazard, at the runs' length")
+    t_cap = np.array([num(r, "t_cap") for r in rows])
     for j, (t, key) in enumerate(times):
         v = np.array([num(r, key) for r in rows])
         e = np.array([num(r, key + "_err") for r in rows])
         ok = np.isfinite(v)
+        col = plt.cm.plasma(0.15 + 0.7 * j / max(1, len(times) - 1))
         if ok.any():
-            ax.errorbar(re[ok], v[ok], yerr=e[ok], fmt="o-", color=plt.cm.plasma(0.15 + 0.7 * j / max(1, len(times) - 1)),
-                        capsize=3, ms=4, label=f"hazard, T = {t:g} t0")
+            ax.plot(re[ok], v[ok], "-", color=col, lw=1, label=f"hazard, T = {t:g} t0")
+            # Filled: T within the runs' length; open: beyond it, an extrapolation in time.
+            for inside in (True, False):
+                sel = ok & ((t <= t_cap) == inside)
+                if sel.any():
+                    ax.errorbar(re[sel], v[sel], yerr=e[sel], fmt="o", color=col, capsize=3, ms=4,
+                                mfc=col if inside else "white")
     ax.set_xscale("log")
     ax.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
     ax.set_xlabel("Re*")

@@ -63,7 +63,10 @@ std::string hazard_line(const std::string& label, double re_star, const Threshol
                                   : fmt::format("Θc({:.4g} t0): –", t);
   };
   line += fmt::format("; {} (the cap)", at(h.cap, h.at_cap));
-  for (std::size_t j = 0; j < times.size() && j < h.at.size(); ++j) line += fmt::format(", {}", at(times[j], h.at[j]));
+  // Beyond the runs' length Θc(T) extrapolates the law in time: it held on the viscous
+  // plateau and failed on the turbulent one (MODEL.md §8), so the line says which.
+  for (std::size_t j = 0; j < times.size() && j < h.at.size(); ++j)
+    line += fmt::format(", {}{}", at(times[j], h.at[j]), times[j] > h.cap ? " (extrapolated)" : "");
   line += '\n';
   return line;
 }

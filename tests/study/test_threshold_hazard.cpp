@@ -3,6 +3,7 @@
 // only (blown-up ones left out, stopped ones arrests at t_s, moving ones censored at
 // t_end), gives Θc(T) at the cap and at each observation time as theta_at_time does,
 // says why when there is no fit, and its CSV cells match its header.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -82,6 +83,16 @@ TEST(ThresholdHazard, FitsTheLevelsNearThetaCAndGivesThetaCAtEachTime) {
   const double exact = (13.8 + std::log(500.0) - std::log(std::log(2.0)) / 1.5) / 80.0;
   EXPECT_NEAR(h.at_cap.theta, exact, 4.0 * h.at_cap.se);
   EXPECT_EQ(h.state(), h.fit.rejected ? "rejected" : "fitted");
+  // The printed line marks the times beyond the runs' length as extrapolated.
+  const std::string line = hazard_line("", 3.0, h, s.times);
+  EXPECT_NE(line.find("Θc(200 t0) = "), std::string::npos) << line;
+  EXPECT_EQ(line.find("Θc(200 t0) = " + fmt::format("{:.4g}", h.at[0].theta) + " ± " +
+                      fmt::format("{:.2g}", h.at[0].se) + " (extrapolated)"),
+            std::string::npos)
+      << line;
+  EXPECT_NE(line.find(fmt::format("Θc(2000 t0) = {:.4g} ± {:.2g} (extrapolated)", h.at[1].theta, h.at[1].se)),
+            std::string::npos)
+      << line;
   const std::string header = hazard_csv_header(s.times), row = hazard_csv_cells(h);
   EXPECT_NE(header.find(",theta_c_at_200t0,theta_c_at_200t0_err,theta_c_at_2000t0,"), std::string::npos) << header;
   EXPECT_EQ(cells(row), cells(header));

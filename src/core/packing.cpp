@@ -199,11 +199,17 @@ void probe_packing(Grains<D>& g, const NeighborLists<D>& nl, double d_large, boo
   bool done = false;
   double* partner = nullptr;
   if constexpr (M != PhiMode::kCentres) {
-    if (!lift && kernel == PhiKernel::kVector) {
+    if (kernel == PhiKernel::kVector) {
       ProbeRows rows{g.x.data()->c, g.diameter.data(),  g.volume.data(),   list.start.data(),
                      list.j.data(), list.mirror.data(), list.image.data(), nl.shift(0).c,
                      d_large,       g.phi.data(),       scratch.phi.data()};
       rows.own_pair = keep ? scratch.own_pair.data() : nullptr;
+      if (lift) {  // parked in the outputs until pass 2, as in pass1_scalar
+        rows.own_below = g.lift.data(), rows.own_above = scratch.own_above.data();
+        rows.cov_below = scratch.below.data(), rows.cov_above = scratch.above.data();
+        if (keep)
+          rows.own_pair_below = scratch.own_pair_below.data(), rows.own_pair_above = scratch.own_pair_above.data();
+      }
       // One thread, no terms kept per pair: the partner sums straight on (the same bits:
       // a grain's slots are its partners' pairs in pair order, and both sums start at 0).
       if (T == 1 && !keep) {
@@ -242,7 +248,7 @@ void probe_packing_moved(Grains<D>& g, const NeighborLists<D>& nl, double d_larg
   // The vector kernel where it applies (as in probe_packing): it computes the selected
   // pairs only, and this pass just marks them.
   bool vector = false;
-  if constexpr (M != PhiMode::kCentres) vector = !lift && kernel == PhiKernel::kVector;
+  if constexpr (M != PhiMode::kCentres) vector = kernel == PhiKernel::kVector;
   parallel_for(T, n, [&](std::size_t i) {
     const unsigned char mi = moved[i];
     unsigned char fresh = mi;
@@ -263,6 +269,10 @@ void probe_packing_moved(Grains<D>& g, const NeighborLists<D>& nl, double d_larg
                    s.phi.data()};
     rows.moved = moved;
     rows.own_pair = s.own_pair.data();
+    if (lift) {
+      rows.cov_below = s.below.data(), rows.cov_above = s.above.data();
+      rows.own_pair_below = s.own_pair_below.data(), rows.own_pair_above = s.own_pair_above.data();
+    }
     partner_data(g, list, s, T);
     rows.pair_rj = s.pair_rj.data(), rows.pair_vj = s.pair_vj.data();
     parallel_for(T, static_cast<std::size_t>(T), [&](std::size_t t) {

@@ -55,8 +55,8 @@ inline double slot_sum(const double* v, std::uint32_t b, std::uint32_t e) {
   return s;
 }
 
-/// Which code runs the probe pass: the vector kernel (core/probe_simd.hpp: 3D, local or
-/// others, without lift; every other case runs the scalar pass) or the scalar reference
+/// Which code runs the probe pass: the vector kernel (core/probe_simd.hpp: 3D and 2D,
+/// local or others, with or without lift; centres runs the scalar pass) or the scalar reference
 /// always. Both give the same bits; the choice exists for tests and benchmarks.
 enum class PhiKernel { kVector, kScalar };
 

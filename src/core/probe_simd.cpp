@@ -72,9 +72,30 @@ HWY_INLINE V BallLens(V r1, V r2, V d, V inv12d) {
   return hn::Mul(hn::Mul(t, u), inv12d);
 }
 
+/// geometry::overlap<Dim>(r1, r2, d), lane by lane: 0 out of reach, the smaller body
+/// when one holds the other, else the lens (the same operations in the same order).
+template <int Dim, class V>
+HWY_INLINE V Overlap(V r1, V r2, V d) {
+  using D = hn::DFromV<V>;
+  const D df;
+  const auto out = hn::Ge(d, hn::Add(r1, r2));
+  const auto holds = hn::Le(d, hn::Abs(hn::Sub(r1, r2)));
+  const V rmin = hn::Min(r1, r2);
+  V whole, lens;
+  if constexpr (Dim == 3) {
+    whole = hn::Mul(hn::Mul(hn::Mul(hn::Set(df, 4.0 / 3.0 * kPi), rmin), rmin), rmin);
+    lens = BallLens(r1, r2, d, hn::Div(hn::Set(df, 1.0), hn::Mul(hn::Set(df, 12.0), d)));
+  } else {
+    whole = hn::Mul(hn::Mul(hn::Set(df, kPi), rmin), rmin);
+    lens = DiskLens(r1, r2, d);
+  }
+  return hn::IfThenElse(out, hn::Zero(df), hn::IfThenElse(holds, whole, lens));
+}
+
 /// Pass 1 over grains [b, e) in Dim dimensions (x and shift with Dim entries per grain
-/// and per image code), with the lens of that dimension.
-template <int Dim>
+/// and per image code), with the lens of that dimension; Lift: with the shifted probes'
+/// terms (an instance apart, so that a pass without them does none of their work).
+template <int Dim, bool Lift>
 HWY_INLINE void ProbeRowsOf(const ProbeRows& r, std::size_t b, std::size_t e) {
   const hn::ScalableTag<double> df;
   using V = hn::Vec<decltype(df)>;
@@ -84,6 +105,10 @@ HWY_INLINE void ProbeRowsOf(const ProbeRows& r, std::size_t b, std::size_t e) {
   // covered measures out. 64 pairs cover most rows in one block (≈ 27 on average).
   constexpr std::size_t kBlock = 64;
   HWY_ALIGN double rj_b[kBlock], vj_b[kBlock], d2_b[kBlock], own_b[kBlock], cov_b[kBlock];
+  // Lift: the squared distance without its vertical part, the vertical part, and the
+  // four terms (i's probes below and above against grain j; j's against grain i).
+  [[maybe_unused]] HWY_ALIGN double h2_b[kBlock], dz_b[kBlock], lo_b[kBlock], hi_b[kBlock], clo_b[kBlock],
+      chi_b[kBlock];
   std::uint32_t q_b[kBlock];  // the pair of each block entry
   const V dl = hn::Set(df, r.d_large);
   for (std::size_t i = b; i < e; ++i) {
@@ -94,6 +119,7 @@ HWY_INLINE void ProbeRowsOf(const ProbeRows& r, std::size_t b, std::size_t e) {
     [[maybe_unused]] const V one = hn::Set(df, 1.0), twelve = hn::Set(df, 12.0);  // 3D's 1/(12 d)
     const double* xi = r.x + Dim * i;
     double own = 0.0;
+    [[maybe_unused]] double own_lo = 0.0, own_hi = 0.0;
     const bool every = !r.moved || r.moved[i];  // else only the pairs with a moved partner
     // A pair's squared distance at block entry k (its partner data are read in place).
     auto pack = [&](std::size_t k, std::uint32_t q) {
@@ -104,9 +130,12 @@ HWY_INLINE void ProbeRowsOf(const ProbeRows& r, std::size_t b, std::size_t e) {
       const double dy = xi[1] - (xj[1] + s[1]);
       if constexpr (Dim == 3) {
         const double dz = xi[2] - (xj[2] + s[2]);
-        d2_b[k] = dx * dx + dy * dy + dz * dz;  // norm2's order
+        const double h2 = dx * dx + dy * dy;
+        d2_b[k] = h2 + dz * dz;  // norm2's order
+        if constexpr (Lift) h2_b[k] = h2, dz_b[k] = dz;
       } else {
         d2_b[k] = dx * dx + dy * dy;
+        if constexpr (Lift) h2_b[k] = dx * dx, dz_b[k] = dy;  // the vertical is y
       }
     };
     for (std::uint32_t q = r.start[i], qe = r.start[i + 1]; q < qe;) {
@@ -131,6 +160,7 @@ HWY_INLINE void ProbeRowsOf(const ProbeRows& r, std::size_t b, std::size_t e) {
       const std::size_t padded = (m + lanes - 1) / lanes * lanes;
       for (std::size_t k = m; k < padded; ++k) {  // out of every reach: masked to 0
         d2_b[k] = 1e300;
+        if constexpr (Lift) h2_b[k] = 1e300, dz_b[k] = 0.0;
         rj_b[k] = 0.5;  // (the packed entries' partner data; in place, the padding's)
         vj_b[k] = 0.0;
       }
@@ -154,6 +184,14 @@ HWY_INLINE void ProbeRowsOf(const ProbeRows& r, std::size_t b, std::size_t e) {
         }
         hn::Store(hn::IfThenElse(out, zero, own_v), df, own_b + k);
         hn::Store(hn::IfThenElse(out, zero, cov_v), df, cov_b + k);
+        if constexpr (Lift) {  // pair_terms's shifted probes: i's at x_i ∓ R_i ẑ, j's at x_j ∓ R_j ẑ
+          const V h2 = hn::Load(df, h2_b + k), dz = hn::Load(df, dz_b + k);
+          auto at = [&](V vz) { return hn::Sqrt(hn::Add(h2, hn::Mul(vz, vz))); };
+          hn::Store(Overlap<Dim>(vpi, rj, at(hn::Sub(dz, vri))), df, lo_b + k);
+          hn::Store(Overlap<Dim>(vpi, rj, at(hn::Add(dz, vri))), df, hi_b + k);
+          hn::Store(Overlap<Dim>(pj, vri, at(hn::Add(dz, rj))), df, clo_b + k);
+          hn::Store(Overlap<Dim>(pj, vri, at(hn::Sub(dz, rj))), df, chi_b + k);
+        }
       }
       // The sums in pair order, as the scalar pass adds them (a pair out of reach adds
       // +0, which leaves a sum of non-negative terms unchanged).
@@ -167,13 +205,26 @@ HWY_INLINE void ProbeRowsOf(const ProbeRows& r, std::size_t b, std::size_t e) {
       }
       if (r.own_pair)
         for (std::size_t k = 0; k < m; ++k) r.own_pair[every ? q0 + k : q_b[k]] = own_b[k];
+      if constexpr (Lift)
+        for (std::size_t k = 0; k < m; ++k) {
+          const std::uint32_t q_k = every ? q0 + static_cast<std::uint32_t>(k) : q_b[k];
+          own_lo += lo_b[k], own_hi += hi_b[k];
+          r.cov_below[r.mirror[q_k]] = clo_b[k], r.cov_above[r.mirror[q_k]] = chi_b[k];
+          if (r.own_pair_below) r.own_pair_below[q_k] = lo_b[k], r.own_pair_above[q_k] = hi_b[k];
+        }
     }
     if (r.own) r.own[i] = own;
+    if constexpr (Lift)
+      if (r.own_below) r.own_below[i] = own_lo, r.own_above[i] = own_hi;
   }
 }
 
-void ProbeRowsBall(const ProbeRows& r, std::size_t b, std::size_t e) { ProbeRowsOf<3>(r, b, e); }
-void ProbeRowsDisk(const ProbeRows& r, std::size_t b, std::size_t e) { ProbeRowsOf<2>(r, b, e); }
+void ProbeRowsBall(const ProbeRows& r, std::size_t b, std::size_t e) {
+  r.cov_below ? ProbeRowsOf<3, true>(r, b, e) : ProbeRowsOf<3, false>(r, b, e);
+}
+void ProbeRowsDisk(const ProbeRows& r, std::size_t b, std::size_t e) {
+  r.cov_below ? ProbeRowsOf<2, true>(r, b, e) : ProbeRowsOf<2, false>(r, b, e);
+}
 
 const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
 

@@ -1,7 +1,7 @@
 // The probe pass of the local packing fraction (MODEL.md §4) in portable vector code:
 // Highway with runtime dispatch, so one binary runs AVX-512 here, AVX2 or SSE4 on older
 // x86-64 nodes and NEON/SVE on ARM. It covers the common case, exact lenses
-// (fluid.phi = "local" or "others") without lift, of 3D balls and of 2D disks; the scalar
+// (fluid.phi = "local" or "others"), with or without lift, of 3D balls and of 2D disks; the scalar
 // pass in packing.cpp stays the reference, and both give the same bits (same operations
 // in the same order, no fused multiply-adds, the disks' acos a polynomial of our own,
 // geometry::acos_poly; tested in Packing.VectorKernelGivesTheScalarBits and …In2D).
@@ -38,6 +38,15 @@ struct ProbeRows {
   /// each pair's |P_j ∩ grain_i| is added to partner[j], in pair order (the slot order:
   /// the same sum; the entries start at zero).
   double* partner = nullptr;
+  /// Lift (MODEL.md §4: the probes shifted R below and above each grain; null: no lift).
+  /// Per grain, Σ_j over i's own pairs of |P_i^∓ ∩ grain_j|; per slot, |P_j^∓ ∩ grain_i|;
+  /// and with own_pair, per pair, i's two terms. Written only where the phi terms are.
+  double* own_below = nullptr;
+  double* own_above = nullptr;
+  double* cov_below = nullptr;
+  double* cov_above = nullptr;
+  double* own_pair_below = nullptr;
+  double* own_pair_above = nullptr;
 };
 
 /// For grains [b, e): own[i] and the slots of every pair of theirs (of every selected

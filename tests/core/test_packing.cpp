@@ -360,33 +360,44 @@ void expect_vector_kernel_gives_scalar_bits(int grains, double height) {
       x[kZ<D>] = 0.3 + height * rng.uniform();
       base.add(x, d, d > 1.1 ? Species::kLarge : Species::kSmall);
     }
-    NeighborLists<D> nl(dl, probe_reach(dl, false), 0.3);
-    Grains<D> g = base;
-    nl.build(g, box);
-    std::size_t longest = 0;
-    for (std::size_t i = 0; i < g.size(); ++i)
-      longest = std::max<std::size_t>(longest, nl.probe().start[i + 1] - nl.probe().start[i]);
-    if (D == 3 && dl > 2.0) {
-      EXPECT_GT(longest, 64u);
-    }
-    for (const PhiMode mode : {PhiMode::kLocal, PhiMode::kOthers})
-      for (const int threads : {1, 2}) {
-        Grains<D> scalar = g, vector = g;
-        PackingScratch ss, sv;
-        local_packing(scalar, nl, dl, false, ss, 1, mode, PhiKernel::kScalar);
-        local_packing(vector, nl, dl, false, sv, threads, mode, PhiKernel::kVector);
-        // On one thread (60 grains never get two) the vector pass adds the partner sums
-        // straight on, and leaves them zero; PartnerSumsGiveTheSlotsBits has the slots.
-        ASSERT_EQ(sv.partner_phi.size(), g.size());
-        EXPECT_EQ(std::count(sv.partner_phi.begin(), sv.partner_phi.end(), 0.0), static_cast<long>(g.size()));
-        std::size_t differ = 0;
-        for (std::size_t i = 0; i < g.size(); ++i) differ += scalar.phi[i] != vector.phi[i];
-        EXPECT_EQ(differ, 0u) << D << "D, D_l " << dl << ", " << probe_simd_target() << ", threads " << threads;
-        // Not a vacuous comparison: the bed is dense and covers the clamp's both sides.
-        const auto [lo, hi] = std::minmax_element(vector.phi.begin(), vector.phi.end());
-        EXPECT_LT(*lo, 0.9);
-        EXPECT_GT(*hi, 0.3);
+    for (const bool lift : {false, true}) {
+      NeighborLists<D> nl(dl, probe_reach(dl, lift), 0.3);
+      Grains<D> g = base;
+      nl.build(g, box);
+      std::size_t longest = 0;
+      for (std::size_t i = 0; i < g.size(); ++i)
+        longest = std::max<std::size_t>(longest, nl.probe().start[i + 1] - nl.probe().start[i]);
+      if (D == 3 && dl > 2.0) {
+        EXPECT_GT(longest, 64u);
       }
+      for (const PhiMode mode : {PhiMode::kLocal, PhiMode::kOthers})
+        for (const int threads : {1, 2}) {
+          Grains<D> scalar = g, vector = g;
+          PackingScratch ss, sv;
+          local_packing(scalar, nl, dl, lift, ss, 1, mode, PhiKernel::kScalar);
+          local_packing(vector, nl, dl, lift, sv, threads, mode, PhiKernel::kVector);
+          // On one thread (60 grains never get two) the vector pass adds the partner sums
+          // straight on, and leaves them zero; PartnerSumsGiveTheSlotsBits has the slots.
+          ASSERT_EQ(sv.partner_phi.size(), g.size());
+          EXPECT_EQ(std::count(sv.partner_phi.begin(), sv.partner_phi.end(), 0.0), static_cast<long>(g.size()));
+          std::size_t differ = 0, lift_differ = 0;
+          for (std::size_t i = 0; i < g.size(); ++i)
+            differ += scalar.phi[i] != vector.phi[i], lift_differ += scalar.lift[i] != vector.lift[i];
+          EXPECT_EQ(differ, 0u) << D << "D, D_l " << dl << ", lift " << lift << ", " << probe_simd_target()
+                                << ", threads " << threads;
+          EXPECT_EQ(lift_differ, 0u) << D << "D, D_l " << dl << ", " << probe_simd_target() << ", threads " << threads;
+          // Not a vacuous comparison: the bed is dense and covers the clamp's both sides,
+          // and with lift the probes above and below differ, by various amounts.
+          const auto [lo, hi] = std::minmax_element(vector.phi.begin(), vector.phi.end());
+          EXPECT_LT(*lo, 0.9);
+          EXPECT_GT(*hi, 0.3);
+          if (lift) {
+            const auto [l_lo, l_hi] = std::minmax_element(vector.lift.begin(), vector.lift.end());
+            EXPECT_GT(*l_hi, 0.1);
+            EXPECT_LT(*l_lo, *l_hi - 0.1);
+          }
+        }
+    }
   }
 }
 

@@ -43,7 +43,7 @@ std::size_t differing(const Grains<D>& a, const Grains<D>& b) {
 
 template <int D>
 void check_bed() {
-  // The vector kernel serves 3D, local and others, without lift; it must give the bits too.
+  // The vector kernel serves local and others, with and without lift; it must give the bits too.
   for (const PhiKernel kernel : {PhiKernel::kScalar, PhiKernel::kVector})
     for (const bool lift : {false, true})
       for (const PhiMode mode : {PhiMode::kLocal, PhiMode::kOthers, PhiMode::kCentres}) {

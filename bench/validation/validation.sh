@@ -150,6 +150,9 @@ case "$section" in
       "stress turbulence, I = 0.4, window 30 D/v0|$base_ext $window --set fluid.turbulence=stress --set run.stop_window=30"
       "field turbulence, L = 4 D|$base_ext $window --set fluid.turbulence=field --set fluid.turbulence_length=4"
       "field turbulence, time ×3|$base_ext $window --set fluid.turbulence=field --set fluid.turbulence_time=0.406"
+      # The curve closest to the Shields curve, on ten members and two other seed sets.
+      "wall profile, W&S lift, seeds 21–30|$base_ext --set fluid.profile=wall --set fluid.lift_model=wiberg-smith --members 10 --seed 21"
+      "wall profile, W&S lift, seeds 31–40|$base_ext --set fluid.profile=wall --set fluid.lift_model=wiberg-smith --members 10 --seed 31"
     )
     ;;
   *)

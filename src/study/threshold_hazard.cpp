@@ -62,7 +62,7 @@ std::string hazard_line(const std::string& label, double re_star, const Threshol
     return std::isfinite(a.theta) ? fmt::format("Θc({:.4g} t0) = {:.4g} ± {:.2g}", t, a.theta, a.se)
                                   : fmt::format("Θc({:.4g} t0): –", t);
   };
-  line += fmt::format("; {} (the cap)", at(h.cap, h.at_cap));
+  if (std::isfinite(h.cap)) line += fmt::format("; {} (the cap)", at(h.cap, h.at_cap));
   // Beyond the runs' length Θc(T) extrapolates the law in time: it held on the viscous
   // plateau and failed on the turbulent one (MODEL.md §8), so the line says which.
   for (std::size_t j = 0; j < times.size() && j < h.at.size(); ++j)

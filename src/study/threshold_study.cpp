@@ -192,22 +192,17 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
     const PowerFit ft = fit_stopping_divergence(tstop, 200, opt.base_seed + 1000 * gi + 1);
     // Both Re* conventions of MODEL.md §4 at this Re* (their ratio does not depend on Θ).
     double re_study = NAN, re_stokes = NAN;
-    PlanResult pr = plan_from_text(in.config_text, in.source, [&] {
-      std::vector<std::string> o = in.overrides;
-      if (grouped) o.insert(o.end(), opt.overrides[gi].begin(), opt.overrides[gi].end());
-      o.push_back(fmt::format("fluid.re_star={:.17g}", g.re_star));
-      return o;
-    }());
+    std::vector<std::string> here = in.overrides;  // this group's config at this Re*
+    if (grouped) here.insert(here.end(), opt.overrides[gi].begin(), opt.overrides[gi].end());
+    here.push_back(fmt::format("fluid.re_star={:.17g}", g.re_star));
+    PlanResult pr = plan_from_text(in.config_text, in.source, here);
     if (pr.plan) re_study = pr.plan->coeffs.re_star_study, re_stokes = pr.plan->coeffs.re_star_stokes;
     const double lo = g.search.theta_lo(), hi = g.search.theta_hi();
     // The run length at Θc: the observation time the study's Θc belongs to.
     double cap = NAN, cap_advective = NAN;
     if (const double tc = g.search.theta_c(); pr.plan && tc > 0.0) {
-      std::vector<std::string> o = in.overrides;
-      if (grouped) o.insert(o.end(), opt.overrides[gi].begin(), opt.overrides[gi].end());
-      o.push_back(fmt::format("fluid.re_star={:.17g}", g.re_star));
-      o.push_back(fmt::format("fluid.theta={:.17g}", tc));
-      if (PlanResult at = plan_from_text(in.config_text, in.source, o); at.plan) {
+      here.push_back(fmt::format("fluid.theta={:.17g}", tc));
+      if (PlanResult at = plan_from_text(in.config_text, in.source, here); at.plan) {
         cap = at.plan->cessation.t_max;
         if (at.plan->engine.fluid.enabled && at.plan->coeffs.v0 > 0.0) cap_advective = cap * at.plan->coeffs.v0;
       }
@@ -228,14 +223,15 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
     for (const std::string& f : {failed_lo, failed_hi})
       if (!f.empty()) bracket_failed += std::stoi(f);
     csv += runner.group_cells(gi);
-    csv += fmt::format("{:.10g},{},{},{:.10g},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", g.re_star,
+    csv += fmt::format("{:.10g},{},{},{:.10g},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", g.re_star,
                        csv_number(re_study), csv_number(re_stokes), g.search.theta_c(), lo > 0 ? csv_number(lo) : "",
                        hi > 0 ? csv_number(hi) : "", to_string(g.search.state()), opt.members, g.levels.size(), runs,
                        fq.ok ? csv_number(fq.theta_c) : "", fq.ok ? csv_number(fq.theta_c_err) : "",
                        fq.ok ? csv_number(fq.exponent) : "", ft.ok ? csv_number(ft.theta_c) : "",
                        ft.ok ? csv_number(ft.theta_c_err) : "", ft.ok ? csv_number(ft.exponent) : "",
                        ft.ok ? csv_number(ft.offset) : "", failed_lo, failed_hi);
-    csv.insert(csv.size() - 1, hazard_csv_cells(hz));  // before the line's end
+    csv += hazard_csv_cells(hz);
+    csv += '\n';
     auto fit_text = [](const PowerFit& f) {
       return f.ok ? fmt::format("{:.4g} ± {:.2g}", f.theta_c, f.theta_c_err) : std::string("–");
     };

@@ -121,6 +121,10 @@ TEST(StopVerdict, TheKeyIsCheckedAndSilentAtItsDefault) {
   EXPECT_NE(errors.find("run.stop_verdict"), std::string::npos) << errors;
   EXPECT_NE(errors.find("\"mean\""), std::string::npos) << errors;
   EXPECT_NE(errors.find("window-mean"), std::string::npos) << errors;
+  // A window without the verdict that reads it is a mistake, said with the key and value.
+  const std::string stray = plan_errors(kRestingBed + "stop_window = 10.0\n");
+  EXPECT_NE(stray.find("run.stop_window = 10: only with run.stop_verdict = \"window-mean\""), std::string::npos)
+      << stray;
   const RunPlan p = testkit::plan_with(kRestingBed, {"run.stop_verdict=\"instantaneous\""});
   EXPECT_EQ(p.cessation.verdict, StopVerdict::kInstantaneous);
   EXPECT_EQ(resolved_toml(p).find("stop_verdict"), std::string::npos);  // the study's configs do not change

@@ -107,7 +107,7 @@ endif()
 
 # Threshold search, fits of Θc, published Shields curves: pure functions of numbers.
 sedonset_library(sedonset_analysis src/analysis/shields_fits.cpp src/analysis/threshold_search.cpp
-                 src/analysis/power_fits.cpp src/analysis/weibull.cpp src/analysis/arrest_hazard.cpp
+                 src/analysis/power_fits.cpp src/analysis/weibull.cpp src/analysis/arrest_hazard.cpp src/analysis/hazard_search.cpp
                  src/analysis/lift_fit.cpp src/analysis/bed_profiles.cpp src/analysis/phi_layers.cpp)
 target_link_libraries(sedonset_analysis PUBLIC sedonset_core fmt::fmt)
 
@@ -124,7 +124,7 @@ add_custom_command(
   DEPENDS ${SEDONSET_PLOTS_PY} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
   COMMENT "Embedding the plot package")
 set(SEDONSET_STUDY_SOURCES src/study/run_task.cpp src/study/executor.cpp src/study/study_runner.cpp
-    src/study/levels.cpp src/study/plots.cpp src/study/threshold_study.cpp src/study/threshold_hazard.cpp src/study/onset_study.cpp
+    src/study/levels.cpp src/study/plots.cpp src/study/threshold_study.cpp src/study/threshold_hazard.cpp src/study/search_replay.cpp src/study/onset_study.cpp
     src/study/comparison_studies.cpp src/study/vary.cpp src/study/plateau_study.cpp src/study/study_setup.cpp ${SEDONSET_PLOTS_CPP})
 if(SEDONSET_MPI)
   if(NOT MPI_CXX_FOUND)
@@ -189,6 +189,11 @@ if(SEDONSET_FUZZ)
   target_compile_options(sedonset_fuzz PRIVATE -fsanitize=fuzzer)
   target_link_options(sedonset_fuzz PRIVATE -fsanitize=fuzzer)
 endif()
+
+# Bisection against the hazard-guided search on recorded studies (docs/STUDIES.md).
+add_executable(sedonset_replay bench/validation/search_replay.cpp)
+target_link_libraries(sedonset_replay PRIVATE sedonset_study CLI11::CLI11)
+target_compile_options(sedonset_replay PRIVATE ${SEDONSET_WARNINGS})
 
 option(SEDONSET_BENCH "Build the benchmarks" ON)
 if(SEDONSET_BENCH)

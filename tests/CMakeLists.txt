@@ -23,8 +23,8 @@ sedonset_test(test_unit unit
   fluid/test_geometry.cpp core/test_packing.cpp core/test_packing_moved.cpp fluid/test_fluid_params.cpp fluid/test_wall_law.cpp core/test_turbulence.cpp
   protocol/test_lattice.cpp protocol/test_observables.cpp
   io/test_config.cpp io/test_files.cpp
-  analysis/test_shields_fits.cpp analysis/test_threshold_search.cpp analysis/test_power_fits.cpp analysis/test_weibull.cpp analysis/test_arrest_hazard.cpp analysis/test_lift_fit.cpp analysis/test_bed_profiles.cpp
-  protocol/test_onset.cpp protocol/test_hops.cpp protocol/test_stop_window.cpp study/test_study_setup.cpp study/test_threshold_hazard.cpp)
+  analysis/test_shields_fits.cpp analysis/test_threshold_search.cpp analysis/test_power_fits.cpp analysis/test_weibull.cpp analysis/test_arrest_hazard.cpp analysis/test_hazard_search.cpp analysis/test_lift_fit.cpp analysis/test_bed_profiles.cpp
+  protocol/test_onset.cpp protocol/test_hops.cpp protocol/test_stop_window.cpp study/test_study_setup.cpp study/test_threshold_hazard.cpp study/test_search_replay.cpp)
 sedonset_test(test_physics physics
   physics/test_collisions.cpp physics/test_friction.cpp physics/test_gear6.cpp physics/test_asperity_dynamics.cpp physics/test_drag.cpp physics/test_invariants.cpp physics/test_beds.cpp physics/test_reference.cpp physics/test_checkpoint.cpp physics/test_run_resume.cpp physics/test_phi_skip.cpp physics/test_contact_kernel.cpp physics/test_wall_flow.cpp physics/test_turbulence_run.cpp physics/test_wet_restitution.cpp physics/test_stop_verdict.cpp
   io/test_cli.cpp study/test_study.cpp study/test_onset_study.cpp study/test_comparison_studies.cpp)

@@ -53,6 +53,16 @@ def plot_shields(out_dir, convention, compare=()):
         if ok.any():
             ax.errorbar(re[ok] * shift, tc[ok], yerr=[tc[ok] - lo[ok], hi[ok] - tc[ok]], fmt="o", color=color, ms=6,
                         capsize=3, label=name, zorder=5, ls="-" if len(groups) > 1 else "none", lw=1)
+        # The hazard-guided search (study.search = "hazard") ends "fitted" (its target
+        # width reached) or "unconverged" (study.max_levels first): Θc(T) ± σ of its fit.
+        sigma = np.array([num(r, "theta_c_cap_err") for r in rows])
+        for flag, mfc, text in (("fitted", None, "Θc(T) ± σ (hazard-guided)"),
+                                ("unconverged", "none", "Θc(T) ± σ, target not reached")):
+            sel = in_g & np.array([s == flag for s in state])
+            if sel.any():
+                ax.errorbar(re[sel] * shift, tc[sel], yerr=np.nan_to_num(sigma[sel]), fmt="D", color=color, ms=6,
+                            mfc=mfc, capsize=3, ls="none", zorder=5,
+                            label=f"sedonset: {text}" if len(groups) == 1 else None)
         for flag, marker, text in (("below_range", "v", "Θc below search range"),
                                    ("above_range", "^", "Θc above search range")):
             sel = in_g & np.array([s == flag for s in state])

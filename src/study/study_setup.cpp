@@ -144,6 +144,17 @@ StudySetup setup_study(StudyKind k, const Config& c, const StudySource& src, std
   o.hazard.range = c.real("study.hazard_range");
   o.hazard.delay = c.real("study.arrest_delay");
   o.hazard.times = sorted_unique(reals_or(c, "study.observation_times", {}));
+  o.hazard_search = c.text("study.search") == "hazard";
+  o.max_levels = static_cast<int>(c.integer("study.max_levels"));
+  o.search_time = c.real("study.search_time");
+  if (o.hazard_search && o.search.fit_levels > 0)
+    errors.push_back(
+        fmt::format("study.fit_levels = {}: the extra levels of the power-law fits belong to bisection; "
+                    "with study.search = \"hazard\" it must be 0",
+                    o.search.fit_levels));
+  if (o.hazard_search && o.search_time > 0.0 && !(o.search_time > o.hazard.delay))
+    errors.push_back(fmt::format("study.search_time = {:g} t0: must be after study.arrest_delay = {:g} t0",
+                                 o.search_time, o.hazard.delay));
   for (double t : o.hazard.times)
     if (!(t > o.hazard.delay))
       errors.push_back(

@@ -23,6 +23,16 @@ std::string ThresholdHazard::state() const {
   return fit.rejected ? "rejected" : "fitted";
 }
 
+std::vector<ArrestObservation> arrest_observations(double theta, const std::vector<MemberResult>& members) {
+  std::vector<ArrestObservation> obs;
+  for (const MemberResult& m : members) {
+    const RunRecord& r = m.record;
+    if (r.status == "stopped") obs.push_back({theta, r.t_stop, true});
+    if (r.status == "moving") obs.push_back({theta, r.t_end, false});
+  }
+  return obs;
+}
+
 ThresholdHazard threshold_hazard(const std::vector<HazardLevel>& levels, double theta_c, double cap,
                                  double cap_advective, const HazardSettings& s) {
   ThresholdHazard h;
@@ -33,11 +43,8 @@ ThresholdHazard threshold_hazard(const std::vector<HazardLevel>& levels, double 
   if (theta_c > 0.0)
     for (const HazardLevel& l : levels) {
       if (!(std::abs(std::log(l.theta / theta_c)) <= reach + 1e-12)) continue;
-      for (const MemberResult& m : *l.members) {
-        const RunRecord& r = m.record;
-        if (r.status == "stopped") obs.push_back({l.theta, r.t_stop, true});
-        if (r.status == "moving") obs.push_back({l.theta, r.t_end, false});
-      }
+      const std::vector<ArrestObservation> o = arrest_observations(l.theta, *l.members);
+      obs.insert(obs.end(), o.begin(), o.end());
     }
   if (obs.empty()) {
     h.fit.why = "no finished member near Θc";

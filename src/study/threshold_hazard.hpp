@@ -37,6 +37,10 @@ struct ThresholdHazard {
   std::string state() const;
 };
 
+/// A level's members as observations of the hazard: a stopped member is an arrest at t_s,
+/// a moving one is censored at t_end; blown-up and unfinished members are left out.
+std::vector<ArrestObservation> arrest_observations(double theta, const std::vector<MemberResult>& members);
+
 /// The fit at one Re*. Blown-up and unfinished members are left out; a stopped member is
 /// an arrest at t_s, a moving one is censored at t_end.
 ThresholdHazard threshold_hazard(const std::vector<HazardLevel>& levels, double theta_c, double cap,

@@ -4,8 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
 
 #include "analysis/power_fits.hpp"
@@ -26,6 +30,36 @@ struct Level {
   bool complete = false;  ///< every member it keeps is in, and summary is final
   LevelSummary summary;
 };
+
+/// The search at one Re*: bisection on the levels' verdicts (the default), or the
+/// hazard-guided search (study.search = "hazard", analysis/hazard_search.hpp).
+struct Search {
+  ThresholdSearch bisection;
+  std::optional<HazardSearch> hazard;
+
+  std::vector<double> next() { return hazard ? hazard->next() : bisection.next(); }
+  bool done() const { return hazard ? hazard->done() : bisection.done(); }
+  double theta_lo() const { return hazard ? hazard->theta_lo() : bisection.theta_lo(); }
+  double theta_hi() const { return hazard ? hazard->theta_hi() : bisection.theta_hi(); }
+  double theta_c() const { return hazard ? hazard->theta_c() : bisection.theta_c(); }
+  int levels_left() const { return hazard ? hazard->levels_left() : bisection.levels_left(); }
+  /// threshold.csv's `state`: the bracket's, or how the hazard-guided search ended.
+  std::string state() const { return hazard ? to_string(hazard->end()) : to_string(bisection.state()); }
+};
+
+/// The run length (t0) at Θ of one group's config at one Re*: a member still moving then
+/// is censored. Plans are built once per Θ.
+std::function<double(double)> cap_of(const StudyInput& in, std::vector<std::string> overrides) {
+  auto memo = std::make_shared<std::map<double, double>>();
+  return [&in, overrides = std::move(overrides), memo](double theta) {
+    if (auto it = memo->find(theta); it != memo->end()) return it->second;
+    std::vector<std::string> here = overrides;
+    here.push_back(fmt::format("fluid.theta={:.17g}", theta));
+    PlanResult pr = plan_from_text(in.config_text, in.source, here);
+    const double cap = pr.plan ? pr.plan->cessation.t_max : std::numeric_limits<double>::quiet_NaN();
+    return (*memo)[theta] = cap;
+  };
+}
 
 }  // namespace
 
@@ -48,18 +82,37 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
                                      {"blowup", opt.verdict.blowup_mobile ? "mobile" : "error"},
                                      {"rule", verdict_text(opt.verdict)}};
   if (opt.early_verdict) settings["early_verdict"] = true;  // absent when off: older study.json files unchanged
+  if (opt.hazard_search) {                                  // absent with bisection, likewise
+    settings["search"] = "hazard";
+    settings["max_levels"] = opt.max_levels;
+    settings["search_time"] = opt.search_time;
+  }
   write_study_header(in, settings);
 
   struct Group {
     double re_star;
-    ThresholdSearch search;
+    Search search;
     std::vector<Level> levels;  // in the order the search chose them
   };
   std::vector<Group> groups;
-  for (double re : opt.re_stars) groups.push_back({re, ThresholdSearch(ss), {}});
+  const bool grouped = !opt.labels.empty();
+  for (std::size_t gi = 0; gi < opt.re_stars.size(); ++gi) {
+    groups.push_back({opt.re_stars[gi], {ThresholdSearch(ss), std::nullopt}, {}});
+    if (!opt.hazard_search) continue;
+    HazardSearchSettings hs;
+    hs.search = ss;
+    hs.members = opt.members;
+    hs.range = opt.hazard.range;
+    hs.delay = opt.hazard.delay;
+    hs.time = opt.search_time;
+    hs.max_levels = opt.max_levels;
+    std::vector<std::string> here = in.overrides;
+    if (grouped) here.insert(here.end(), opt.overrides[gi].begin(), opt.overrides[gi].end());
+    here.push_back(fmt::format("fluid.re_star={:.17g}", opt.re_stars[gi]));
+    groups.back().search.hazard.emplace(hs, cap_of(in, std::move(here)));
+  }
 
   StudyRunner runner(ex, in, interrupt, log);
-  const bool grouped = !opt.labels.empty();
   if (grouped) runner.set_groups(opt.labels, opt.overrides, opt.columns, opt.column_values);
   runner.set_remaining_estimate([&] {
     std::size_t n = 0;
@@ -118,6 +171,8 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
           l.summary = summarise_level(l.members, opt.verdict);
         }
         if (l.reported) continue;
+        // The hazard-guided search reads every member of a level: it waits for the whole level.
+        if (opt.hazard_search && !l.complete) continue;
       }
       const Level& l = g.levels[seq];
       const std::vector<MemberResult> prefix(l.members.begin(), l.members.begin() + deciding);
@@ -135,7 +190,10 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
                           log);
       }
       g.levels[seq].reported = true;
-      g.search.report(s.theta, s.mobile);
+      if (g.search.hazard)
+        g.search.hazard->report(s.theta, s.mobile, arrest_observations(l.theta, l.members));
+      else
+        g.search.bisection.report(s.theta, s.mobile);
       launch(m.key.group);
       runner.note(fmt::format(
           "{}Re* = {:<8g} Θ = {:<10.5g} {} ({}/{} moving{}{})  bracket [{}, {}]{}",
@@ -148,7 +206,12 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
               : "",
           g.search.theta_lo() > 0 ? fmt::format("{:.5g}", g.search.theta_lo()) : "–",
           g.search.theta_hi() > 0 ? fmt::format("{:.5g}", g.search.theta_hi()) : "–",
-          g.search.done() ? fmt::format("  → Θc = {:.4g}", g.search.theta_c()) : ""));
+          g.search.hazard && g.search.hazard->usable()
+              ? fmt::format("  Θc(T = {:.4g} t0) = {:.4g} ± {:.2g}{}", g.search.hazard->time(), g.search.theta_c(),
+                            g.search.hazard->theta_c_err(),
+                            g.search.done() ? fmt::format(" ({})", g.search.state()) : "")
+          : g.search.done() ? fmt::format("  → Θc = {:.4g}", g.search.theta_c())
+                            : ""));
     }
     runner.append_runs_csv();
     if (runner.in_flight() == 0 && !all_done() && !runner.interrupted()) {
@@ -209,7 +272,9 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
     }
     std::vector<HazardLevel> hl;
     for (const Level& l : g.levels) hl.push_back({l.theta, &l.members});
-    const ThresholdHazard hz = threshold_hazard(hl, g.search.theta_c(), cap, cap_advective, opt.hazard);
+    HazardSettings hazard = opt.hazard;  // the hazard-guided search's Θc: the levels of its own fit
+    if (g.search.hazard && g.search.hazard->usable()) hazard.range = g.search.hazard->fit_range();
+    const ThresholdHazard hz = threshold_hazard(hl, g.search.theta_c(), cap, cap_advective, hazard);
     // Blown-up members of the two levels of the final bracket: Θc rests on these levels,
     // so a blown-up member there means the verdict leaned on contacts too soft for the
     // impacts (none is the goal; VALIDATION.md and docs/USAGE.md "Blow-ups").
@@ -225,7 +290,7 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
     csv += runner.group_cells(gi);
     csv += fmt::format("{:.10g},{},{},{:.10g},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", g.re_star,
                        csv_number(re_study), csv_number(re_stokes), g.search.theta_c(), lo > 0 ? csv_number(lo) : "",
-                       hi > 0 ? csv_number(hi) : "", to_string(g.search.state()), opt.members, g.levels.size(), runs,
+                       hi > 0 ? csv_number(hi) : "", g.search.state(), opt.members, g.levels.size(), runs,
                        fq.ok ? csv_number(fq.theta_c) : "", fq.ok ? csv_number(fq.theta_c_err) : "",
                        fq.ok ? csv_number(fq.exponent) : "", ft.ok ? csv_number(ft.theta_c) : "",
                        ft.ok ? csv_number(ft.theta_c_err) : "", ft.ok ? csv_number(ft.exponent) : "",
@@ -243,7 +308,7 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
     out << fmt::format(
         "{:>9.4g} {:>9.4g} {:>21} {:>11} {:>5} {:>22} {:>18} {:>18} {:>9}\n", g.re_star, g.search.theta_c(),
         fmt::format("[{}, {}]", lo > 0 ? fmt::format("{:.4g}", lo) : "–", hi > 0 ? fmt::format("{:.4g}", hi) : "–"),
-        to_string(g.search.state()), runs, observed, fit_text(fq), fit_text(ft),
+        g.search.state(), runs, observed, fit_text(fq), fit_text(ft),
         fmt::format("{}/{}", failed_lo.empty() ? "–" : failed_lo, failed_hi.empty() ? "–" : failed_hi));
     hazard_table += hazard_line(grouped ? opt.labels[gi] : "", g.re_star, hz, opt.hazard.times);
   }

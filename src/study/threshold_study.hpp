@@ -9,6 +9,7 @@
 #include <iosfwd>
 #include <vector>
 
+#include "analysis/hazard_search.hpp"
 #include "analysis/threshold_search.hpp"
 #include "study/executor.hpp"
 #include "study/levels.hpp"
@@ -37,6 +38,11 @@ struct ThresholdOptions {
   SearchSettings search;
   std::uint64_t base_seed = 1;
   HazardSettings hazard;  ///< threshold.csv's arrest-hazard columns (study.observation_times, …)
+  /// study.search = "hazard": the hazard-guided search (analysis/hazard_search.hpp) with
+  /// study.max_levels and study.search_time; off, bisection.
+  bool hazard_search = false;
+  int max_levels = 20;
+  double search_time = 0.0;
 };
 
 struct SweepOptions {

@@ -9,13 +9,12 @@
 #include <numeric>
 #include <vector>
 
+#include "fluid/geometry.hpp"  // kPi
 #include "protocol/stop_window.hpp"
 
 using namespace sedonset;
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Checks at t = 0, 1, 2, …, until the verdict says stopped or t_end; returns the time of
 // the first stopped check, or −1. x(k, t) is grain id k's x; the grains are handed over

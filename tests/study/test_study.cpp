@@ -648,3 +648,44 @@ TEST(Study, AFileSizeLimitIsAClearErrorAndFinishedRunsStayReusable) {
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_NE(again.out.find("15 runs (15 reused)"), std::string::npos) << again.out;
 }
+
+TEST(Study, TheHazardGuidedSearchIsReproducibleAndSaysHowItEnded) {
+  // study.search = "hazard" (analysis/hazard_search.hpp) on the tiny bed: the same
+  // study for one and two jobs; threshold.csv's state says how it ended, and when it
+  // reached its target ("fitted"), Θc is the hazard's Θc(T) at the cap, whose 68 %
+  // interval is no wider than study.tol. study.json names the mode; bisection's does not.
+  const auto dir = testkit::temp_dir("study_hazard_search");
+  const auto cfg = tiny_config(dir);
+  std::vector<std::string> args = {"threshold", cfg.string(),          "--re-star", "10",
+                                   "--set",     "study.search=hazard", "--set",     "study.members=6",
+                                   "--set",     "study.tol=0.2",       "--no-plot", "--quiet"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = args;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  const auto one = cli(with({"--jobs", "1", "--out", (dir / "one").string()}));
+  ASSERT_EQ(one.code, 0) << one.err;
+  const auto two = cli(with({"--jobs", "2", "--out", (dir / "two").string()}));
+  ASSERT_EQ(two.code, 0) << two.err;
+  expect_same_study(dir / "one", dir / "two");
+  const auto rows = read_csv_table(dir / "one" / "threshold.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  const auto& r = rows[0];
+  // Measured: it ends "fitted" after 6 levels (36 runs), Θc(40 t0) = 0.2069 ± 0.0045, its
+  // bracket [0.2006, 0.2219].
+  ASSERT_EQ(r.at("state"), "fitted");
+  EXPECT_EQ(r.at("hazard"), "fitted");
+  EXPECT_NEAR(std::stod(r.at("theta_c")), std::stod(r.at("theta_c_cap")), 1e-6 * std::stod(r.at("theta_c")));
+  EXPECT_LE(2.0 * std::stod(r.at("theta_c_cap_err")) / std::stod(r.at("theta_c")), 0.2 + 1e-6);
+  EXPECT_NE(one.out.find(" fitted "), std::string::npos) << one.out;
+  EXPECT_NE(read_file(dir / "one" / "study.json").find("\"search\": \"hazard\""), std::string::npos);
+  const auto bis = cli(
+      {"threshold", cfg.string(), "--re-star", "10", "--no-plot", "--quiet", "--out", (dir / "bisection").string()});
+  ASSERT_EQ(bis.code, 0) << bis.err;
+  EXPECT_EQ(read_file(dir / "bisection" / "study.json").find("\"search\""), std::string::npos);
+  // The power-law fits' extra levels belong to bisection: asking for both is an error.
+  const auto bad = cli(with({"--set", "study.fit_levels=1", "--out", (dir / "bad").string()}));
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.err.find("study.fit_levels = 1"), std::string::npos) << bad.err;
+}

@@ -314,16 +314,19 @@ const std::vector<KeySpec>& schema() {
       real1("study.tol", 0.05, 1e-3, 1.0, false, false, "",
             "relative bracket width Θ_hi/Θ_lo − 1 at which bisection stops; with study.search = \"hazard\", the "
             "relative width 2σ/Θc(T) of the 68 % interval of Θc(T) at which the search stops"),
-      choice("study.search", "bisection", {"bisection", "hazard"},
-             "threshold searches: bisect the bracket on each level's verdict (bisection), or bisect until the arrest "
-             "hazard can be fitted and then place each level where it narrows the interval of Θc(T) most per "
-             "expected run time (hazard; MODEL.md §8)"),
-      integer("study.max_levels", 20, 3, 1000, "",
-              "study.search = \"hazard\": Θ levels per Re* at most; a search that reaches it before its target "
-              "ends \"unconverged\""),
-      real1("study.search_time", 0.0, 0.0, 1e12, false, false, "t0",
-            "study.search = \"hazard\": the observation time T of the Θc(T) it narrows; 0 = the run length at "
-            "Θc(T) itself (the observation time of the bisection's Θc)"),
+      // The hazard-guided search's keys: extensions, so that a bisection study's resolved
+      // config.toml stays what it was.
+      extension(choice(
+          "study.search", "bisection", {"bisection", "hazard"},
+          "threshold searches: bisect the bracket on each level's verdict (bisection), or bisect until the arrest "
+          "hazard can be fitted and then place each level where it narrows the interval of Θc(T) most per "
+          "expected run time (hazard; MODEL.md §8)")),
+      extension(integer("study.max_levels", 20, 3, 1000, "",
+                        "study.search = \"hazard\": Θ levels per Re* at most; a search that reaches it before its "
+                        "target ends \"unconverged\"")),
+      extension(real1("study.search_time", 0.0, 0.0, 1e12, false, false, "t0",
+                      "study.search = \"hazard\": the observation time T of the Θc(T) it narrows; 0 = the run length "
+                      "at Θc(T) itself (the observation time of the bisection's Θc)")),
       real1("study.theta_lo", 0.05, 0.0, 100.0, true, false, "", "first guess of a static Θ (bracket start)"),
       real1("study.theta_hi", 0.5, 0.0, 100.0, true, false, "", "first guess of a mobile Θ (bracket start)"),
       real1("study.theta_min", 1e-3, 0.0, 100.0, true, false, "", "the bracket is not extended below this Θ"),

@@ -653,7 +653,8 @@ TEST(Study, TheHazardGuidedSearchIsReproducibleAndSaysHowItEnded) {
   // study.search = "hazard" (analysis/hazard_search.hpp) on the tiny bed: the same
   // study for one and two jobs; threshold.csv's state says how it ended, and when it
   // reached its target ("fitted"), Θc is the hazard's Θc(T) at the cap, whose 68 %
-  // interval is no wider than study.tol. study.json names the mode; bisection's does not.
+  // interval is no wider than study.tol. study.json and config.toml name the mode;
+  // bisection's do not.
   const auto dir = testkit::temp_dir("study_hazard_search");
   const auto cfg = tiny_config(dir);
   std::vector<std::string> args = {"threshold", cfg.string(),          "--re-star", "10",
@@ -684,6 +685,9 @@ TEST(Study, TheHazardGuidedSearchIsReproducibleAndSaysHowItEnded) {
       {"threshold", cfg.string(), "--re-star", "10", "--no-plot", "--quiet", "--out", (dir / "bisection").string()});
   ASSERT_EQ(bis.code, 0) << bis.err;
   EXPECT_EQ(read_file(dir / "bisection" / "study.json").find("\"search\""), std::string::npos);
+  // The keys are written only when set, so bisection's config.toml is what it was.
+  EXPECT_NE(read_file(dir / "one" / "config.toml").find("\nsearch = \"hazard\""), std::string::npos);
+  EXPECT_EQ(read_file(dir / "bisection" / "config.toml").find("search"), std::string::npos);
   // The power-law fits' extra levels belong to bisection: asking for both is an error.
   const auto bad = cli(with({"--set", "study.fit_levels=1", "--out", (dir / "bad").string()}));
   EXPECT_NE(bad.code, 0);

@@ -79,6 +79,11 @@ if(SEDONSET_PYTHON)
            COMMAND ${SEDONSET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_schedule_replay.py
                    ${PROJECT_SOURCE_DIR}/bench/validation)
   set_tests_properties(Bench.ScheduleReplayOfASearch PROPERTIES LABELS unit)
+  # bench/validation/paper_cost.py (docs/USAGE.md: what a paper-size map costs).
+  add_test(NAME Bench.PaperCostOfAMap
+           COMMAND ${SEDONSET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_paper_cost.py
+                   ${PROJECT_SOURCE_DIR}/bench/validation)
+  set_tests_properties(Bench.PaperCostOfAMap PROPERTIES LABELS unit)
   # bench/validation/validation_claims.py (VALIDATION.md §b: claims at ten members, two seed sets).
   add_test(NAME Bench.ValidationClaimsVerdicts
            COMMAND ${SEDONSET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_validation_claims.py

@@ -69,6 +69,7 @@ class HazardSearch {
   /// σ of Θc(T) (NaN without a usable fit), and T.
   double theta_c_err() const { return usable_ ? est_.se : NAN; }
   double time() const { return time_; }
+  /// The last fit tried (the usable one when usable(); else the half range's, if that was tried).
   const ArrestHazardFit& fit() const { return fit_; }
   bool usable() const { return usable_; }
   /// The range of the levels the usable fit took (settings.range, or half of it).

@@ -34,7 +34,7 @@ double true_theta_c() {
 struct Outcome {
   std::vector<double> levels;
   std::vector<std::string> choices;  ///< why each level was chosen (last_choice)
-  double cost = 0.0;  ///< Σ min(t_s, cap) over every member, t0
+  double cost = 0.0;                 ///< Σ min(t_s, cap) over every member, t0
 };
 
 /// Runs a search to its end: each level's members draw their arrest from the law (one

@@ -29,6 +29,7 @@ import argparse
 import csv
 import heapq
 import math
+import os
 import sys
 
 
@@ -78,7 +79,8 @@ def member_cost(runs, re, ratio, mobile):
 
 
 def read_template(levels_path):
-    threshold_path = levels_path.replace("levels", "threshold")
+    head, name = os.path.split(levels_path)
+    threshold_path = os.path.join(head, name.replace("levels", "threshold"))
     with open(threshold_path, newline="") as f:
         theta_c = {float(r["re_star"]): float(r["theta_c"]) for r in csv.DictReader(f)}
     searches = {}

@@ -116,14 +116,9 @@ void HazardSearch::report(double theta, bool mobile, const std::vector<ArrestObs
   pending_.erase(it);
   levels_.push_back({theta, mobile, obs});
   if (bisecting_) bisect_.report(theta, mobile);
-  // The bracket, as ThresholdSearch keeps it: the smallest mobile level and the largest
-  // static one below it.
-  hi_ = 0.0;
-  for (const Level& l : levels_)
-    if (l.mobile && (hi_ == 0.0 || l.theta < hi_)) hi_ = l.theta;
-  lo_ = 0.0;
-  for (const Level& l : levels_)
-    if (!l.mobile && (hi_ == 0.0 || l.theta < hi_) && l.theta > lo_) lo_ = l.theta;
+  std::vector<std::pair<double, bool>> verdicts;  // the bracket, as ThresholdSearch keeps it
+  for (const Level& l : levels_) verdicts.emplace_back(l.theta, l.mobile);
+  bracket_of(verdicts, lo_, hi_);
   if (pending_.empty()) refit();
 }
 

@@ -114,15 +114,19 @@ void ThresholdSearch::report(double theta, bool mobile) {
   if (state_ == SearchState::kRunning) update_bracket();
 }
 
+void bracket_of(const std::vector<std::pair<double, bool>>& verdicts, double& lo, double& hi) {
+  hi = 0.0;
+  for (const auto& [theta, mobile] : verdicts)
+    if (mobile && (hi == 0.0 || theta < hi)) hi = theta;
+  lo = 0.0;
+  for (const auto& [theta, mobile] : verdicts)
+    if (!mobile && (hi == 0.0 || theta < hi) && theta > lo) lo = theta;
+}
+
 void ThresholdSearch::update_bracket() {
-  // Θ_hi: smallest mobile level; Θ_lo: largest static level below it. With noisy verdicts
-  // a static level above Θ_hi is possible and is simply not a bound.
-  hi_ = 0.0;
-  for (const Verdict& v : verdicts_)
-    if (v.mobile && (hi_ == 0.0 || v.theta < hi_)) hi_ = v.theta;
-  lo_ = 0.0;
-  for (const Verdict& v : verdicts_)
-    if (!v.mobile && (hi_ == 0.0 || v.theta < hi_) && v.theta > lo_) lo_ = v.theta;
+  std::vector<std::pair<double, bool>> v;
+  for (const Verdict& x : verdicts_) v.emplace_back(x.theta, x.mobile);
+  bracket_of(v, lo_, hi_);
 }
 
 }  // namespace sedonset

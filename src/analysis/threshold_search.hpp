@@ -8,6 +8,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace sedonset {
@@ -24,6 +25,11 @@ struct SearchSettings {
 
 /// Validates the settings; every error names the key (study.*), the value and the range.
 std::vector<std::string> validate(const SearchSettings& s);
+
+/// The bracket of a set of verdicts (θ, mobile): Θ_hi the smallest mobile level, Θ_lo the
+/// largest static level below it (0 when there is none). With noisy verdicts a static level
+/// above Θ_hi is possible and is simply not a bound.
+void bracket_of(const std::vector<std::pair<double, bool>>& verdicts, double& lo, double& hi);
 
 enum class SearchState { kRunning, kBracketed, kBelowRange, kAboveRange };
 std::string to_string(SearchState s);

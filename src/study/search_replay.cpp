@@ -96,14 +96,11 @@ ReplayPool read_replay_pool(const std::vector<std::filesystem::path>& studies, d
 }
 
 std::function<double(double)> pool_cap(const ReplayPool& pool) {
-  auto memo = std::make_shared<std::map<double, double>>();
-  return [&pool, memo](double theta) {
-    if (auto it = memo->find(theta); it != memo->end()) return it->second;
-    std::vector<std::string> here = pool.overrides;
-    here.push_back(fmt::format("fluid.theta={:.17g}", theta));
-    PlanResult pr = plan_from_text(pool.config_text, "config.toml", here);
-    if (!pr.plan) throw std::runtime_error("the study's config.toml does not make a run plan: " + pr.errors.front());
-    return (*memo)[theta] = pr.plan->cessation.t_max;
+  auto cap = run_length_at(pool.config_text, "config.toml", pool.overrides);
+  return [cap](double theta) {
+    const double t = cap(theta);
+    if (!std::isfinite(t)) throw std::runtime_error("the study's config.toml does not make a run plan");
+    return t;
   };
 }
 

@@ -4,6 +4,10 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
+#include <memory>
+
+#include "io/run_plan.hpp"
 
 namespace sedonset {
 
@@ -21,6 +25,19 @@ std::string time_label(double t) { return fmt::format("{:g}", t); }
 std::string ThresholdHazard::state() const {
   if (!fit.ok) return fit.why;
   return fit.rejected ? "rejected" : "fitted";
+}
+
+std::function<double(double)> run_length_at(std::string config_text, std::string source,
+                                            std::vector<std::string> overrides) {
+  auto memo = std::make_shared<std::map<double, double>>();
+  return
+      [text = std::move(config_text), src = std::move(source), overrides = std::move(overrides), memo](double theta) {
+        if (auto it = memo->find(theta); it != memo->end()) return it->second;
+        std::vector<std::string> here = overrides;
+        here.push_back(fmt::format("fluid.theta={:.17g}", theta));
+        const PlanResult pr = plan_from_text(text, src, here);
+        return (*memo)[theta] = pr.plan ? pr.plan->cessation.t_max : std::numeric_limits<double>::quiet_NaN();
+      };
 }
 
 std::vector<ArrestObservation> arrest_observations(double theta, const std::vector<MemberResult>& members) {

@@ -5,6 +5,7 @@
 // an observation time T, at the study's own cap and at each study.observation_times.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,11 @@ struct ThresholdHazard {
   /// does not describe the levels; the values are still the fit's), or why there is no fit.
   std::string state() const;
 };
+
+/// The run length (t0) at Θ of a config with overrides (its Re* among them): a member still
+/// moving then is censored. NaN when the config makes no plan. Plans are built once per Θ.
+std::function<double(double)> run_length_at(std::string config_text, std::string source,
+                                            std::vector<std::string> overrides);
 
 /// A level's members as observations of the hazard: a stopped member is an arrest at t_s,
 /// a moving one is censored at t_end; blown-up and unfinished members are left out.

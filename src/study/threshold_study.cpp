@@ -47,20 +47,6 @@ struct Search {
   std::string state() const { return hazard ? to_string(hazard->end()) : to_string(bisection.state()); }
 };
 
-/// The run length (t0) at Θ of one group's config at one Re*: a member still moving then
-/// is censored. Plans are built once per Θ.
-std::function<double(double)> cap_of(const StudyInput& in, std::vector<std::string> overrides) {
-  auto memo = std::make_shared<std::map<double, double>>();
-  return [&in, overrides = std::move(overrides), memo](double theta) {
-    if (auto it = memo->find(theta); it != memo->end()) return it->second;
-    std::vector<std::string> here = overrides;
-    here.push_back(fmt::format("fluid.theta={:.17g}", theta));
-    PlanResult pr = plan_from_text(in.config_text, in.source, here);
-    const double cap = pr.plan ? pr.plan->cessation.t_max : std::numeric_limits<double>::quiet_NaN();
-    return (*memo)[theta] = cap;
-  };
-}
-
 }  // namespace
 
 int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& opt, std::atomic<bool>* interrupt,
@@ -109,7 +95,7 @@ int run_threshold(Executor& ex, const StudyInput& in, const ThresholdOptions& op
     std::vector<std::string> here = in.overrides;
     if (grouped) here.insert(here.end(), opt.overrides[gi].begin(), opt.overrides[gi].end());
     here.push_back(fmt::format("fluid.re_star={:.17g}", opt.re_stars[gi]));
-    groups.back().search.hazard.emplace(hs, cap_of(in, std::move(here)));
+    groups.back().search.hazard.emplace(hs, run_length_at(in.config_text, in.source, std::move(here)));
   }
 
   StudyRunner runner(ex, in, interrupt, log);
